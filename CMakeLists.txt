@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(sandglass VERSION 0.1.0 LANGUAGES CXX)
+
+option(SANDGLASS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SANDGLASS_BUILD_BENCH "Build the benchmarks" ON)
+option(SANDGLASS_OPENMP "Use OpenMP threads" ON)
+option(SANDGLASS_WERROR "Treat warnings as errors" OFF)
+option(SANDGLASS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+if(SANDGLASS_OPENMP)
+  find_package(OpenMP REQUIRED)
+endif()
+
+add_library(sandglass_warnings INTERFACE)
+target_compile_options(sandglass_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${SANDGLASS_WERROR}>:-Werror>)
+if(SANDGLASS_SANITIZE)
+  target_compile_options(sandglass_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(sandglass_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(src/sandglass)
+add_subdirectory(apps/sandglass)
+
+if(SANDGLASS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SANDGLASS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

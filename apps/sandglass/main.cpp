@@ -1,0 +1,59 @@
+// sandglass command line: run a case file (or the built-in default case).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/runner.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sandglass: discrete element simulation of granular material under any gravity"};
+  app.require_subcommand(1);
+  std::string case_path;
+  sg::RunOptions options;
+  bool quiet = false;
+  CLI::App* run = app.add_subcommand("run", "Run a case file (the built-in default case if none)");
+  run->add_option("case", case_path, "Case file (YAML)")->check(CLI::ExistingFile);
+  run->add_option("--out", options.out_dir, "Output directory (overrides output.directory)");
+  run->add_option("--threads", options.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--quiet", quiet, "No progress line");
+  CLI::App* check = app.add_subcommand("check", "Read and validate a case file, run nothing");
+  check->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    sg::Case c = case_path.empty()
+                     ? sg::load_case_text(sg::default_case_text(), "<built-in default case>", ".")
+                     : sg::load_case_file(case_path);
+    if (case_path.empty() && options.out_dir.empty()) options.out_dir = "out/default";
+    if (check->parsed()) {
+      std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n", c.file.c_str(),
+                  c.state.particles.size(), c.model.walls.size(), c.model.dt,
+                  static_cast<long long>(c.model.t_end / c.model.dt + 0.5));
+      return 0;
+    }
+    options.progress = !quiet;
+    const std::string dir = sg::output_directory(c, options);
+    std::fprintf(stderr, "sandglass: %s: %zu particles, %zu walls, dt = %.4g s, to t = %.4g s\n",
+                 c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
+                 c.model.t_end);
+    const sg::RunSummary s = sg::run_case(c, options);
+    std::fprintf(stderr,
+                 "sandglass: done: %lld steps in %.2f s (%.3g particle-steps/s, %d threads); "
+                 "output in %s\n",
+                 static_cast<long long>(s.steps), s.wall_seconds, s.particle_steps_per_second,
+                 s.threads, dir.c_str());
+    return 0;
+  } catch (const sg::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const sg::RunError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,24 @@
+# Built-in default case: examples/pour/pour.yaml compiled into the library.
+file(READ ${PROJECT_SOURCE_DIR}/examples/pour/pour.yaml SANDGLASS_DEFAULT_CASE)
+configure_file(io/default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/io/default_case.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/pour/pour.yaml)
+
+add_library(sandglass
+  model/model.cpp
+  model/restitution.cpp
+  state/state.cpp
+  neighbor/neighbor_list.cpp
+  integrate/step.cpp
+  io/units.cpp
+  io/case_file.cpp
+  io/output.cpp
+  run/runner.cpp
+)
+add_library(sandglass::sandglass ALIAS sandglass)
+target_compile_features(sandglass PUBLIC cxx_std_20)
+target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(sandglass PUBLIC yaml-cpp fmt::fmt PRIVATE sandglass_warnings)
+if(SANDGLASS_OPENMP)
+  target_link_libraries(sandglass PUBLIC OpenMP::OpenMP_CXX)
+endif()

@@ -1,0 +1,52 @@
+#pragma once
+// Rolling resistance after Ai, Chen, Rotter & Ooi, Powder Technol. 206 (2011) 269.
+// Rolling radius R_r = R* (R for a wall). Relative rolling velocity w_r = w_i - w_j projected on
+// the tangent plane (rad/s); no radius weighting. Torques are on particle i; j gets the opposite.
+//   Type A: M_r = -mu_r R_r F_c w_r/|w_r|  (eq. 10), with a one-step stop limit
+//           |M_r| <= I_r |w_r|/dt, so the torque stops the rolling instead of reversing it
+//           (the chatter at rest the paper reports).
+//   Type C: M_k <- rot(M_k) - k_r w_r dt,  k_r = 2.25 S_n mu_r^2 R_r^2   (eqs. 13-14)
+//           |M_k| <= mu_r R_r F_c                                       (eq. 15)
+//           M_d = -eta_r 2 sqrt(I_r k_r) w_r, only while |M_k| is below its cap  (eqs. 16-18, f = 0)
+//   I_r = 1/sum over the pair of 1/(I + m R^2)  (kg m^2).
+// F_c is the repulsive normal force (N); S_n the Hertz tangent stiffness (N/m).
+#include <cmath>
+
+#include "sandglass/core/vec3.hpp"
+
+namespace sg::contact {
+
+enum class RollingModel : int { none = 0, type_a = 1, type_c = 2 };
+
+SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_r, Vec3 w_r,
+                                 double dt) {
+  const double w_len = norm(w_r);
+  if (w_len <= 0.0) return {};
+  double M = mu_r * R_r * F_c;
+  const double M_stop = I_r * w_len / dt;
+  if (M > M_stop) M = M_stop;
+  return (-M / w_len) * w_r;
+}
+
+// m_k is the spring torque (history), updated in place. w_r_step moves the spring, w_r damps.
+SG_HD inline Vec3 rolling_type_c(double mu_r, double eta_r, double R_r, double F_c, double S_n,
+                                 double I_r, Vec3 n, Vec3 w_r_step, Vec3 w_r, double dt,
+                                 Vec3& m_k) {
+  const double m_len = norm(m_k);
+  Vec3 m_t = tangential(m_k, n);
+  const double m_t_len = norm(m_t);
+  m_k = m_t_len > 0.0 ? (m_len / m_t_len) * m_t : Vec3{};
+
+  const double k_r = 2.25 * S_n * mu_r * mu_r * R_r * R_r;
+  m_k -= (k_r * dt) * w_r_step;
+  const double M_cap = mu_r * R_r * F_c;
+  const double len = norm(m_k);
+  if (len >= M_cap) {
+    m_k = len > 0.0 ? (M_cap / len) * m_k : Vec3{};
+    return m_k;
+  }
+  const double C_r = eta_r * 2.0 * std::sqrt(I_r * k_r);
+  return m_k - C_r * w_r;
+}
+
+}  // namespace sg::contact

@@ -1,0 +1,34 @@
+#pragma once
+// Errors that reach the user. InputError names the file, line and key of a bad case-file entry;
+// RunError carries a diagnosis of a run that had to stop.
+#include <stdexcept>
+#include <string>
+
+namespace sg {
+
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, int line, std::string key, std::string reason)
+      : std::runtime_error(file + ":" + std::to_string(line) + ": key '" + key + "': " + reason),
+        file_(std::move(file)),
+        line_(line),
+        key_(std::move(key)),
+        reason_(std::move(reason)) {}
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+  std::string reason_;
+};
+
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace sg

@@ -1,0 +1,240 @@
+#include "sandglass/integrate/step.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/neighbor/neighbor_list.hpp"
+
+namespace sg {
+namespace {
+
+// Geometry and kinematics of contact k, or false when contact k is out of range.
+struct Geometry {
+  contact::ContactInput in;
+  double r_i = 0.0, r_j = 0.0;  // lever arms (m): centre to contact point along -n / +n
+};
+
+Geometry contact_geometry(const Model& model, const State& state, const Workspace& ws, int k,
+                          bool springs_move) {
+  const Particles& p = state.particles;
+  const int i = state.contacts.i[k];
+  const int j = state.contacts.j[k];
+  Geometry g;
+  contact::ContactInput& c = g.in;
+  c.dt = model.dt;
+  const double Ri = p.radius[i];
+  Vec3 v_rel_step, v_rel, w_step, w;
+  if (j >= 0) {
+    const double Rj = p.radius[j];
+    const Vec3 d = p.x[i] - p.x[j];
+    const double dist = norm(d);
+    c.n = dist > 0.0 ? d / dist : Vec3{0, 0, 1};
+    c.delta = Ri + Rj - dist;
+    c.R_star = Ri * Rj / (Ri + Rj);
+    c.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    c.m_min = std::min(p.mass[i], p.mass[j]);
+    c.I_r = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * Ri * Ri) +
+                   1.0 / (p.inertia[j] + p.mass[j] * Rj * Rj));
+    g.r_i = Ri - 0.5 * c.delta;
+    g.r_j = Rj - 0.5 * c.delta;
+    // v_i + w_i x (-r_i n) - v_j - w_j x (r_j n)
+    v_rel_step = p.v[i] - p.v[j] - g.r_i * cross(p.w[i], c.n) - g.r_j * cross(p.w[j], c.n);
+    v_rel = ws.v_eval[i] - ws.v_eval[j] - g.r_i * cross(ws.w_eval[i], c.n) -
+            g.r_j * cross(ws.w_eval[j], c.n);
+    w_step = p.w[i] - p.w[j];
+    w = ws.w_eval[i] - ws.w_eval[j];
+  } else {
+    const PlaneWall& wall = model.walls[-(j + 1)];
+    c.n = wall.normal;
+    c.delta = Ri - dot(p.x[i] - wall_point(wall, state.time), wall.normal);
+    c.R_star = Ri;
+    c.m_star = p.mass[i];
+    c.m_min = p.mass[i];
+    c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
+    g.r_i = Ri - 0.5 * c.delta;
+    v_rel_step = p.v[i] - wall.velocity - g.r_i * cross(p.w[i], c.n);
+    v_rel = ws.v_eval[i] - wall.velocity - g.r_i * cross(ws.w_eval[i], c.n);
+    w_step = p.w[i];
+    w = ws.w_eval[i];
+  }
+  c.v_step = springs_move ? v_rel_step : Vec3{};
+  c.w_step = springs_move ? w_step : Vec3{};
+  c.v = v_rel;
+  c.w = w;
+  return g;
+}
+
+[[noreturn]] void fail_overlap(const Model& model, const State& state, int k, double ratio) {
+  const int i = state.contacts.i[k], j = state.contacts.j[k];
+  std::ostringstream os;
+  os << "run stopped at step " << state.step << ", t = " << state.time << " s: overlap of "
+     << (j >= 0 ? "particles " + std::to_string(i) + " and " + std::to_string(j)
+                : "particle " + std::to_string(i) + " and wall " + std::to_string(-(j + 1)))
+     << " is " << ratio * 100.0 << " % of the smaller radius (limit "
+     << model.max_overlap_fraction * 100.0
+     << " %). Likely cause: a time step too large for the stiffness, an impact too fast for the "
+        "Young's modulus, or particles placed overlapping.";
+  throw RunError(os.str());
+}
+
+void compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
+  Particles& p = state.particles;
+  Contacts& cs = state.contacts;
+  const int n = static_cast<int>(p.size());
+  const int n_c = static_cast<int>(cs.size());
+  ws.force.resize(n_c);
+  ws.torque_i.resize(n_c);
+  ws.torque_j.resize(n_c);
+
+  // pass 1: per contact
+  double worst = 0.0;
+  int worst_k = -1;
+#pragma omp parallel
+  {
+    double t_worst = 0.0;
+    int t_k = -1;
+#pragma omp for schedule(static)
+    for (int k = 0; k < n_c; ++k) {
+      const int i = cs.i[k], j = cs.j[k];
+      const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
+      const contact::PairParams& pp = model.pair(p.material[i], mj);
+      Geometry g = contact_geometry(model, state, ws, k, springs_move);
+      const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
+      const Vec3 lever_i = -g.r_i * g.in.n;
+      ws.force[k] = r.force;
+      ws.torque_i[k] = cross(lever_i, r.F_t) + r.torque_roll;
+      ws.torque_j[k] = j >= 0 ? cross(g.r_j * g.in.n, -r.F_t) - r.torque_roll : Vec3{};
+      cs.delta[k] = g.in.delta;
+      cs.F_normal[k] = r.F_normal;
+      cs.F_t[k] = norm(r.F_t);
+      cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
+      const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
+      const double ratio = g.in.delta / r_min;
+      if (ratio > t_worst || !(ratio == ratio)) {
+        t_worst = ratio == ratio ? ratio : 1e300;
+        t_k = k;
+      }
+    }
+#pragma omp critical
+    if (t_worst > worst || (t_worst == worst && t_k >= 0 && (worst_k < 0 || t_k < worst_k))) {
+      worst = t_worst;
+      worst_k = t_k;
+    }
+  }
+  if (worst > model.max_overlap_fraction) fail_overlap(model, state, worst_k, worst);
+
+  // pass 2: per particle, contacts in a fixed order
+#pragma omp parallel for schedule(static)
+  for (int q = 0; q < n; ++q) {
+    Vec3 f = p.mass[q] * model.gravity;
+    Vec3 t{};
+    for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) {
+      f += ws.force[k];
+      t += ws.torque_i[k];
+    }
+    for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
+      const int k = ws.j_index[s];
+      f -= ws.force[k];
+      t += ws.torque_j[k];
+    }
+    p.f[q] = f;
+    p.torque[q] = t;
+  }
+}
+
+[[noreturn]] void fail_state(const Model& model, const State& state) {
+  const Particles& p = state.particles;
+  std::ostringstream os;
+  os << "run stopped at step " << state.step << ", t = " << state.time << " s: ";
+  for (size_t q = 0; q < p.size(); ++q) {
+    const Vec3 x = p.x[q], v = p.v[q];
+    if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z)) {
+      os << "particle " << q << " has a non-finite position or velocity. Likely cause: a time "
+         << "step too large for the stiffness.";
+      throw RunError(os.str());
+    }
+    if (model.has_domain && (x.x < model.domain_min.x || x.y < model.domain_min.y ||
+                             x.z < model.domain_min.z || x.x > model.domain_max.x ||
+                             x.y > model.domain_max.y || x.z > model.domain_max.z)) {
+      os << "particle " << q << " left the domain at (" << x.x << ", " << x.y << ", " << x.z
+         << ") m with velocity (" << v.x << ", " << v.y << ", " << v.z
+         << ") m/s. Likely cause: a missing or leaky wall, or an unstable contact.";
+      throw RunError(os.str());
+    }
+  }
+  throw RunError(os.str() + "state check failed");
+}
+
+}  // namespace
+
+void initialize(const Model& model, State& state, Workspace& ws) {
+  const size_t n = state.particles.size();
+  ws.v_eval = state.particles.v;
+  ws.w_eval = state.particles.w;
+  ws.has_list = false;
+  rebuild_neighbors(model, state, ws);
+  (void)n;
+  compute_forces(model, state, ws, false);
+}
+
+void step(const Model& model, State& state, Workspace& ws) {
+  Particles& p = state.particles;
+  const int n = static_cast<int>(p.size());
+  const double dt = model.dt;
+  const double h = 0.5 * dt;
+  ws.v_eval.resize(n);
+  ws.w_eval.resize(n);
+  const bool check_domain = model.has_domain;
+  const Vec3 lo = model.domain_min, hi = model.domain_max;
+  int n_bad = 0;
+#pragma omp parallel for reduction(+ : n_bad) schedule(static)
+  for (int q = 0; q < n; ++q) {
+    const Vec3 a = p.f[q] / p.mass[q];
+    const Vec3 alpha = p.torque[q] / p.inertia[q];
+    p.v[q] += h * a;
+    p.w[q] += h * alpha;
+    p.x[q] += dt * p.v[q];
+    ws.v_eval[q] = p.v[q] + h * a;
+    ws.w_eval[q] = p.w[q] + h * alpha;
+    const Vec3 x = p.x[q];
+    if (!std::isfinite(x.x + x.y + x.z)) ++n_bad;
+    if (check_domain && (x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y ||
+                         x.z > hi.z))
+      ++n_bad;
+  }
+  state.time += dt;
+  ++state.step;
+  if (n_bad > 0) fail_state(model, state);
+  if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
+  compute_forces(model, state, ws, true);
+  int n_nan = 0;
+#pragma omp parallel for reduction(+ : n_nan) schedule(static)
+  for (int q = 0; q < n; ++q) {
+    p.v[q] += (h / p.mass[q]) * p.f[q];
+    p.w[q] += (h / p.inertia[q]) * p.torque[q];
+    const Vec3 v = p.v[q];
+    if (!std::isfinite(v.x + v.y + v.z)) ++n_nan;
+  }
+  if (n_nan > 0) fail_state(model, state);
+}
+
+Energies energies(const Model& model, const State& state) {
+  Energies e;
+  const Particles& p = state.particles;
+  for (size_t q = 0; q < p.size(); ++q) {
+    e.kinetic += 0.5 * p.mass[q] * norm2(p.v[q]) + 0.5 * p.inertia[q] * norm2(p.w[q]);
+    e.potential -= p.mass[q] * dot(model.gravity, p.x[q]);
+  }
+  const Contacts& cs = state.contacts;
+  for (size_t k = 0; k < cs.size(); ++k) {
+    if (cs.delta[k] <= 0.0) continue;
+    const int i = cs.i[k], j = cs.j[k];
+    const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
+    const double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
+    e.elastic += contact::hertz_energy(model.pair(p.material[i], mj).E_star, R, cs.delta[k]);
+  }
+  return e;
+}
+
+}  // namespace sg

@@ -1,0 +1,29 @@
+#pragma once
+// The one step function: velocity Verlet for translation and rotation of spheres.
+//   v(n+1/2) = v(n) + dt/2 a(n);  x(n+1) = x(n) + dt v(n+1/2)
+//   forces at x(n+1): springs move by the step velocity v(n+1/2); dashpots see the predicted
+//   velocity v(n+1/2) + dt/2 a(n), which is second-order accurate where v(n+1/2) alone is first
+//   order (it keeps the restitution of a 20-step contact within 0.005 of the input)
+//   v(n+1) = v(n+1/2) + dt/2 a(n+1)
+// Two force passes: per contact into contact arrays, then per particle in a fixed order, so the
+// result does not depend on the thread count.
+#include "sandglass/model/model.hpp"
+#include "sandglass/state/state.hpp"
+#include "sandglass/state/workspace.hpp"
+
+namespace sg {
+
+// Build the neighbour list and the forces of the initial state (springs do not move).
+void initialize(const Model& model, State& state, Workspace& ws);
+
+// Advance by model.dt. Throws RunError with a diagnosis when the state goes bad.
+void step(const Model& model, State& state, Workspace& ws);
+
+struct Energies {
+  double kinetic = 0.0;      // translational + rotational (J)
+  double potential = 0.0;    // -m g.x (J)
+  double elastic = 0.0;      // Hertz energy of the contacts (J)
+};
+Energies energies(const Model& model, const State& state);
+
+}  // namespace sg

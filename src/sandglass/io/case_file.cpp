@@ -1,0 +1,546 @@
+#include "sandglass/io/case_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/io/default_case.hpp"
+#include "sandglass/io/units.hpp"
+
+namespace sg {
+namespace {
+
+// Reads one YAML document with file/line/key context for every error.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
+                         const std::string& why) const {
+    const int line = at.IsDefined() ? at.Mark().line + 1 : 0;
+    throw InputError(file_, line, key, why);
+  }
+
+  void expect_map(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsMap()) fail(n, key, "expected a mapping of keys");
+  }
+  void expect_seq(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence()) fail(n, key, "expected a list");
+  }
+
+  // Every key of map n must be in allowed.
+  void check_keys(const YAML::Node& n, const std::string& path,
+                  std::initializer_list<const char*> allowed) const {
+    expect_map(n, path);
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; }) ==
+          allowed.end()) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        fail(kv.first, join(path, k), "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  double scalar(const YAML::Node& v, const std::string& key, Dim dim) const {
+    if (!v.IsScalar()) fail(v, key, std::string("expected a ") + dim_name(dim) + " value");
+    std::string why;
+    const auto q = parse_quantity(v.Scalar(), dim, why);
+    if (!q) fail(v, key, why);
+    return *q;
+  }
+
+  double number(const YAML::Node& parent, const std::string& path, const char* key, Dim dim) const {
+    const YAML::Node v = parent[key];
+    if (!v.IsDefined()) fail(parent, join(path, key), "missing required key");
+    return scalar(v, join(path, key), dim);
+  }
+  double number_or(const YAML::Node& parent, const std::string& path, const char* key, Dim dim,
+                   double fallback) const {
+    const YAML::Node v = parent[key];
+    return v.IsDefined() ? scalar(v, join(path, key), dim) : fallback;
+  }
+
+  Vec3 vec3(const YAML::Node& v, const std::string& key, Dim dim) const {
+    if (!v.IsSequence() || v.size() != 3) fail(v, key, "expected a list of 3 numbers [x, y, z]");
+    return {scalar(v[0], key, dim), scalar(v[1], key, dim), scalar(v[2], key, dim)};
+  }
+  Vec3 vec3_or(const YAML::Node& parent, const std::string& path, const char* key, Dim dim,
+               Vec3 fallback) const {
+    const YAML::Node v = parent[key];
+    return v.IsDefined() ? vec3(v, join(path, key), dim) : fallback;
+  }
+
+  std::string text(const YAML::Node& parent, const std::string& path, const char* key) const {
+    const YAML::Node v = parent[key];
+    if (!v.IsDefined()) fail(parent, join(path, key), "missing required key");
+    if (!v.IsScalar()) fail(v, join(path, key), "expected a text value");
+    return v.Scalar();
+  }
+  bool flag_or(const YAML::Node& parent, const std::string& path, const char* key,
+               bool fallback) const {
+    const YAML::Node v = parent[key];
+    if (!v.IsDefined()) return fallback;
+    if (v.IsScalar()) {
+      const std::string s = v.Scalar();
+      if (s == "true" || s == "yes" || s == "on") return true;
+      if (s == "false" || s == "no" || s == "off") return false;
+    }
+    fail(v, join(path, key), "expected true or false");
+  }
+  int64_t integer_or(const YAML::Node& parent, const std::string& path, const char* key,
+                     int64_t fallback) const {
+    const YAML::Node v = parent[key];
+    if (!v.IsDefined()) return fallback;
+    try {
+      if (v.IsScalar()) return v.as<int64_t>();
+    } catch (const YAML::Exception&) {
+    }
+    fail(v, join(path, key), "expected a whole number");
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+// range checks with the rule in the message
+void require(const Reader& rd, bool ok, const YAML::Node& at, const std::string& key,
+             const std::string& why) {
+  if (!ok) rd.fail(at, key, why);
+}
+
+std::string fmt_num(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+// splitmix64: a small, portable, seeded generator (std distributions differ between libraries)
+struct Rng {
+  uint64_t s;
+  uint64_t next() {
+    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
+
+int material_index(const Reader& rd, const Model& m, const YAML::Node& at, const std::string& key,
+                   const std::string& name) {
+  for (int k = 0; k < m.n_materials(); ++k)
+    if (m.materials[k].name == name) return k;
+  std::string list;
+  for (const Material& mat : m.materials) list += (list.empty() ? "" : ", ") + mat.name;
+  rd.fail(at, key, "unknown material '" + name + "' (defined: " + list + ")");
+}
+
+void read_materials(const Reader& rd, const YAML::Node& root, Model& model) {
+  const YAML::Node mats = root["materials"];
+  if (!mats.IsDefined()) rd.fail(root, "materials", "missing required key");
+  rd.expect_map(mats, "materials");
+  for (const auto& kv : mats) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string path = "materials." + name;
+    const YAML::Node m = kv.second;
+    rd.check_keys(m, path, {"density", "youngs_modulus", "poisson_ratio"});
+    Material mat;
+    mat.name = name;
+    mat.density = rd.number(m, path, "density", Dim::density);
+    mat.youngs_modulus = rd.number(m, path, "youngs_modulus", Dim::pressure);
+    mat.poisson_ratio = rd.number(m, path, "poisson_ratio", Dim::none);
+    require(rd, mat.density > 0.0, m["density"], path + ".density", "must be > 0");
+    require(rd, mat.youngs_modulus > 0.0, m["youngs_modulus"], path + ".youngs_modulus",
+            "must be > 0");
+    require(rd, mat.poisson_ratio >= 0.0 && mat.poisson_ratio < 0.5, m["poisson_ratio"],
+            path + ".poisson_ratio", "must be in [0, 0.5)");
+    model.materials.push_back(mat);
+  }
+  if (model.materials.empty()) rd.fail(mats, "materials", "define at least one material");
+}
+
+std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node& root,
+                                              const Model& model,
+                                              std::vector<YAML::Node>& nodes) {
+  std::vector<InteractionDef> out;
+  const YAML::Node list = root["interactions"];
+  if (!list.IsDefined()) rd.fail(root, "interactions", "missing required key");
+  rd.expect_seq(list, "interactions");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const YAML::Node it = list[k];
+    const std::string path = "interactions[" + std::to_string(k) + "]";
+    rd.check_keys(it, path,
+                  {"materials", "restitution", "static_friction", "dynamic_friction", "rolling",
+                   "adhesion"});
+    InteractionDef d;
+    const YAML::Node pair = it["materials"];
+    if (!pair.IsSequence() || pair.size() != 2 || !pair[0].IsScalar() || !pair[1].IsScalar())
+      rd.fail(pair.IsDefined() ? pair : it, path + ".materials",
+              "expected a list of two material names");
+    d.material_a = material_index(rd, model, pair[0], path + ".materials", pair[0].Scalar());
+    d.material_b = material_index(rd, model, pair[1], path + ".materials", pair[1].Scalar());
+    d.restitution = rd.number(it, path, "restitution", Dim::none);
+    require(rd, d.restitution > 0.0 && d.restitution <= 1.0, it["restitution"],
+            path + ".restitution", "must be in (0, 1]");
+    d.static_friction = rd.number_or(it, path, "static_friction", Dim::none, 0.0);
+    d.dynamic_friction = rd.number_or(it, path, "dynamic_friction", Dim::none, d.static_friction);
+    require(rd, d.static_friction >= 0.0, it["static_friction"], path + ".static_friction",
+            "must be >= 0");
+    require(rd, d.dynamic_friction >= 0.0, it["dynamic_friction"], path + ".dynamic_friction",
+            "must be >= 0");
+    require(rd, d.dynamic_friction <= d.static_friction, it["dynamic_friction"],
+            path + ".dynamic_friction",
+            "must not exceed static_friction (" + fmt_num(d.static_friction) + ")");
+    if (const YAML::Node r = it["rolling"]; r.IsDefined()) {
+      const std::string rp = path + ".rolling";
+      rd.check_keys(r, rp, {"model", "coefficient", "damping"});
+      const std::string model_name = rd.text(r, rp, "model");
+      if (model_name == "none")
+        d.rolling = contact::RollingModel::none;
+      else if (model_name == "type_a")
+        d.rolling = contact::RollingModel::type_a;
+      else if (model_name == "type_c")
+        d.rolling = contact::RollingModel::type_c;
+      else
+        rd.fail(r["model"], rp + ".model",
+                "unknown rolling model '" + model_name + "' (none, type_a, type_c)");
+      if (d.rolling != contact::RollingModel::none) {
+        d.rolling_coefficient = rd.number(r, rp, "coefficient", Dim::none);
+        require(rd, d.rolling_coefficient >= 0.0, r["coefficient"], rp + ".coefficient",
+                "must be >= 0");
+      }
+      d.rolling_damping = rd.number_or(r, rp, "damping", Dim::none, 0.3);
+      require(rd, d.rolling_damping >= 0.0 && d.rolling_damping <= 1.0, r["damping"],
+              rp + ".damping", "must be in [0, 1]");
+    }
+    if (const YAML::Node a = it["adhesion"]; a.IsDefined()) {
+      const std::string ap = path + ".adhesion";
+      rd.check_keys(a, ap, {"model", "fraction", "distance", "gravity"});
+      const std::string model_name = rd.text(a, ap, "model");
+      if (model_name == "none")
+        d.adhesion = contact::AdhesionModel::none;
+      else if (model_name == "constant")
+        d.adhesion = contact::AdhesionModel::constant;
+      else
+        rd.fail(a["model"], ap + ".model",
+                "unknown adhesion model '" + model_name + "' (none, constant)");
+      if (d.adhesion == contact::AdhesionModel::constant) {
+        d.adhesion_fraction = rd.number(a, ap, "fraction", Dim::none);
+        require(rd, d.adhesion_fraction >= 0.0, a["fraction"], ap + ".fraction", "must be >= 0");
+        d.adhesion_distance = rd.number_or(a, ap, "distance", Dim::length, 1.0e-8);
+        require(rd, d.adhesion_distance >= 0.0, a["distance"], ap + ".distance", "must be >= 0");
+        const std::string g = a["gravity"].IsDefined() ? rd.text(a, ap, "gravity") : "case";
+        if (g == "earth")
+          d.adhesion_gravity_earth = true;
+        else if (g != "case")
+          rd.fail(a["gravity"], ap + ".gravity", "must be 'case' or 'earth', got '" + g + "'");
+      }
+    }
+    for (size_t q = 0; q < out.size(); ++q) {
+      const bool same = (out[q].material_a == d.material_a && out[q].material_b == d.material_b) ||
+                        (out[q].material_a == d.material_b && out[q].material_b == d.material_a);
+      if (same)
+        rd.fail(pair, path + ".materials",
+                "pair already defined by interactions[" + std::to_string(q) + "]");
+    }
+    out.push_back(d);
+    nodes.push_back(it);
+  }
+  return out;
+}
+
+// Particle list entries and fill blocks.
+void read_particles(const Reader& rd, const YAML::Node& root, Case& c) {
+  Model& model = c.model;
+  Particles& p = c.state.particles;
+  if (const YAML::Node list = root["particles"]; list.IsDefined()) {
+    rd.expect_seq(list, "particles");
+    for (size_t k = 0; k < list.size(); ++k) {
+      const YAML::Node e = list[k];
+      const std::string path = "particles[" + std::to_string(k) + "]";
+      rd.check_keys(e, path, {"material", "radius", "position", "velocity", "angular_velocity"});
+      const int mat = material_index(rd, model, e["material"], path + ".material",
+                                     rd.text(e, path, "material"));
+      const double r = rd.number(e, path, "radius", Dim::length);
+      require(rd, r > 0.0, e["radius"], path + ".radius", "must be > 0");
+      if (!e["position"].IsDefined()) rd.fail(e, path + ".position", "missing required key");
+      const Vec3 x = rd.vec3(e["position"], path + ".position", Dim::length);
+      const Vec3 v = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
+      const Vec3 w = rd.vec3_or(e, path, "angular_velocity", Dim::angular_velocity, {});
+      p.add(mat, r, model.materials[mat].density, x, v, w);
+    }
+  }
+  if (const YAML::Node list = root["fill"]; list.IsDefined()) {
+    rd.expect_seq(list, "fill");
+    for (size_t k = 0; k < list.size(); ++k) {
+      const YAML::Node e = list[k];
+      const std::string path = "fill[" + std::to_string(k) + "]";
+      rd.check_keys(e, path,
+                    {"material", "min", "max", "spacing", "radius", "radii", "mass_fractions",
+                     "jitter", "seed", "count", "velocity"});
+      const int mat = material_index(rd, model, e["material"], path + ".material",
+                                     rd.text(e, path, "material"));
+      if (!e["min"].IsDefined()) rd.fail(e, path + ".min", "missing required key");
+      if (!e["max"].IsDefined()) rd.fail(e, path + ".max", "missing required key");
+      const Vec3 lo = rd.vec3(e["min"], path + ".min", Dim::length);
+      const Vec3 hi = rd.vec3(e["max"], path + ".max", Dim::length);
+      require(rd, hi.x > lo.x && hi.y > lo.y && hi.z > lo.z, e["max"], path + ".max",
+              "must exceed min in x, y and z");
+      std::vector<double> radii, weights;
+      if (e["radius"].IsDefined()) {
+        if (e["radii"].IsDefined())
+          rd.fail(e["radii"], path + ".radii", "give either radius or radii, not both");
+        radii.push_back(rd.number(e, path, "radius", Dim::length));
+        weights.push_back(1.0);
+      } else {
+        const YAML::Node rs = e["radii"];
+        const YAML::Node ws = e["mass_fractions"];
+        if (!rs.IsDefined()) rd.fail(e, path + ".radius", "missing: give radius or radii");
+        rd.expect_seq(rs, path + ".radii");
+        if (!ws.IsDefined()) rd.fail(e, path + ".mass_fractions", "required with radii");
+        rd.expect_seq(ws, path + ".mass_fractions");
+        if (ws.size() != rs.size() || rs.size() == 0)
+          rd.fail(ws, path + ".mass_fractions", "needs one fraction per radius");
+        double sum = 0.0;
+        for (size_t q = 0; q < rs.size(); ++q) {
+          radii.push_back(rd.scalar(rs[q], path + ".radii", Dim::length));
+          weights.push_back(rd.scalar(ws[q], path + ".mass_fractions", Dim::none));
+          require(rd, weights.back() >= 0.0, ws[q], path + ".mass_fractions", "must be >= 0");
+          sum += weights.back();
+        }
+        require(rd, std::fabs(sum - 1.0) < 1e-6, ws, path + ".mass_fractions",
+                "must sum to 1 (sum is " + fmt_num(sum) + ")");
+      }
+      double r_max = 0.0;
+      for (double r : radii) {
+        require(rd, r > 0.0, e["radius"].IsDefined() ? e["radius"] : e["radii"],
+                path + (e["radius"].IsDefined() ? ".radius" : ".radii"), "must be > 0");
+        r_max = std::max(r_max, r);
+      }
+      const double spacing = rd.number_or(e, path, "spacing", Dim::length, 2.2 * r_max);
+      const double jitter = rd.number_or(e, path, "jitter", Dim::length, 0.0);
+      require(rd, jitter >= 0.0, e["jitter"], path + ".jitter", "must be >= 0");
+      require(rd, spacing >= 2.0 * r_max + 2.0 * jitter, e["spacing"].IsDefined() ? e["spacing"] : e,
+              path + ".spacing",
+              "must be at least 2 max radius + 2 jitter = " + fmt_num(2.0 * r_max + 2.0 * jitter) +
+                  " m so particles start apart");
+      const int64_t count = rd.integer_or(e, path, "count", -1);
+      Rng rng{static_cast<uint64_t>(rd.integer_or(e, path, "seed", 1))};
+      const Vec3 v = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
+      // number fractions from mass fractions: n_k ~ w_k / r_k^3
+      std::vector<double> cdf;
+      double total = 0.0;
+      for (size_t q = 0; q < radii.size(); ++q) {
+        total += weights[q] / (radii[q] * radii[q] * radii[q]);
+        cdf.push_back(total);
+      }
+      const auto n_along = [&](double a, double b) {
+        return static_cast<int64_t>(std::floor((b - a - 2.0 * r_max - 2.0 * jitter) / spacing)) + 1;
+      };
+      const int64_t nx = n_along(lo.x, hi.x), ny = n_along(lo.y, hi.y), nz = n_along(lo.z, hi.z);
+      require(rd, nx > 0 && ny > 0 && nz > 0, e["max"], path + ".max",
+              "box is too small for one particle");
+      require(rd, nx * ny * nz <= 50'000'000, e["max"], path + ".max",
+              "box would hold more than 5e7 particles");
+      int64_t made = 0;
+      const Vec3 start = lo + Vec3{r_max + jitter, r_max + jitter, r_max + jitter};
+      for (int64_t iz = 0; iz < nz && made != count; ++iz)
+        for (int64_t iy = 0; iy < ny && made != count; ++iy)
+          for (int64_t ix = 0; ix < nx && made != count; ++ix) {
+            Vec3 x = start + Vec3{spacing * static_cast<double>(ix), spacing * static_cast<double>(iy),
+                                  spacing * static_cast<double>(iz)};
+            x += Vec3{jitter * (2.0 * rng.uniform() - 1.0), jitter * (2.0 * rng.uniform() - 1.0),
+                      jitter * (2.0 * rng.uniform() - 1.0)};
+            const double u = rng.uniform() * total;
+            size_t q = 0;
+            while (q + 1 < cdf.size() && u >= cdf[q]) ++q;
+            p.add(mat, radii[q], model.materials[mat].density, x, v, {});
+            ++made;
+          }
+    }
+  }
+}
+
+void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
+                std::vector<YAML::Node>& nodes) {
+  const YAML::Node list = root["walls"];
+  if (!list.IsDefined()) return;
+  rd.expect_seq(list, "walls");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const YAML::Node e = list[k];
+    const std::string path = "walls[" + std::to_string(k) + "]";
+    rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity"});
+    const std::string type = rd.text(e, path, "type");
+    if (type != "plane") rd.fail(e["type"], path + ".type", "unknown wall type '" + type + "' (plane)");
+    PlaneWall w;
+    w.material = material_index(rd, model, e["material"], path + ".material",
+                                rd.text(e, path, "material"));
+    if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
+    if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
+    w.point = rd.vec3(e["point"], path + ".point", Dim::length);
+    const Vec3 n = rd.vec3(e["normal"], path + ".normal", Dim::none);
+    require(rd, norm(n) > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
+    w.normal = n / norm(n);
+    w.velocity = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
+    model.walls.push_back(w);
+    nodes.push_back(e);
+  }
+}
+
+Case parse(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+  Reader rd(file);
+  Case c;
+  c.file = file;
+  c.base_dir = base_dir;
+  Model& model = c.model;
+  if (!root.IsMap()) rd.fail(root, "(top level)", "a case file is a mapping of keys");
+  rd.check_keys(root, "",
+                {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
+                 "output", "domain", "neighbor", "guards"});
+
+  read_materials(rd, root, model);
+  model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
+  std::vector<YAML::Node> inter_nodes, wall_nodes;
+  const std::vector<InteractionDef> inter = read_interactions(rd, root, model, inter_nodes);
+  resolve_interactions(model, inter);
+  read_particles(rd, root, c);
+  read_walls(rd, root, model, wall_nodes);
+  const Particles& p = c.state.particles;
+
+  // every material pair that can touch needs an interaction
+  std::set<int> used_p(p.material.begin(), p.material.end());
+  for (int a : used_p) {
+    for (int b : used_p)
+      if (!model.has_interaction(a, b))
+        rd.fail(root["interactions"], "interactions",
+                "no interaction for particle materials [" + model.materials[a].name + ", " +
+                    model.materials[b].name + "]");
+    for (size_t w = 0; w < model.walls.size(); ++w)
+      if (!model.has_interaction(a, model.walls[w].material))
+        rd.fail(wall_nodes[w], "walls[" + std::to_string(w) + "].material",
+                "no interaction for particle material '" + model.materials[a].name +
+                    "' with wall material '" + model.materials[model.walls[w].material].name + "'");
+  }
+
+  // time
+  const YAML::Node t = root["time"];
+  if (!t.IsDefined()) rd.fail(root, "time", "missing required key");
+  rd.check_keys(t, "time", {"end", "step", "rayleigh_fraction"});
+  model.t_end = rd.number(t, "time", "end", Dim::time);
+  require(rd, model.t_end > 0.0, t["end"], "time.end", "must be > 0");
+  const double fraction = rd.number_or(t, "time", "rayleigh_fraction", Dim::none, 0.2);
+  require(rd, fraction > 0.0 && fraction <= 1.0, t["rayleigh_fraction"], "time.rayleigh_fraction",
+          "must be in (0, 1]");
+  double t_rayleigh = std::numeric_limits<double>::infinity();
+  for (size_t q = 0; q < p.size(); ++q)
+    t_rayleigh = std::min(t_rayleigh, rayleigh_time(model.materials[p.material[q]], p.radius[q]));
+  const YAML::Node st = t["step"];
+  const bool is_auto = !st.IsDefined() || (st.IsScalar() && st.Scalar() == "auto");
+  if (is_auto) {
+    if (p.size() == 0)
+      rd.fail(st.IsDefined() ? st : t, "time.step", "'auto' needs at least one particle");
+    model.dt = fraction * t_rayleigh;
+  } else {
+    model.dt = rd.scalar(st, "time.step", Dim::time);
+    require(rd, model.dt > 0.0, st, "time.step", "must be > 0 or 'auto'");
+    require(rd, model.dt <= t_rayleigh, st, "time.step",
+            "step " + fmt_num(model.dt) + " s exceeds the Rayleigh time " + fmt_num(t_rayleigh) +
+                " s of the smallest particle; the contacts would be unstable (use auto)");
+  }
+  require(rd, model.dt <= model.t_end, st.IsDefined() ? st : t, "time.step",
+          "step is longer than time.end");
+
+  // neighbour search, guards, domain
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  model.skin = 0.4 * r_max;
+  if (const YAML::Node nb = root["neighbor"]; nb.IsDefined()) {
+    rd.check_keys(nb, "neighbor", {"skin"});
+    model.skin = rd.number_or(nb, "neighbor", "skin", Dim::length, model.skin);
+    require(rd, model.skin > 0.0, nb["skin"], "neighbor.skin", "must be > 0");
+  }
+  if (const YAML::Node g = root["guards"]; g.IsDefined()) {
+    rd.check_keys(g, "guards", {"max_overlap_fraction"});
+    model.max_overlap_fraction =
+        rd.number_or(g, "guards", "max_overlap_fraction", Dim::none, model.max_overlap_fraction);
+    require(rd, model.max_overlap_fraction > 0.0 && model.max_overlap_fraction <= 1.0,
+            g["max_overlap_fraction"], "guards.max_overlap_fraction", "must be in (0, 1]");
+  }
+  if (const YAML::Node d = root["domain"]; d.IsDefined()) {
+    rd.check_keys(d, "domain", {"min", "max"});
+    if (!d["min"].IsDefined()) rd.fail(d, "domain.min", "missing required key");
+    if (!d["max"].IsDefined()) rd.fail(d, "domain.max", "missing required key");
+    model.domain_min = rd.vec3(d["min"], "domain.min", Dim::length);
+    model.domain_max = rd.vec3(d["max"], "domain.max", Dim::length);
+    const Vec3 a = model.domain_min, b = model.domain_max;
+    require(rd, b.x > a.x && b.y > a.y && b.z > a.z, d["max"], "domain.max",
+            "must exceed domain.min in x, y and z");
+    model.has_domain = true;
+    for (size_t q = 0; q < p.size(); ++q) {
+      const Vec3 x = p.x[q];
+      if (x.x < a.x || x.y < a.y || x.z < a.z || x.x > b.x || x.y > b.y || x.z > b.z)
+        rd.fail(d, "domain", "particle " + std::to_string(q) + " starts outside the domain");
+    }
+  }
+
+  // output
+  if (const YAML::Node o = root["output"]; o.IsDefined()) {
+    rd.check_keys(o, "output", {"directory", "interval", "particles_csv", "contacts_csv", "vtk"});
+    if (o["directory"].IsDefined()) c.output.directory = rd.text(o, "output", "directory");
+    c.output.interval = rd.number_or(o, "output", "interval", Dim::time, 0.0);
+    if (o["interval"].IsDefined())
+      require(rd, c.output.interval >= model.dt, o["interval"], "output.interval",
+              "must not be below the time step " + fmt_num(model.dt) + " s");
+    c.output.particles_csv = rd.flag_or(o, "output", "particles_csv", c.output.particles_csv);
+    c.output.contacts_csv = rd.flag_or(o, "output", "contacts_csv", c.output.contacts_csv);
+    c.output.vtk = rd.flag_or(o, "output", "vtk", c.output.vtk);
+  }
+  if (c.output.interval <= 0.0) c.output.interval = std::max(model.t_end / 100.0, model.dt);
+  return c;
+}
+
+YAML::Node load_yaml(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(name, e.mark.line + 1, "(syntax)", e.msg);
+  }
+}
+
+}  // namespace
+
+Case load_case_text(const std::string& text, const std::string& name,
+                    const std::string& base_dir) {
+  return parse(load_yaml(text, name), name, base_dir);
+}
+
+Case load_case_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "(file)", "cannot open the case file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return load_case_text(ss.str(), path, parent.empty() ? "." : parent.string());
+}
+
+const std::string& default_case_text() {
+  static const std::string text = kDefaultCaseYaml;
+  return text;
+}
+
+}  // namespace sg

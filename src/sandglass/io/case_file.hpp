@@ -1,0 +1,37 @@
+#pragma once
+// Case files (YAML, SI units or "VALUE UNIT" strings) -> Model + initial State + output settings.
+// The format is documented in docs/case-format.md. Every unknown key and every bad value throws
+// InputError naming the file, line, key and reason.
+#include <string>
+
+#include "sandglass/model/model.hpp"
+#include "sandglass/state/state.hpp"
+
+namespace sg {
+
+struct OutputDef {
+  std::string directory = "out";  // relative to the case file's folder
+  double interval = 0.0;          // s between records; 0 = t_end / 100
+  bool particles_csv = true;
+  bool contacts_csv = true;
+  bool vtk = true;
+};
+
+struct Case {
+  Model model;
+  State state;
+  OutputDef output;
+  std::string file;      // as given, for messages
+  std::string base_dir;  // folder that relative paths start from
+};
+
+// Load a case from a file.
+Case load_case_file(const std::string& path);
+
+// Load a case from YAML text; `name` is used in messages, `base_dir` for relative paths.
+Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir);
+
+// The built-in default case (examples/pour/pour.yaml, compiled in).
+const std::string& default_case_text();
+
+}  // namespace sg

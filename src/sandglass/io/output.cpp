@@ -1,0 +1,215 @@
+#include "sandglass/io/output.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/neighbor/neighbor_list.hpp"
+
+namespace sg {
+namespace fs = std::filesystem;
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw RunError("cannot write " + tmp);
+    out << text;
+    out.flush();
+    if (!out) throw RunError("write failed for " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+OutputWriter::OutputWriter(std::string directory, const OutputDef& def, const Model& model)
+    : dir_(std::move(directory)), def_(def) {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw RunError("cannot create output directory " + dir_ + ": " + ec.message());
+  if (def_.particles_csv) {
+    particles_ = std::fopen((dir_ + "/particles.csv").c_str(), "w");
+    if (!particles_) throw RunError("cannot write " + dir_ + "/particles.csv");
+    std::fputs("time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius\n", particles_);
+  }
+  if (def_.contacts_csv) {
+    contacts_ = std::fopen((dir_ + "/contacts.csv").c_str(), "w");
+    if (!contacts_) throw RunError("cannot write " + dir_ + "/contacts.csv");
+    std::fputs("time,i,j,overlap,normal_force,tangential_force\n", contacts_);
+  }
+  if (def_.vtk) fs::create_directories(dir_ + "/vtk", ec);
+  (void)model;
+}
+
+OutputWriter::~OutputWriter() {
+  if (particles_) std::fclose(particles_);
+  if (contacts_) std::fclose(contacts_);
+}
+
+void OutputWriter::record(const Model& model, const State& state) {
+  const Particles& p = state.particles;
+  const double t = state.time;
+  if (particles_) {
+    fmt::memory_buffer b;
+    for (size_t q = 0; q < p.size(); ++q) {
+      const Vec3 x = p.x[q], v = p.v[q], w = p.w[q];
+      fmt::format_to(std::back_inserter(b),
+                     "{:.14g},{},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},"
+                     "{:.14g},{:.14g}\n",
+                     t, q, x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z, p.radius[q]);
+    }
+    std::fwrite(b.data(), 1, b.size(), particles_);
+    std::fflush(particles_);
+  }
+  if (contacts_) {
+    const Contacts& c = state.contacts;
+    fmt::memory_buffer b;
+    for (size_t k = 0; k < c.size(); ++k) {
+      if (!c.is_active[k]) continue;
+      fmt::format_to(std::back_inserter(b), "{:.14g},{},{},{:.14g},{:.14g},{:.14g}\n", t, c.i[k],
+                     c.j[k], c.delta[k], c.F_normal[k], c.F_t[k]);
+    }
+    std::fwrite(b.data(), 1, b.size(), contacts_);
+    std::fflush(contacts_);
+  }
+  if (def_.vtk) {
+    write_vtu(model, state);
+    if (n_records_ == 0) write_walls(model, state);
+  }
+  ++n_records_;
+}
+
+void OutputWriter::write_vtu(const Model& model, const State& state) {
+  (void)model;
+  const Particles& p = state.particles;
+  const size_t n = p.size();
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(out,
+                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+                 "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" "
+                 "NumberOfCells=\"{}\">\n<Points>\n<DataArray type=\"Float64\" "
+                 "NumberOfComponents=\"3\" format=\"ascii\">\n",
+                 n, n);
+  for (size_t q = 0; q < n; ++q)
+    fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", p.x[q].x, p.x[q].y, p.x[q].z);
+  fmt::format_to(out, "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" "
+                      "Name=\"connectivity\" format=\"ascii\">\n");
+  for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{}\n", q);
+  fmt::format_to(out, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+  for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{}\n", q + 1);
+  fmt::format_to(out, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
+  for (size_t q = 0; q < n; ++q) fmt::format_to(out, "1\n");
+  fmt::format_to(out, "</DataArray>\n</Cells>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
+  auto scalar = [&](const char* name, const char* type, auto get) {
+    fmt::format_to(out, "<DataArray type=\"{}\" Name=\"{}\" format=\"ascii\">\n", type, name);
+    for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{:.10g}\n", get(q));
+    fmt::format_to(out, "</DataArray>\n");
+  };
+  auto vector = [&](const char* name, const std::vector<Vec3>& v) {
+    fmt::format_to(out,
+                   "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" "
+                   "format=\"ascii\">\n",
+                   name);
+    for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", v[q].x, v[q].y, v[q].z);
+    fmt::format_to(out, "</DataArray>\n");
+  };
+  scalar("id", "Int64", [&](size_t q) { return static_cast<double>(q); });
+  scalar("radius", "Float64", [&](size_t q) { return p.radius[q]; });
+  scalar("material", "Int32", [&](size_t q) { return static_cast<double>(p.material[q]); });
+  scalar("speed", "Float64", [&](size_t q) { return norm(p.v[q]); });
+  vector("velocity", p.v);
+  vector("angular_velocity", p.w);
+  vector("force", p.f);
+  fmt::format_to(out, "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+  const std::string name = fmt::format("vtk/particles_{:06d}.vtu", n_records_);
+  write_file_atomic(dir_ + "/" + name, std::string(b.data(), b.size()));
+  vtu_files_.emplace_back(state.time, name);
+  write_pvd();
+}
+
+void OutputWriter::write_pvd() const {
+  std::string s =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, name] : vtu_files_)
+    s += fmt::format("<DataSet timestep=\"{:.14g}\" part=\"0\" file=\"{}\"/>\n", t, name);
+  s += "</Collection>\n</VTKFile>\n";
+  write_file_atomic(dir_ + "/particles.pvd", s);
+}
+
+// Each plane as a square patch around the particles' initial extent, for viewing.
+void OutputWriter::write_walls(const Model& model, const State& state) const {
+  const Particles& p = state.particles;
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (size_t q = 0; q < p.size(); ++q) {
+    lo = {std::min(lo.x, p.x[q].x), std::min(lo.y, p.x[q].y), std::min(lo.z, p.x[q].z)};
+    hi = {std::max(hi.x, p.x[q].x), std::max(hi.y, p.x[q].y), std::max(hi.z, p.x[q].z)};
+  }
+  if (model.has_domain) {
+    lo = model.domain_min;
+    hi = model.domain_max;
+  }
+  const double half = p.size() ? 0.6 * norm(hi - lo) + 1e-3 : 1.0;
+  const Vec3 centre = p.size() ? 0.5 * (lo + hi) : Vec3{};
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  const size_t nw = model.walls.size();
+  fmt::format_to(out,
+                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
+                 "<Piece NumberOfPoints=\"{}\" NumberOfPolys=\"{}\">\n<Points>\n<DataArray "
+                 "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+                 4 * nw, nw);
+  for (const PlaneWall& w : model.walls) {
+    const Vec3 n = w.normal;
+    const Vec3 o = wall_point(w, state.time);
+    const Vec3 c = centre - dot(centre - o, n) * n;  // projection of the centre on the plane
+    const Vec3 ref = std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3 u = cross(n, ref) / norm(cross(n, ref));
+    const Vec3 v = cross(n, u);
+    for (const Vec3 corner : {c - half * u - half * v, c + half * u - half * v,
+                              c + half * u + half * v, c - half * u + half * v})
+      fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", corner.x, corner.y, corner.z);
+  }
+  fmt::format_to(out, "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" "
+                      "Name=\"connectivity\" format=\"ascii\">\n");
+  for (size_t w = 0; w < nw; ++w)
+    fmt::format_to(out, "{} {} {} {}\n", 4 * w, 4 * w + 1, 4 * w + 2, 4 * w + 3);
+  fmt::format_to(out, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+  for (size_t w = 0; w < nw; ++w) fmt::format_to(out, "{}\n", 4 * (w + 1));
+  fmt::format_to(out, "</DataArray>\n</Polys>\n<CellData>\n<DataArray type=\"Int32\" Name=\"wall\" "
+                      "format=\"ascii\">\n");
+  for (size_t w = 0; w < nw; ++w) fmt::format_to(out, "{}\n", w);
+  fmt::format_to(out, "</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n");
+  write_file_atomic(dir_ + "/walls.vtp", std::string(b.data(), b.size()));
+}
+
+void OutputWriter::write_summary(const RunSummary& s) const {
+  auto esc = [](const std::string& in) {
+    std::string o;
+    for (char ch : in) {
+      if (ch == '"' || ch == '\\') o += '\\';
+      if (ch == '\n') {
+        o += "\\n";
+        continue;
+      }
+      o += ch;
+    }
+    return o;
+  };
+  const std::string json = fmt::format(
+      "{{\n  \"status\": \"{}\",\n  \"message\": \"{}\",\n  \"n_particles\": {},\n"
+      "  \"steps\": {},\n  \"time_step\": {:.14g},\n  \"simulated_time\": {:.14g},\n"
+      "  \"wall_seconds\": {:.6g},\n  \"particle_steps_per_second\": {:.6g},\n"
+      "  \"threads\": {},\n  \"neighbor_rebuilds\": {},\n  \"records\": {},\n"
+      "  \"kinetic_energy\": {:.14g},\n  \"max_overlap_fraction\": {:.6g},\n"
+      "  \"active_contacts\": {}\n}}\n",
+      s.status, esc(s.message), s.n_particles, s.steps, s.time_step, s.simulated_time,
+      s.wall_seconds, s.particle_steps_per_second, s.threads, s.n_rebuilds, s.n_records,
+      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts);
+  write_file_atomic(dir_ + "/summary.json", json);
+}
+
+}  // namespace sg

@@ -1,0 +1,57 @@
+#pragma once
+// Run outputs: particles.csv, contacts.csv, a .vtu per record with a particles.pvd series,
+// walls.vtp, and summary.json. Written into one directory.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sandglass/io/case_file.hpp"
+
+namespace sg {
+
+struct RunSummary {
+  size_t n_particles = 0;
+  int64_t steps = 0;
+  double time_step = 0.0;
+  double simulated_time = 0.0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  int threads = 1;
+  int64_t n_rebuilds = 0;
+  size_t n_records = 0;
+  double kinetic_energy = 0.0;
+  double max_overlap_fraction = 0.0;
+  size_t n_active_contacts = 0;
+  std::string status = "completed";
+  std::string message;
+};
+
+class OutputWriter {
+ public:
+  OutputWriter(std::string directory, const OutputDef& def, const Model& model);
+  ~OutputWriter();
+  OutputWriter(const OutputWriter&) = delete;
+  OutputWriter& operator=(const OutputWriter&) = delete;
+
+  void record(const Model& model, const State& state);
+  void write_summary(const RunSummary& s) const;
+  size_t n_records() const { return n_records_; }
+  const std::string& directory() const { return dir_; }
+
+ private:
+  void write_vtu(const Model& model, const State& state);
+  void write_pvd() const;
+  void write_walls(const Model& model, const State& state) const;
+
+  std::string dir_;
+  OutputDef def_;
+  std::FILE* particles_ = nullptr;
+  std::FILE* contacts_ = nullptr;
+  std::vector<std::pair<double, std::string>> vtu_files_;
+  size_t n_records_ = 0;
+};
+
+// Write text to path atomically: temp file, flush, rename.
+void write_file_atomic(const std::string& path, const std::string& text);
+
+}  // namespace sg

@@ -1,0 +1,70 @@
+#pragma once
+// Model: everything that stays constant during a run (MuJoCo's mjModel): materials, the pair
+// parameter table, walls, gravity, the time step. Built once by io/case_file.cpp or by tests.
+#include <string>
+#include <vector>
+
+#include "sandglass/contact/contact_law.hpp"
+#include "sandglass/core/vec3.hpp"
+
+namespace sg {
+
+struct Material {
+  std::string name;
+  double density = 0.0;        // kg/m^3
+  double youngs_modulus = 0.0; // Pa
+  double poisson_ratio = 0.0;  // -
+};
+
+// Input of one interaction, before the pair parameters are resolved.
+struct InteractionDef {
+  int material_a = -1, material_b = -1;
+  double restitution = 0.5;
+  double static_friction = 0.0;
+  double dynamic_friction = 0.0;
+  contact::RollingModel rolling = contact::RollingModel::none;
+  double rolling_coefficient = 0.0;
+  double rolling_damping = 0.3;
+  contact::AdhesionModel adhesion = contact::AdhesionModel::none;
+  double adhesion_fraction = 0.0;
+  double adhesion_distance = 0.0;
+  bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
+};
+
+// An infinite plane; the solid is behind the normal. Moves at a constant velocity.
+struct PlaneWall {
+  int material = -1;
+  Vec3 point;
+  Vec3 normal;  // unit
+  Vec3 velocity;
+};
+
+constexpr double kEarthGravity = 9.80665;  // m/s^2
+
+struct Model {
+  std::vector<Material> materials;
+  std::vector<contact::PairParams> pairs;  // n_materials^2, symmetric
+  std::vector<char> has_pair;              // n_materials^2
+  std::vector<PlaneWall> walls;
+  Vec3 gravity;
+  double dt = 0.0;     // s
+  double t_end = 0.0;  // s
+  double skin = 0.0;   // Verlet skin (m)
+  double max_adhesion_distance = 0.0;  // largest delta_adh of any pair (m)
+  double max_overlap_fraction = 0.1;   // guard: overlap / smaller radius
+  bool has_domain = false;
+  Vec3 domain_min, domain_max;
+
+  int n_materials() const { return static_cast<int>(materials.size()); }
+  const contact::PairParams& pair(int a, int b) const { return pairs[a * n_materials() + b]; }
+  bool has_interaction(int a, int b) const { return has_pair[a * n_materials() + b] != 0; }
+};
+
+// Fill model.pairs from the interaction list (effective moduli, damping from restitution, g of
+// the adhesion model), and max_adhesion_distance. Materials and gravity must be set first.
+void resolve_interactions(Model& model, const std::vector<InteractionDef>& interactions);
+
+// Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766) of a sphere (s).
+double rayleigh_time(const Material& m, double radius);
+
+}  // namespace sg

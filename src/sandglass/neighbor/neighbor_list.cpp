@@ -1,0 +1,165 @@
+#include "sandglass/neighbor/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg {
+namespace {
+
+constexpr int64_t kCellLimit = int64_t{1} << 40;  // far beyond any sane domain
+
+int64_t cell_coord(double x, double inv_h) {
+  const double c = std::floor(x * inv_h);
+  if (!(c > -static_cast<double>(kCellLimit))) return -kCellLimit;  // also catches NaN
+  if (c > static_cast<double>(kCellLimit)) return kCellLimit;
+  return static_cast<int64_t>(c);
+}
+
+uint64_t cell_hash(int64_t ix, int64_t iy, int64_t iz, uint64_t mask) {
+  uint64_t h = static_cast<uint64_t>(ix) * 0x9E3779B97F4A7C15ull;
+  h ^= static_cast<uint64_t>(iy) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+  h ^= static_cast<uint64_t>(iz) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+  return (h ^ (h >> 29)) & mask;
+}
+
+double max_radius(const Particles& p) {
+  double r = 0.0;
+  for (double x : p.radius) r = std::max(r, x);
+  return r;
+}
+
+}  // namespace
+
+bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) {
+  if (!ws.has_list || ws.x_at_build.size() != state.particles.size()) return true;
+  const Particles& p = state.particles;
+  const int n = static_cast<int>(p.size());
+  double max_d2 = 0.0;
+#pragma omp parallel for reduction(max : max_d2) schedule(static)
+  for (int k = 0; k < n; ++k) max_d2 = std::max(max_d2, norm2(p.x[k] - ws.x_at_build[k]));
+  double wall_shift = 0.0;
+  for (const PlaneWall& w : model.walls)
+    wall_shift = std::max(wall_shift, norm(w.velocity) * (state.time - ws.wall_shift_at_build_time));
+  return std::sqrt(max_d2) + wall_shift > 0.5 * model.skin;
+}
+
+void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
+  const Particles& p = state.particles;
+  const int n = static_cast<int>(p.size());
+  const double reach = model.max_adhesion_distance + model.skin;  // extra gap searched (m)
+  const double h = 2.0 * max_radius(p) + reach;                    // cell edge (m)
+  const double inv_h = h > 0.0 ? 1.0 / h : 0.0;
+
+  // bucket count: a power of two >= 2N
+  size_t n_buckets = 1;
+  while (n_buckets < 2 * static_cast<size_t>(std::max(n, 1))) n_buckets <<= 1;
+  const uint64_t mask = n_buckets - 1;
+
+  ws.cell.resize(3 * static_cast<size_t>(n));
+  std::vector<uint32_t> bucket_of(n);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < n; ++k) {
+    const int64_t ix = cell_coord(p.x[k].x, inv_h);
+    const int64_t iy = cell_coord(p.x[k].y, inv_h);
+    const int64_t iz = cell_coord(p.x[k].z, inv_h);
+    ws.cell[3 * k] = ix;
+    ws.cell[3 * k + 1] = iy;
+    ws.cell[3 * k + 2] = iz;
+    bucket_of[k] = static_cast<uint32_t>(cell_hash(ix, iy, iz, mask));
+  }
+  // counting sort by bucket; stable, so each bucket lists particles in increasing index
+  ws.bucket_start.assign(n_buckets + 1, 0);
+  for (int k = 0; k < n; ++k) ++ws.bucket_start[bucket_of[k] + 1];
+  for (size_t b = 0; b < n_buckets; ++b) ws.bucket_start[b + 1] += ws.bucket_start[b];
+  ws.bucket_particle.resize(n);
+  {
+    std::vector<int> fill(ws.bucket_start.begin(), ws.bucket_start.end() - 1);
+    for (int k = 0; k < n; ++k) ws.bucket_particle[fill[bucket_of[k]]++] = k;
+  }
+
+  const int n_walls = static_cast<int>(model.walls.size());
+  std::vector<Vec3> wall_pt(n_walls);
+  for (int w = 0; w < n_walls; ++w) wall_pt[w] = wall_point(model.walls[w], state.time);
+
+  // visit every candidate of particle i: walls first (j < 0), then particles j > i
+  auto visit = [&](int i, auto&& emit) {
+    for (int w = 0; w < n_walls; ++w) {
+      const double d = dot(p.x[i] - wall_pt[w], model.walls[w].normal);
+      if (d < p.radius[i] + reach) emit(-(w + 1));
+    }
+    const int64_t cx = ws.cell[3 * i], cy = ws.cell[3 * i + 1], cz = ws.cell[3 * i + 2];
+    for (int64_t dz = -1; dz <= 1; ++dz)
+      for (int64_t dy = -1; dy <= 1; ++dy)
+        for (int64_t dx = -1; dx <= 1; ++dx) {
+          const int64_t qx = cx + dx, qy = cy + dy, qz = cz + dz;
+          const uint64_t b = cell_hash(qx, qy, qz, mask);
+          for (int s = ws.bucket_start[b]; s < ws.bucket_start[b + 1]; ++s) {
+            const int j = ws.bucket_particle[s];
+            if (j <= i || ws.cell[3 * j] != qx || ws.cell[3 * j + 1] != qy ||
+                ws.cell[3 * j + 2] != qz)
+              continue;
+            const double cut = p.radius[i] + p.radius[j] + reach;
+            if (norm2(p.x[i] - p.x[j]) < cut * cut) emit(j);
+          }
+        }
+  };
+
+  ws.count.assign(n, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < n; ++i) {
+    int c = 0;
+    visit(i, [&](int) { ++c; });
+    ws.count[i] = c;
+  }
+  ws.i_start.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) ws.i_start[i + 1] = ws.i_start[i] + ws.count[i];
+  const int n_new = ws.i_start[n];
+
+  Contacts fresh;
+  fresh.resize(n_new);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < n; ++i) {
+    int at = ws.i_start[i];
+    visit(i, [&](int j) {
+      fresh.i[at] = i;
+      fresh.j[at] = j;
+      ++at;
+    });
+    std::sort(fresh.j.begin() + ws.i_start[i], fresh.j.begin() + ws.i_start[i + 1]);
+  }
+
+  // carry history: both lists are sorted by (i, j)
+  const Contacts& old = state.contacts;
+  size_t o = 0;
+  for (int k = 0; k < n_new; ++k) {
+    while (o < old.size() && (old.i[o] < fresh.i[k] || (old.i[o] == fresh.i[k] && old.j[o] < fresh.j[k])))
+      ++o;
+    if (o < old.size() && old.i[o] == fresh.i[k] && old.j[o] == fresh.j[k]) {
+      fresh.history[k] = old.history[o];
+      fresh.delta[k] = old.delta[o];
+      fresh.F_normal[k] = old.F_normal[o];
+      fresh.F_t[k] = old.F_t[o];
+      fresh.is_active[k] = old.is_active[o];
+    }
+  }
+  state.contacts = std::move(fresh);
+
+  // gather index for the j side
+  ws.j_start.assign(n + 1, 0);
+  for (int k = 0; k < n_new; ++k)
+    if (state.contacts.j[k] >= 0) ++ws.j_start[state.contacts.j[k] + 1];
+  for (int i = 0; i < n; ++i) ws.j_start[i + 1] += ws.j_start[i];
+  ws.j_index.resize(ws.j_start[n]);
+  {
+    std::vector<int> fill(ws.j_start.begin(), ws.j_start.end() - 1);
+    for (int k = 0; k < n_new; ++k)
+      if (state.contacts.j[k] >= 0) ws.j_index[fill[state.contacts.j[k]]++] = k;
+  }
+
+  ws.x_at_build = p.x;
+  ws.wall_shift_at_build_time = state.time;
+  ws.has_list = true;
+  ++ws.n_rebuilds;
+}
+
+}  // namespace sg

@@ -1,0 +1,22 @@
+#pragma once
+// Neighbour search: hashed cell list with a Verlet skin. Candidate pairs are those whose surface
+// gap is below max_adhesion_distance + skin; a particle-wall candidate likewise. The cell edge is
+// the largest candidate distance between centres, so each particle looks at 27 cells; cells are
+// hashed into 2N buckets, so memory and cost stay linear in N wherever particles go (no domain
+// is needed). Contact history is carried across rebuilds by merging the sorted (i, j) keys.
+#include "sandglass/model/model.hpp"
+#include "sandglass/state/state.hpp"
+#include "sandglass/state/workspace.hpp"
+
+namespace sg {
+
+// True when some particle or wall moved more than skin/2 since the last rebuild.
+bool needs_rebuild(const Model& model, const State& state, const Workspace& ws);
+
+// Rebuild state.contacts (keeping history of surviving pairs) and the gather index in ws.
+void rebuild_neighbors(const Model& model, State& state, Workspace& ws);
+
+// Current point of plane wall w (walls move at constant velocity).
+inline Vec3 wall_point(const PlaneWall& w, double time) { return w.point + time * w.velocity; }
+
+}  // namespace sg

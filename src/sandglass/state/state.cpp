@@ -1,0 +1,50 @@
+#include "sandglass/state/state.hpp"
+
+#include <cstring>
+#include <numbers>
+
+namespace sg {
+
+void Particles::add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 omega) {
+  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  x.push_back(pos);
+  v.push_back(vel);
+  w.push_back(omega);
+  f.push_back({});
+  torque.push_back({});
+  radius.push_back(r);
+  mass.push_back(m);
+  inertia.push_back(0.4 * m * r * r);
+  material.push_back(mat);
+}
+
+void Contacts::resize(size_t n) {
+  i.resize(n);
+  j.resize(n);
+  history.resize(n);
+  delta.resize(n);
+  F_normal.resize(n);
+  F_t.resize(n);
+  is_active.resize(n);
+}
+
+namespace {
+void fnv(uint64_t& h, const void* data, size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t k = 0; k < n; ++k) {
+    h ^= p[k];
+    h *= 1099511628211ull;
+  }
+}
+}  // namespace
+
+uint64_t state_hash(const State& s) {
+  uint64_t h = 1469598103934665603ull;
+  const Particles& p = s.particles;
+  fnv(h, p.x.data(), p.x.size() * sizeof(Vec3));
+  fnv(h, p.v.data(), p.v.size() * sizeof(Vec3));
+  fnv(h, p.w.data(), p.w.size() * sizeof(Vec3));
+  return h;
+}
+
+}  // namespace sg

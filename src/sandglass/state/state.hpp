@@ -1,0 +1,52 @@
+#pragma once
+// State: everything that changes during a run (MuJoCo's mjData). Structure of arrays.
+// A checkpoint is the State; the Workspace (integrate/workspace.hpp) is scratch rebuilt at will.
+#include <cstdint>
+#include <vector>
+
+#include "sandglass/contact/contact_law.hpp"
+#include "sandglass/core/vec3.hpp"
+
+namespace sg {
+
+// Hot per-particle data, one vector per field: 5 Vec3 + 3 doubles + 1 int = 148 bytes each.
+struct Particles {
+  std::vector<Vec3> x;       // centre (m)
+  std::vector<Vec3> v;       // velocity (m/s)
+  std::vector<Vec3> w;       // angular velocity (rad/s, right-handed)
+  std::vector<Vec3> f;       // total force of the last evaluation, gravity included (N)
+  std::vector<Vec3> torque;  // total torque of the last evaluation (N m)
+  std::vector<double> radius;   // m
+  std::vector<double> mass;     // kg
+  std::vector<double> inertia;  // (2/5) m R^2 (kg m^2)
+  std::vector<int> material;
+
+  size_t size() const { return x.size(); }
+  void add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 omega);
+};
+
+// Candidate contacts from the neighbour list, sorted by (i, j). j >= 0 is a particle with j > i;
+// j < 0 is wall -(j+1). History and the last evaluation's results sit beside the keys.
+struct Contacts {
+  std::vector<int> i, j;
+  std::vector<contact::ContactHistory> history;
+  std::vector<double> delta;      // overlap of the last evaluation (m), negative = gap
+  std::vector<double> F_normal;   // net signed normal force (N)
+  std::vector<double> F_t;        // |tangential force| (N)
+  std::vector<char> is_active;    // touching or held by adhesion
+
+  size_t size() const { return i.size(); }
+  void resize(size_t n);
+};
+
+struct State {
+  Particles particles;
+  Contacts contacts;
+  double time = 0.0;
+  int64_t step = 0;
+};
+
+// FNV-1a hash of positions, velocities and angular velocities: equal hashes, equal states.
+uint64_t state_hash(const State& s);
+
+}  // namespace sg

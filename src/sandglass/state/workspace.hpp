@@ -1,0 +1,35 @@
+#pragma once
+// Workspace: scratch that a step needs and that can be rebuilt from Model + State at any time
+// (not part of a checkpoint).
+#include <cstdint>
+#include <vector>
+
+#include "sandglass/core/vec3.hpp"
+
+namespace sg {
+
+struct Workspace {
+  // neighbour grid (hashed cells, counting sort)
+  std::vector<int64_t> cell;         // 3 per particle: integer cell coordinates
+  std::vector<int> bucket_start;     // n_buckets + 1
+  std::vector<int> bucket_particle;  // particles ordered by bucket
+  std::vector<int> count;            // per-particle candidate counts
+  std::vector<Vec3> x_at_build;      // positions at the last rebuild
+  double wall_shift_at_build_time = 0.0;  // time of the last rebuild (walls move with time)
+  bool has_list = false;
+  int64_t n_rebuilds = 0;
+
+  // gather: contacts k with contacts.i[k] == p are [i_start[p], i_start[p+1]);
+  // contacts with contacts.j[k] == p are j_index[j_start[p] .. j_start[p+1])
+  std::vector<int> i_start, j_start, j_index;
+
+  // per-contact results of the force pass
+  std::vector<Vec3> force;     // on i
+  std::vector<Vec3> torque_i;  // on i
+  std::vector<Vec3> torque_j;  // on j (particle partners only)
+
+  // velocities at the evaluation time (v_{n+1/2} + dt/2 a_n)
+  std::vector<Vec3> v_eval, w_eval;
+};
+
+}  // namespace sg
