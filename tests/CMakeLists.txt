@@ -1,1 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# One executable per group; every test is labelled for ctest -L / -LE.
+function(sandglass_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sandglass::sandglass GTest::gtest GTest::gtest_main
+                        sandglass_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             SANDGLASS_CLI="$<TARGET_FILE:sandglass-cli>")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sandglass_test(unit_tests unit
+  unit/model/restitution_test.cpp
+  unit/io/units_test.cpp
+  unit/io/case_file_test.cpp
+  unit/neighbor/neighbor_list_test.cpp
+  unit/integrate/determinism_test.cpp
+)
+sandglass_test(physics_normal_tests physics
+  physics/hertz_impact_test.cpp
+  physics/restitution_test.cpp
+  physics/energy_test.cpp
+)
+sandglass_test(physics_friction_tests physics
+  physics/coulomb_incline_test.cpp
+  physics/rolling_resistance_test.cpp
+)
+sandglass_test(physics_adhesion_tests physics
+  physics/adhesion_test.cpp
+)
+add_dependencies(unit_tests sandglass-cli)
