@@ -1,1 +1,5 @@
-
+find_package(benchmark REQUIRED)
+add_executable(sandglass_bench packing_bench.cpp)
+target_link_libraries(sandglass_bench PRIVATE sandglass::sandglass benchmark::benchmark sandglass_warnings)
+target_include_directories(sandglass_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(sandglass_bench PRIVATE SANDGLASS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -1,0 +1,114 @@
+// Throughput of one time step on a settled packing: particle-steps per second and bytes per
+// particle (state + workspace, by vector capacity). Run: build/release/bench/sandglass_bench
+//   SettledLattice/N: simple cubic lattice of N alumina spheres (d = 1.5 mm, Table 1 contact
+//     model with Type C rolling and adhesion), 0.1 % pre-overlap, in a box of 5 plane walls,
+//     under gravity: about 6 contacts a particle, static, as in a settled bed.
+//   PeerPacking/N: the settled packings of ../shared/peers/data (CASE.md, closed floor), the
+//     state the LIGGGHTS/LAMMPS discharge runs start from.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "support/scene.hpp"
+
+namespace sg {
+namespace {
+
+void setup_model(test::Sim& sim, bool with_adhesion) {
+  const int a = sim.add_material(test::alumina());
+  InteractionDef d = test::interaction(a, a, 0.38, 0.34);
+  d.rolling = contact::RollingModel::type_c;
+  d.rolling_coefficient = 0.13;
+  if (with_adhesion) {
+    d.adhesion = contact::AdhesionModel::constant;
+    d.adhesion_fraction = 0.015;
+    d.adhesion_distance = 1e-8;
+  }
+  sim.model.gravity = {0, 0, -9.81};
+  sim.set_interactions({d});
+}
+
+size_t bytes_in_use(const State& s, const Workspace& ws) {
+  auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const Particles& p = s.particles;
+  const Contacts& c = s.contacts;
+  return b(p.x) + b(p.v) + b(p.w) + b(p.f) + b(p.torque) + b(p.radius) + b(p.mass) +
+         b(p.inertia) + b(p.material) + b(c.i) + b(c.j) + b(c.history) + b(c.delta) +
+         b(c.F_normal) + b(c.F_t) + b(c.is_active) + b(ws.cell) + b(ws.bucket_start) +
+         b(ws.bucket_particle) + b(ws.count) + b(ws.x_at_build) + b(ws.i_start) + b(ws.j_start) +
+         b(ws.j_index) + b(ws.force) + b(ws.torque_i) + b(ws.torque_j) + b(ws.v_eval) +
+         b(ws.w_eval);
+}
+
+void run_bench(benchmark::State& bs, test::Sim& sim) {
+  sim.dt_override = 1.0e-5;  // the peers' step (CASE.md)
+  sim.init();
+  sim.run(20);  // let histories build
+  for (auto _ : bs) step(sim.model, sim.state, sim.ws);
+  const double n = static_cast<double>(sim.state.particles.size());
+  bs.counters["particle_steps_per_s"] =
+      benchmark::Counter(n * static_cast<double>(bs.iterations()), benchmark::Counter::kIsRate);
+  bs.counters["bytes_per_particle"] =
+      static_cast<double>(bytes_in_use(sim.state, sim.ws)) / n;
+  size_t active = 0;
+  for (char c : sim.state.contacts.is_active) active += c != 0;
+  bs.counters["contacts_per_particle"] = static_cast<double>(active) / n;
+}
+
+void SettledLattice(benchmark::State& bs) {
+  const int n_target = static_cast<int>(bs.range(0));
+  test::Sim sim;
+  setup_model(sim, true);
+  const double R = 0.75e-3, s = 2.0 * R * (1.0 - 1e-3);
+  const int nx = static_cast<int>(std::ceil(std::cbrt(n_target / 2.0)));  // 2:1 tall column
+  const int a = 0;
+  int made = 0;
+  for (int iz = 0; made < n_target; ++iz)
+    for (int iy = 0; iy < nx && made < n_target; ++iy)
+      for (int ix = 0; ix < nx && made < n_target; ++ix, ++made)
+        sim.add_particle(a, R, {ix * s, iy * s, R * (1.0 - 1e-3) + iz * s});
+  const double w = (nx - 1) * s + 2.0 * R * (1.0 - 1e-3);
+  sim.add_plane(a, {0, 0, 0}, {0, 0, 1});
+  sim.add_plane(a, {-R, 0, 0}, {1, 0, 0});
+  sim.add_plane(a, {w - R, 0, 0}, {-1, 0, 0});
+  sim.add_plane(a, {0, -R, 0}, {0, 1, 0});
+  sim.add_plane(a, {0, w - R, 0}, {0, -1, 0});
+  run_bench(bs, sim);
+}
+BENCHMARK(SettledLattice)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+void PeerPacking(benchmark::State& bs) {
+  const int n = static_cast<int>(bs.range(0));
+  const std::string path = std::string(SANDGLASS_SHARED_DIR) + "/peers/data/packing_" +
+                           std::to_string(n) + ".data";
+  std::ifstream in(path);
+  if (!in) {
+    bs.SkipWithError(("no " + path).c_str());
+    return;
+  }
+  test::Sim sim;
+  setup_model(sim, false);  // CASE.md: no adhesion
+  std::string line;
+  while (std::getline(in, line) && line.rfind("Atoms", 0) != 0) {
+  }
+  int id, type;
+  double d, rho, x, y, z;
+  while (in >> id >> type >> d >> rho >> x >> y >> z) sim.add_particle(0, 0.5 * d, {x, y, z});
+  const double half = n == 5000 ? 0.010 : 0.032;  // CASE.md section 4
+  sim.add_plane(0, {0, 0, 0}, {0, 0, 1});
+  sim.add_plane(0, {-half, 0, 0}, {1, 0, 0});
+  sim.add_plane(0, {half, 0, 0}, {-1, 0, 0});
+  sim.add_plane(0, {0, -half, 0}, {0, 1, 0});
+  sim.add_plane(0, {0, half, 0}, {0, -1, 0});
+  run_bench(bs, sim);
+}
+BENCHMARK(PeerPacking)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+}  // namespace
+}  // namespace sg
+
+BENCHMARK_MAIN();
