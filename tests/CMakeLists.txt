@@ -9,7 +9,9 @@ function(sandglass_test name label)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE SANDGLASS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              SANDGLASS_CLI="$<TARGET_FILE:sandglass-cli>")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # one thread per test: ctest runs tests in parallel, and oversubscribed OpenMP spins
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 sandglass_test(unit_tests unit

@@ -1,11 +1,18 @@
 // sandglass command line: run a case file (or the built-in default case).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <string>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/run/runner.hpp"
+
+namespace {
+// The only global: a signal handler can reach nothing else.
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int sig) { g_stop = sig; }
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sandglass: discrete element simulation of granular material under any gravity"};
@@ -19,27 +26,46 @@ int main(int argc, char** argv) {
   run->add_option("--threads", options.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "No progress line");
+  std::string resume_dir;
+  run->add_option("--resume", resume_dir,
+                  "Continue the run in this output directory from its checkpoint")
+      ->check(CLI::ExistingDirectory);
   CLI::App* check = app.add_subcommand("check", "Read and validate a case file, run nothing");
   check->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
 
   try {
-    sg::Case c = case_path.empty()
-                     ? sg::load_case_text(sg::default_case_text(), "<built-in default case>", ".")
-                     : sg::load_case_file(case_path);
-    if (case_path.empty() && options.out_dir.empty()) options.out_dir = "out/default";
-    if (check->parsed()) {
-      std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n", c.file.c_str(),
-                  c.state.particles.size(), c.model.walls.size(), c.model.dt,
-                  static_cast<long long>(c.model.t_end / c.model.dt + 0.5));
-      return 0;
-    }
     options.progress = !quiet;
-    const std::string dir = sg::output_directory(c, options);
-    std::fprintf(stderr, "sandglass: %s: %zu particles, %zu walls, dt = %.4g s, to t = %.4g s\n",
-                 c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
-                 c.model.t_end);
-    const sg::RunSummary s = sg::run_case(c, options);
+    options.stop = &g_stop;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    sg::RunSummary s;
+    std::string dir;
+    if (!resume_dir.empty()) {
+      dir = resume_dir;
+      std::fprintf(stderr, "sandglass: resuming the run in %s\n", dir.c_str());
+      s = sg::resume_run(resume_dir, case_path, options);
+    } else {
+      sg::Case c = case_path.empty()
+                       ? sg::load_case_text(sg::default_case_text(), "<built-in default case>", ".")
+                       : sg::load_case_file(case_path);
+      if (case_path.empty() && options.out_dir.empty()) options.out_dir = "out/default";
+      if (check->parsed()) {
+        std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n",
+                    c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
+                    static_cast<long long>(c.model.t_end / c.model.dt + 0.5));
+        return 0;
+      }
+      dir = sg::output_directory(c, options);
+      std::fprintf(stderr, "sandglass: %s: %zu particles, %zu walls, dt = %.4g s, to t = %.4g s\n",
+                   c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
+                   c.model.t_end);
+      s = sg::run_case(c, options);
+    }
+    if (s.status == "interrupted") {
+      std::fprintf(stderr, "sandglass: %s\n", s.message.c_str());
+      return 128 + static_cast<int>(g_stop);
+    }
     std::fprintf(stderr,
                  "sandglass: done: %lld steps in %.2f s (%.3g particle-steps/s, %d threads); "
                  "output in %s\n",

@@ -12,6 +12,7 @@ add_library(sandglass
   io/units.cpp
   io/case_file.cpp
   io/output.cpp
+  io/checkpoint.cpp
   run/runner.cpp
 )
 add_library(sandglass::sandglass ALIAS sandglass)

@@ -411,7 +411,7 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   if (!root.IsMap()) rd.fail(root, "(top level)", "a case file is a mapping of keys");
   rd.check_keys(root, "",
                 {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
-                 "output", "domain", "neighbor", "guards"});
+                 "output", "domain", "neighbor", "guards", "checkpoint"});
 
   read_materials(rd, root, model);
   model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
@@ -511,6 +511,16 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
     c.output.vtk = rd.flag_or(o, "output", "vtk", c.output.vtk);
   }
   if (c.output.interval <= 0.0) c.output.interval = std::max(model.t_end / 100.0, model.dt);
+  if (const YAML::Node k = root["checkpoint"]; k.IsDefined()) {
+    rd.check_keys(k, "checkpoint", {"interval", "enabled"});
+    c.output.checkpoint = rd.flag_or(k, "checkpoint", "enabled", true);
+    c.output.checkpoint_interval = rd.number_or(k, "checkpoint", "interval", Dim::time, 0.0);
+    if (k["interval"].IsDefined())
+      require(rd, c.output.checkpoint_interval >= model.dt, k["interval"], "checkpoint.interval",
+              "must not be below the time step " + fmt_num(model.dt) + " s");
+  }
+  if (c.output.checkpoint_interval <= 0.0)
+    c.output.checkpoint_interval = std::max(model.t_end / 10.0, model.dt);
   return c;
 }
 
@@ -526,7 +536,9 @@ YAML::Node load_yaml(const std::string& text, const std::string& name) {
 
 Case load_case_text(const std::string& text, const std::string& name,
                     const std::string& base_dir) {
-  return parse(load_yaml(text, name), name, base_dir);
+  Case c = parse(load_yaml(text, name), name, base_dir);
+  c.text = text;
+  return c;
 }
 
 Case load_case_file(const std::string& path) {

@@ -15,12 +15,15 @@ struct OutputDef {
   bool particles_csv = true;
   bool contacts_csv = true;
   bool vtk = true;
+  double checkpoint_interval = 0.0;  // s of simulated time between checkpoints; 0 = t_end / 10
+  bool checkpoint = true;
 };
 
 struct Case {
   Model model;
   State state;
   OutputDef output;
+  std::string text;      // the YAML text, kept for checkpoints
   std::string file;      // as given, for messages
   std::string base_dir;  // folder that relative paths start from
 };

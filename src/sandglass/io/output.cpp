@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "sandglass/core/error.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 
@@ -25,28 +27,69 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-OutputWriter::OutputWriter(std::string directory, const OutputDef& def, const Model& model)
+namespace {
+
+std::FILE* open_csv(const std::string& path, const char* header, const uint64_t* resume_bytes) {
+  if (resume_bytes) {
+    std::error_code ec;
+    if (!fs::exists(path)) throw RunError("cannot resume: " + path + " is missing");
+    fs::resize_file(path, *resume_bytes, ec);
+    if (ec) throw RunError("cannot resume: " + path + ": " + ec.message());
+    std::FILE* f = std::fopen(path.c_str(), "ab");
+    if (!f) throw RunError("cannot append to " + path);
+    return f;
+  }
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw RunError("cannot write " + path);
+  std::fputs(header, f);
+  return f;
+}
+
+}  // namespace
+
+OutputWriter::OutputWriter(std::string directory, const OutputDef& def,
+                           const OutputPosition* resume)
     : dir_(std::move(directory)), def_(def) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw RunError("cannot create output directory " + dir_ + ": " + ec.message());
-  if (def_.particles_csv) {
-    particles_ = std::fopen((dir_ + "/particles.csv").c_str(), "w");
-    if (!particles_) throw RunError("cannot write " + dir_ + "/particles.csv");
-    std::fputs("time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius\n", particles_);
-  }
-  if (def_.contacts_csv) {
-    contacts_ = std::fopen((dir_ + "/contacts.csv").c_str(), "w");
-    if (!contacts_) throw RunError("cannot write " + dir_ + "/contacts.csv");
-    std::fputs("time,i,j,overlap,normal_force,tangential_force\n", contacts_);
-  }
+  if (def_.particles_csv)
+    particles_ = open_csv(dir_ + "/particles.csv.part", "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius\n",
+                          resume ? &resume->particles_csv_bytes : nullptr);
+  if (def_.contacts_csv)
+    contacts_ = open_csv(dir_ + "/contacts.csv.part",
+                         "time,i,j,overlap,normal_force,tangential_force\n",
+                         resume ? &resume->contacts_csv_bytes : nullptr);
   if (def_.vtk) fs::create_directories(dir_ + "/vtk", ec);
-  (void)model;
+  if (resume) {
+    n_records_ = resume->n_records;
+    vtu_files_ = resume->vtu_files;
+  }
 }
 
 OutputWriter::~OutputWriter() {
   if (particles_) std::fclose(particles_);
   if (contacts_) std::fclose(contacts_);
+}
+
+OutputPosition OutputWriter::position() const {
+  OutputPosition pos;
+  pos.n_records = n_records_;
+  if (particles_) pos.particles_csv_bytes = static_cast<uint64_t>(std::ftell(particles_));
+  if (contacts_) pos.contacts_csv_bytes = static_cast<uint64_t>(std::ftell(contacts_));
+  pos.vtu_files = vtu_files_;
+  return pos;
+}
+
+void OutputWriter::finish() {
+  for (auto [file, name] : {std::pair{&particles_, "particles.csv"}, {&contacts_, "contacts.csv"}}) {
+    if (!*file) continue;
+    std::fflush(*file);
+    ::fsync(fileno(*file));
+    std::fclose(*file);
+    *file = nullptr;
+    fs::rename(dir_ + "/" + name + ".part", dir_ + "/" + name);
+  }
 }
 
 void OutputWriter::record(const Model& model, const State& state) {
@@ -77,7 +120,7 @@ void OutputWriter::record(const Model& model, const State& state) {
   }
   if (def_.vtk) {
     write_vtu(model, state);
-    if (n_records_ == 0) write_walls(model, state);
+    if (vtu_files_.size() == 1) write_walls(model, state);
   }
   ++n_records_;
 }

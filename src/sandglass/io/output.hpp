@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sandglass/io/case_file.hpp"
+#include "sandglass/io/checkpoint.hpp"
 
 namespace sg {
 
@@ -26,15 +27,21 @@ struct RunSummary {
   std::string message;
 };
 
+// CSV files grow as NAME.csv.part during a run and are renamed to NAME.csv when it ends (or stops
+// with a diagnosis), so a file under its final name is always complete. On resume the .part
+// files are cut back to where the checkpoint saw them and continued.
 class OutputWriter {
  public:
-  OutputWriter(std::string directory, const OutputDef& def, const Model& model);
+  OutputWriter(std::string directory, const OutputDef& def, const OutputPosition* resume);
   ~OutputWriter();
   OutputWriter(const OutputWriter&) = delete;
   OutputWriter& operator=(const OutputWriter&) = delete;
 
   void record(const Model& model, const State& state);
   void write_summary(const RunSummary& s) const;
+  OutputPosition position() const;
+  // Close the CSV files and give them their final names.
+  void finish();
   size_t n_records() const { return n_records_; }
   const std::string& directory() const { return dir_; }
 

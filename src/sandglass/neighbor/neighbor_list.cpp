@@ -43,6 +43,26 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   return std::sqrt(max_d2) + wall_shift > 0.5 * model.skin;
 }
 
+void build_gather_index(const State& state, Workspace& ws) {
+  const int n = static_cast<int>(state.particles.size());
+  const Contacts& c = state.contacts;
+  const int n_c = static_cast<int>(c.size());
+  ws.i_start.assign(n + 1, 0);
+  ws.j_start.assign(n + 1, 0);
+  for (int k = 0; k < n_c; ++k) {
+    ++ws.i_start[c.i[k] + 1];
+    if (c.j[k] >= 0) ++ws.j_start[c.j[k] + 1];
+  }
+  for (int i = 0; i < n; ++i) {
+    ws.i_start[i + 1] += ws.i_start[i];
+    ws.j_start[i + 1] += ws.j_start[i];
+  }
+  ws.j_index.resize(ws.j_start[n]);
+  std::vector<int> fill(ws.j_start.begin(), ws.j_start.end() - 1);
+  for (int k = 0; k < n_c; ++k)
+    if (c.j[k] >= 0) ws.j_index[fill[c.j[k]]++] = k;
+}
+
 void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   const Particles& p = state.particles;
   const int n = static_cast<int>(p.size());
@@ -144,17 +164,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   }
   state.contacts = std::move(fresh);
 
-  // gather index for the j side
-  ws.j_start.assign(n + 1, 0);
-  for (int k = 0; k < n_new; ++k)
-    if (state.contacts.j[k] >= 0) ++ws.j_start[state.contacts.j[k] + 1];
-  for (int i = 0; i < n; ++i) ws.j_start[i + 1] += ws.j_start[i];
-  ws.j_index.resize(ws.j_start[n]);
-  {
-    std::vector<int> fill(ws.j_start.begin(), ws.j_start.end() - 1);
-    for (int k = 0; k < n_new; ++k)
-      if (state.contacts.j[k] >= 0) ws.j_index[fill[state.contacts.j[k]]++] = k;
-  }
+  build_gather_index(state, ws);
 
   ws.x_at_build = p.x;
   ws.wall_shift_at_build_time = state.time;

@@ -16,6 +16,9 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws);
 // Rebuild state.contacts (keeping history of surviving pairs) and the gather index in ws.
 void rebuild_neighbors(const Model& model, State& state, Workspace& ws);
 
+// Index of each particle's contacts for the force gather (from the sorted contact list).
+void build_gather_index(const State& state, Workspace& ws);
+
 // Current point of plane wall w (walls move at constant velocity).
 inline Vec3 wall_point(const PlaneWall& w, double time) { return w.point + time * w.velocity; }
 

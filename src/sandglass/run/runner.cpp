@@ -6,9 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/integrate/step.hpp"
+#include "sandglass/io/checkpoint.hpp"
+#include "sandglass/neighbor/neighbor_list.hpp"
 #include "sandglass/state/workspace.hpp"
 #ifdef _OPENMP
 #include <omp.h>
@@ -47,9 +51,13 @@ void fill_summary(RunSummary& s, const Model& model, const State& state, double 
   }
 }
 
-}  // namespace
+int64_t steps_per(double interval, double dt) {
+  return std::max<int64_t>(1, static_cast<int64_t>(std::llround(interval / dt)));
+}
 
-RunSummary run_case(Case& c, const RunOptions& options) {
+// The step loop shared by a fresh and a resumed run.
+RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions& options,
+                 bool fresh) {
 #ifdef _OPENMP
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
@@ -58,55 +66,122 @@ RunSummary run_case(Case& c, const RunOptions& options) {
 #endif
   const Model& model = c.model;
   State& state = c.state;
-  OutputWriter writer(output_directory(c, options), c.output, model);
-  Workspace ws;
   RunSummary summary;
   summary.threads = threads;
+  const std::string ckpt_path = writer.directory() + "/" + kCheckpointFile;
 
   const int64_t n_steps = static_cast<int64_t>(std::ceil(model.t_end / model.dt - 1e-9));
-  const int64_t record_every =
-      std::max<int64_t>(1, static_cast<int64_t>(std::llround(c.output.interval / model.dt)));
+  const int64_t record_every = steps_per(c.output.interval, model.dt);
+  const int64_t ckpt_every = steps_per(c.output.checkpoint_interval, model.dt);
   const bool show = options.progress && isatty(fileno(stderr));
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   auto last_print = t0;
   const int64_t step0 = state.step;
+  auto checkpoint = [&] {
+    if (!c.output.checkpoint) return;
+    Checkpoint k;
+    k.case_text = c.text;
+    k.case_name = c.file;
+    k.base_dir = c.base_dir;
+    k.state = state;
+    k.x_at_build = ws.x_at_build;
+    k.build_time = ws.wall_shift_at_build_time;
+    k.n_rebuilds = ws.n_rebuilds;
+    k.output = writer.position();
+    write_checkpoint(ckpt_path, k);
+  };
+  auto finish = [&](const char* status, const std::string& message) {
+    const double el = std::chrono::duration<double>(clock::now() - t0).count();
+    fill_summary(summary, model, state, el, state.step - step0);
+    summary.status = status;
+    summary.message = message;
+    summary.n_rebuilds = ws.n_rebuilds;
+    summary.n_records = writer.n_records();
+    writer.write_summary(summary);
+  };
   try {
-    initialize(model, state, ws);
-    writer.record(model, state);
-    for (int64_t s = 1; s <= n_steps; ++s) {
+    if (fresh) {
+      initialize(model, state, ws);
+      writer.record(model, state);
+    }
+    for (int64_t s = state.step + 1; s <= n_steps; ++s) {
       step(model, state, ws);
       if (s % record_every == 0 || s == n_steps) writer.record(model, state);
+      if (s % ckpt_every == 0 && s != n_steps) checkpoint();
+      if (options.stop && *options.stop) {
+        checkpoint();
+        if (show) std::fputc('\n', stderr);
+        finish("interrupted", "stopped by a signal at step " + std::to_string(state.step) +
+                                  "; continue with: sandglass run --resume " + writer.directory());
+        return summary;
+      }
       if (show && (s & 63) == 0) {
         const auto now = clock::now();
         if (std::chrono::duration<double>(now - last_print).count() > 0.5) {
           last_print = now;
           const double el = std::chrono::duration<double>(now - t0).count();
-          const double frac = static_cast<double>(s) / static_cast<double>(n_steps);
+          const double frac =
+              static_cast<double>(s - step0) / static_cast<double>(n_steps - step0);
           std::fprintf(stderr, "\r[%5.1f%%] step %lld/%lld  t = %.4g s  elapsed %.0f s  ETA %.0f s ",
-                       100.0 * frac, static_cast<long long>(s), static_cast<long long>(n_steps),
-                       state.time, el, el * (1.0 - frac) / frac);
+                       100.0 * static_cast<double>(s) / static_cast<double>(n_steps),
+                       static_cast<long long>(s), static_cast<long long>(n_steps), state.time, el,
+                       el * (1.0 - frac) / frac);
         }
       }
     }
   } catch (const RunError& e) {
     if (show) std::fputc('\n', stderr);
-    const double el = std::chrono::duration<double>(clock::now() - t0).count();
-    fill_summary(summary, model, state, el, state.step - step0);
-    summary.status = "failed";
-    summary.message = e.what();
-    summary.n_rebuilds = ws.n_rebuilds;
-    summary.n_records = writer.n_records();
-    writer.write_summary(summary);
-    throw;
+    writer.finish();
+    std::string msg = e.what();
+    if (c.output.checkpoint && std::filesystem::exists(ckpt_path))
+      msg += " The last good state is in " + ckpt_path + ".";
+    finish("failed", msg);
+    throw RunError(msg);
   }
   if (show) std::fprintf(stderr, "\r[100.0%%] done%60s\n", "");
-  const double el = std::chrono::duration<double>(clock::now() - t0).count();
-  fill_summary(summary, model, state, el, state.step - step0);
-  summary.n_rebuilds = ws.n_rebuilds;
-  summary.n_records = writer.n_records();
-  writer.write_summary(summary);
+  writer.finish();
+  checkpoint();  // the final state, so a finished run can be extended or inspected
+  finish("completed", "");
   return summary;
+}
+
+}  // namespace
+
+RunSummary run_case(Case& c, const RunOptions& options) {
+  OutputWriter writer(output_directory(c, options), c.output, nullptr);
+  Workspace ws;
+  return drive(c, ws, writer, options, true);
+}
+
+RunSummary resume_run(const std::string& dir, const std::string& case_file,
+                      const RunOptions& options) {
+  const std::string path = dir + "/" + kCheckpointFile;
+  Checkpoint k = read_checkpoint(path);
+  Case c = load_case_text(k.case_text, k.case_name, k.base_dir);
+  if (!case_file.empty()) {
+    std::ifstream in(case_file, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (ss.str() != k.case_text)
+      throw RunError(path + ": checkpoint belongs to another case (" + k.case_name +
+                     "), not to " + case_file);
+  }
+  if (k.state.particles.size() != c.state.particles.size())
+    throw RunError(path + ": checkpoint holds " + std::to_string(k.state.particles.size()) +
+                   " particles, the case " + std::to_string(c.state.particles.size()));
+  const int64_t n_steps = static_cast<int64_t>(std::ceil(c.model.t_end / c.model.dt - 1e-9));
+  if (k.state.step >= n_steps)
+    throw RunError(path + ": the run already reached its end time; nothing to resume");
+  c.state = std::move(k.state);
+  Workspace ws;
+  ws.x_at_build = std::move(k.x_at_build);
+  ws.wall_shift_at_build_time = k.build_time;
+  ws.n_rebuilds = k.n_rebuilds;
+  ws.has_list = true;
+  build_gather_index(c.state, ws);
+  OutputWriter writer(dir, c.output, &k.output);
+  return drive(c, ws, writer, options, false);
 }
 
 }  // namespace sg

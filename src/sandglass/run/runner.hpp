@@ -1,5 +1,7 @@
 #pragma once
-// The run driver: initial state -> steps -> records at t = 0, every interval, and at the end.
+// The run driver: initial state -> steps -> records at t = 0, every interval, and at the end;
+// checkpoints every checkpoint interval and when asked to stop (SIGINT / SIGTERM).
+#include <csignal>
 #include <string>
 
 #include "sandglass/io/case_file.hpp"
@@ -8,14 +10,24 @@
 namespace sg {
 
 struct RunOptions {
-  std::string out_dir;  // overrides the case's output.directory when not empty
-  int threads = 0;      // 0: OpenMP default
-  bool progress = true; // progress line on stderr when it is a terminal
+  std::string out_dir;   // overrides the case's output.directory when not empty
+  int threads = 0;       // 0: OpenMP default
+  bool progress = true;  // progress line on stderr when it is a terminal
+  // set (by a signal handler) to make the run write a checkpoint and return "interrupted"
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
+// Name of the checkpoint file inside the output directory.
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+
 // Runs the case to its end time, writing outputs. Throws RunError on an unstable run (after
-// writing summary.json with status "failed").
+// writing summary.json with status "failed"; the last checkpoint is the last good state).
 RunSummary run_case(Case& c, const RunOptions& options);
+
+// Continue the run whose outputs are in directory dir from its checkpoint. If case_file is not
+// empty, it must be the case the checkpoint was made from.
+RunSummary resume_run(const std::string& dir, const std::string& case_file,
+                      const RunOptions& options);
 
 // Output directory of a case: options.out_dir, else output.directory relative to the case folder.
 std::string output_directory(const Case& c, const RunOptions& options);

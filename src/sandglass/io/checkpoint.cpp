@@ -1,0 +1,212 @@
+#include "sandglass/io/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <type_traits>
+
+#include "sandglass/core/error.hpp"
+
+namespace sg {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '0', '1'};
+
+uint64_t fnv1a(const char* p, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t k = 0; k < n; ++k) {
+    h ^= static_cast<unsigned char>(p[k]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Out {
+  std::string buf;
+  template <class T>
+  void pod(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    buf.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod<uint64_t>(v.size());
+    buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void str(const std::string& s) {
+    pod<uint64_t>(s.size());
+    buf.append(s);
+  }
+};
+
+struct In {
+  const std::string& buf;
+  size_t at = 0;
+  const std::string& file;
+  void need(size_t n) {
+    if (buf.size() - at < n) throw RunError(file + ": checkpoint is truncated or corrupt");
+  }
+  template <class T>
+  T pod() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, buf.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    const uint64_t n = pod<uint64_t>();
+    if (n > (buf.size() - at) / sizeof(T)) throw RunError(file + ": checkpoint is corrupt");
+    v.resize(n);
+    std::memcpy(v.data(), buf.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+  }
+  std::string str() {
+    const uint64_t n = pod<uint64_t>();
+    need(n);
+    std::string s = buf.substr(at, n);
+    at += n;
+    return s;
+  }
+};
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  Out o;
+  o.str(c.case_text);
+  o.str(c.case_name);
+  o.str(c.base_dir);
+  const State& s = c.state;
+  o.pod(s.time);
+  o.pod(s.step);
+  const Particles& p = s.particles;
+  o.vec(p.x);
+  o.vec(p.v);
+  o.vec(p.w);
+  o.vec(p.f);
+  o.vec(p.torque);
+  o.vec(p.radius);
+  o.vec(p.mass);
+  o.vec(p.inertia);
+  o.vec(p.material);
+  const Contacts& k = s.contacts;
+  o.vec(k.i);
+  o.vec(k.j);
+  o.vec(k.history);
+  o.vec(k.delta);
+  o.vec(k.F_normal);
+  o.vec(k.F_t);
+  o.vec(k.is_active);
+  o.vec(c.x_at_build);
+  o.pod(c.build_time);
+  o.pod(c.n_rebuilds);
+  o.pod(c.output.n_records);
+  o.pod(c.output.particles_csv_bytes);
+  o.pod(c.output.contacts_csv_bytes);
+  o.pod<uint64_t>(c.output.vtu_files.size());
+  for (const auto& [t, name] : c.output.vtu_files) {
+    o.pod(t);
+    o.str(name);
+  }
+
+  std::string file(kMagic, sizeof(kMagic));
+  const uint32_t version = kCheckpointVersion;
+  file.append(reinterpret_cast<const char*>(&version), sizeof(version));
+  const uint64_t n = o.buf.size();
+  file.append(reinterpret_cast<const char*>(&n), sizeof(n));
+  file += o.buf;
+  const uint64_t sum = fnv1a(o.buf.data(), o.buf.size());
+  file.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw RunError("cannot write checkpoint " + tmp + ": " + std::strerror(errno));
+  size_t done = 0;
+  while (done < file.size()) {
+    const ssize_t w = ::write(fd, file.data() + done, file.size() - done);
+    if (w < 0) {
+      ::close(fd);
+      throw RunError("cannot write checkpoint " + tmp + ": " + std::strerror(errno));
+    }
+    done += static_cast<size_t>(w);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw RunError("cannot sync checkpoint " + tmp + ": " + std::strerror(errno));
+  std::filesystem::rename(tmp, path);
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw RunError(path + ": no checkpoint to resume from");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string data = ss.str();
+  const size_t head = sizeof(kMagic) + sizeof(uint32_t) + sizeof(uint64_t);
+  if (data.size() < head || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0)
+    throw RunError(path + ": not a sandglass checkpoint");
+  uint32_t version;
+  std::memcpy(&version, data.data() + sizeof(kMagic), sizeof(version));
+  if (version != kCheckpointVersion)
+    throw RunError(path + ": checkpoint format version " + std::to_string(version) +
+                   ", this sandglass reads version " + std::to_string(kCheckpointVersion));
+  uint64_t n;
+  std::memcpy(&n, data.data() + sizeof(kMagic) + sizeof(version), sizeof(n));
+  if (data.size() != head + n + sizeof(uint64_t))
+    throw RunError(path + ": checkpoint is truncated or corrupt (size mismatch)");
+  const std::string payload = data.substr(head, n);
+  uint64_t sum;
+  std::memcpy(&sum, data.data() + head + n, sizeof(sum));
+  if (sum != fnv1a(payload.data(), payload.size()))
+    throw RunError(path + ": checkpoint is corrupt (checksum mismatch)");
+
+  Checkpoint c;
+  In in{payload, 0, path};
+  c.case_text = in.str();
+  c.case_name = in.str();
+  c.base_dir = in.str();
+  State& s = c.state;
+  s.time = in.pod<double>();
+  s.step = in.pod<int64_t>();
+  Particles& p = s.particles;
+  in.vec(p.x);
+  in.vec(p.v);
+  in.vec(p.w);
+  in.vec(p.f);
+  in.vec(p.torque);
+  in.vec(p.radius);
+  in.vec(p.mass);
+  in.vec(p.inertia);
+  in.vec(p.material);
+  Contacts& k = s.contacts;
+  in.vec(k.i);
+  in.vec(k.j);
+  in.vec(k.history);
+  in.vec(k.delta);
+  in.vec(k.F_normal);
+  in.vec(k.F_t);
+  in.vec(k.is_active);
+  in.vec(c.x_at_build);
+  c.build_time = in.pod<double>();
+  c.n_rebuilds = in.pod<int64_t>();
+  c.output.n_records = in.pod<uint64_t>();
+  c.output.particles_csv_bytes = in.pod<uint64_t>();
+  c.output.contacts_csv_bytes = in.pod<uint64_t>();
+  const uint64_t n_vtu = in.pod<uint64_t>();
+  for (uint64_t q = 0; q < n_vtu; ++q) {
+    const double t = in.pod<double>();
+    c.output.vtu_files.emplace_back(t, in.str());
+  }
+  const size_t np = p.x.size();
+  if (p.v.size() != np || p.w.size() != np || p.radius.size() != np || p.material.size() != np ||
+      k.j.size() != k.i.size() || k.history.size() != k.i.size() || c.x_at_build.size() != np)
+    throw RunError(path + ": checkpoint is inconsistent (array sizes differ)");
+  return c;
+}
+
+}  // namespace sg

@@ -1,0 +1,44 @@
+#pragma once
+// Checkpoints: the whole State, the neighbour-list reference of the Workspace and the output
+// writer's position, in one binary file with a format version and a checksum, written
+// atomically (temp file, fsync, rename). A resumed run is bit-identical to an uninterrupted one:
+// the contact list is restored as it was, so the neighbour list is not searched anew.
+// Layout (little-endian): "SGCKPT01" | u32 version | u64 payload bytes | payload | u64 FNV-1a.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sandglass/state/state.hpp"
+#include "sandglass/state/workspace.hpp"
+
+namespace sg {
+
+constexpr uint32_t kCheckpointVersion = 1;
+
+// Where the outputs stood when the checkpoint was taken.
+struct OutputPosition {
+  uint64_t n_records = 0;
+  uint64_t particles_csv_bytes = 0;
+  uint64_t contacts_csv_bytes = 0;
+  std::vector<std::pair<double, std::string>> vtu_files;
+};
+
+struct Checkpoint {
+  std::string case_text;  // the case file the run was started from
+  std::string case_name;
+  std::string base_dir;
+  State state;
+  std::vector<Vec3> x_at_build;
+  double build_time = 0.0;
+  int64_t n_rebuilds = 0;
+  OutputPosition output;
+};
+
+void write_checkpoint(const std::string& path, const Checkpoint& c);
+
+// Throws RunError naming the file and the reason for a missing, foreign, corrupt or
+// other-version checkpoint.
+Checkpoint read_checkpoint(const std::string& path);
+
+}  // namespace sg
