@@ -14,6 +14,7 @@ add_library(sandglass
   io/output.cpp
   io/checkpoint.cpp
   run/runner.cpp
+  motion/schedule.cpp
 )
 add_library(sandglass::sandglass ALIAS sandglass)
 target_compile_features(sandglass PUBLIC cxx_std_20)

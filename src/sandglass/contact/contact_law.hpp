@@ -34,7 +34,8 @@ struct ContactInput {
   double delta = 0.0;  // overlap (m); negative is a gap
   double R_star = 0.0, m_star = 0.0;
   double m_min = 0.0;  // mass in Eq. (1): min(m_i, m_j), or m_i against a wall (kg)
-  double I_r = 0.0;    // rolling inertia (kg m^2)
+  double I_r = 0.0;    // rolling inertia 1/sum 1/(I + m R^2) (kg m^2)
+  double I_s = 0.0;    // spin inertia 1/sum 1/I (kg m^2)
   Vec3 v_step;         // contact-point relative velocity over the step (moves springs)
   Vec3 v;              // contact-point relative velocity at the evaluation time (damping)
   Vec3 w_step;         // relative angular velocity over the step
@@ -81,7 +82,7 @@ SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactIn
     case RollingModel::none:
       break;
     case RollingModel::type_a:
-      r.torque_roll = rolling_type_a(p.mu_r, c.R_star, hz.F_c, c.I_r, tangential(c.w, c.n), c.dt);
+      r.torque_roll = rolling_type_a(p.mu_r, c.R_star, hz.F_c, c.I_s, tangential(c.w, c.n), c.dt);
       break;
     case RollingModel::type_c:
       r.torque_roll = rolling_type_c(p.mu_r, p.eta_r, c.R_star, hz.F_c, hz.S_n, c.I_r, c.n,

@@ -2,9 +2,11 @@
 // Rolling resistance after Ai, Chen, Rotter & Ooi, Powder Technol. 206 (2011) 269.
 // Rolling radius R_r = R* (R for a wall). Relative rolling velocity w_r = w_i - w_j projected on
 // the tangent plane (rad/s); no radius weighting. Torques are on particle i; j gets the opposite.
-//   Type A: M_r = -mu_r R_r F_c w_r/|w_r|  (eq. 10), with a one-step stop limit
-//           |M_r| <= I_r |w_r|/dt, so the torque stops the rolling instead of reversing it
-//           (the chatter at rest the paper reports).
+//   Type A: M_r = -mu_r R_r F_c w_r/|w_r|  (eq. 10), with a stop limit
+//           |M_r| <= I_s |w_r| / (2 dt), I_s = 1/(1/I_i + 1/I_j) (I_i for a wall): the torque
+//           turns the spheres' own spin (inertia I, not I + m R^2), and velocity Verlet applies
+//           it in two half kicks, so this is the torque that ends the relative rolling within
+//           the step instead of reversing it (the chatter at rest the paper reports).
 //   Type C: M_k <- rot(M_k) - k_r w_r dt,  k_r = 2.25 S_n mu_r^2 R_r^2   (eqs. 13-14)
 //           |M_k| <= mu_r R_r F_c                                       (eq. 15)
 //           M_d = -eta_r 2 sqrt(I_r k_r) w_r, only while |M_k| is below its cap  (eqs. 16-18, f = 0)
@@ -18,12 +20,12 @@ namespace sg::contact {
 
 enum class RollingModel : int { none = 0, type_a = 1, type_c = 2 };
 
-SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_r, Vec3 w_r,
+SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_s, Vec3 w_r,
                                  double dt) {
   const double w_len = norm(w_r);
   if (w_len <= 0.0) return {};
   double M = mu_r * R_r * F_c;
-  const double M_stop = I_r * w_len / dt;
+  const double M_stop = 0.5 * I_s * w_len / dt;
   if (M > M_stop) M = M_stop;
   return (-M / w_len) * w_r;
 }

@@ -36,6 +36,7 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
     c.m_min = std::min(p.mass[i], p.mass[j]);
     c.I_r = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * Ri * Ri) +
                    1.0 / (p.inertia[j] + p.mass[j] * Rj * Rj));
+    c.I_s = 1.0 / (1.0 / p.inertia[i] + 1.0 / p.inertia[j]);
     g.r_i = Ri - 0.5 * c.delta;
     g.r_j = Rj - 0.5 * c.delta;
     // v_i + w_i x (-r_i n) - v_j - w_j x (r_j n)
@@ -52,6 +53,7 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
     c.m_star = p.mass[i];
     c.m_min = p.mass[i];
     c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
+    c.I_s = p.inertia[i];
     g.r_i = Ri - 0.5 * c.delta;
     v_rel_step = p.v[i] - wall.velocity - g.r_i * cross(p.w[i], c.n);
     v_rel = ws.v_eval[i] - wall.velocity - g.r_i * cross(ws.w_eval[i], c.n);
@@ -90,7 +92,7 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
   // pass 1: per contact
   double worst = 0.0;
   int worst_k = -1;
-#pragma omp parallel
+#pragma omp parallel if (n_c > kMinParallel)
   {
     double t_worst = 0.0;
     int t_k = -1;
@@ -125,7 +127,7 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
   if (worst > model.max_overlap_fraction) fail_overlap(model, state, worst_k, worst);
 
   // pass 2: per particle, contacts in a fixed order
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     Vec3 f = p.mass[q] * model.gravity;
     Vec3 t{};
@@ -188,7 +190,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   const bool check_domain = model.has_domain;
   const Vec3 lo = model.domain_min, hi = model.domain_max;
   int n_bad = 0;
-#pragma omp parallel for reduction(+ : n_bad) schedule(static)
+#pragma omp parallel for reduction(+ : n_bad) schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     const Vec3 a = p.f[q] / p.mass[q];
     const Vec3 alpha = p.torque[q] / p.inertia[q];
@@ -209,7 +211,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
   compute_forces(model, state, ws, true);
   int n_nan = 0;
-#pragma omp parallel for reduction(+ : n_nan) schedule(static)
+#pragma omp parallel for reduction(+ : n_nan) schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     p.v[q] += (h / p.mass[q]) * p.f[q];
     p.w[q] += (h / p.inertia[q]) * p.torque[q];

@@ -2,8 +2,10 @@
 // The one step function: velocity Verlet for translation and rotation of spheres.
 //   v(n+1/2) = v(n) + dt/2 a(n);  x(n+1) = x(n) + dt v(n+1/2)
 //   forces at x(n+1): springs move by the step velocity v(n+1/2); dashpots see the predicted
-//   velocity v(n+1/2) + dt/2 a(n), which is second-order accurate where v(n+1/2) alone is first
-//   order (it keeps the restitution of a 20-step contact within 0.005 of the input)
+//   velocity v(n+1/2) + dt/2 a(n), which is second-order consistent where v(n+1/2) alone is
+//   first order. Measured (tests/physics/restitution_test.cpp): |e - e_input| <= 0.0024 at 50
+//   steps per contact for e in [0.1, 0.98]; up to 0.01 at 12-20 steps per contact, which is what
+//   the default 0.2 Rayleigh-time step gives for alumina at 0.5-1 m/s impacts.
 //   v(n+1) = v(n+1/2) + dt/2 a(n+1)
 // Two force passes: per contact into contact arrays, then per particle in a fixed order, so the
 // result does not depend on the thread count.

@@ -265,7 +265,7 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
 }
 
 // Particle list entries and fill blocks.
-void read_particles(const Reader& rd, const YAML::Node& root, Case& c) {
+void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles) {
   Model& model = c.model;
   Particles& p = c.state.particles;
   if (const YAML::Node list = root["particles"]; list.IsDefined()) {
@@ -340,6 +340,7 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c) {
               "must be at least 2 max radius + 2 jitter = " + fmt_num(2.0 * r_max + 2.0 * jitter) +
                   " m so particles start apart");
       const int64_t count = rd.integer_or(e, path, "count", -1);
+      if (e["count"].IsDefined()) require(rd, count >= 1, e["count"], path + ".count", "must be >= 1");
       Rng rng{static_cast<uint64_t>(rd.integer_or(e, path, "seed", 1))};
       const Vec3 v = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
       // number fractions from mass fractions: n_k ~ w_k / r_k^3
@@ -349,14 +350,25 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c) {
         total += weights[q] / (radii[q] * radii[q] * radii[q]);
         cdf.push_back(total);
       }
+      // lattice sites along one axis, as a double so a huge box cannot overflow
       const auto n_along = [&](double a, double b) {
-        return static_cast<int64_t>(std::floor((b - a - 2.0 * r_max - 2.0 * jitter) / spacing)) + 1;
+        return std::floor((b - a - 2.0 * r_max - 2.0 * jitter) / spacing) + 1.0;
       };
-      const int64_t nx = n_along(lo.x, hi.x), ny = n_along(lo.y, hi.y), nz = n_along(lo.z, hi.z);
-      require(rd, nx > 0 && ny > 0 && nz > 0, e["max"], path + ".max",
+      const double fx = n_along(lo.x, hi.x), fy = n_along(lo.y, hi.y), fz = n_along(lo.z, hi.z);
+      require(rd, fx > 0.0 && fy > 0.0 && fz > 0.0, e["max"], path + ".max",
               "box is too small for one particle");
-      require(rd, nx * ny * nz <= 50'000'000, e["max"], path + ".max",
-              "box would hold more than 5e7 particles");
+      if (count >= 0)
+        require(rd, static_cast<double>(count) <= fx * fy * fz, e["count"], path + ".count",
+                "the box holds only " + fmt_num(fx * fy * fz) + " lattice sites at this spacing");
+      const double sites = count >= 0 ? static_cast<double>(count) : fx * fy * fz;
+      require(rd, sites + static_cast<double>(p.size()) <= static_cast<double>(max_particles),
+              e["max"], path + ".max",
+              "the case would hold more than " + std::to_string(max_particles) + " particles");
+      require(rd, fx * fy <= static_cast<double>(max_particles), e["max"], path + ".max",
+              "a layer of the box would hold more than " + std::to_string(max_particles) +
+                  " particles");
+      const int64_t nx = static_cast<int64_t>(fx), ny = static_cast<int64_t>(fy);
+      const int64_t nz = static_cast<int64_t>(std::min(fz, static_cast<double>(max_particles)));
       int64_t made = 0;
       const Vec3 start = lo + Vec3{r_max + jitter, r_max + jitter, r_max + jitter};
       for (int64_t iz = 0; iz < nz && made != count; ++iz)
@@ -402,7 +414,8 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
   }
 }
 
-Case parse(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
+Case parse(const YAML::Node& root, const std::string& file, const std::string& base_dir,
+           int64_t max_particles) {
   Reader rd(file);
   Case c;
   c.file = file;
@@ -418,7 +431,7 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   std::vector<YAML::Node> inter_nodes, wall_nodes;
   const std::vector<InteractionDef> inter = read_interactions(rd, root, model, inter_nodes);
   resolve_interactions(model, inter);
-  read_particles(rd, root, c);
+  read_particles(rd, root, c, max_particles);
   read_walls(rd, root, model, wall_nodes);
   const Particles& p = c.state.particles;
 
@@ -535,8 +548,8 @@ YAML::Node load_yaml(const std::string& text, const std::string& name) {
 }  // namespace
 
 Case load_case_text(const std::string& text, const std::string& name,
-                    const std::string& base_dir) {
-  Case c = parse(load_yaml(text, name), name, base_dir);
+                    const std::string& base_dir, int64_t max_particles) {
+  Case c = parse(load_yaml(text, name), name, base_dir, max_particles);
   c.text = text;
   return c;
 }

@@ -31,8 +31,12 @@ struct Case {
 // Load a case from a file.
 Case load_case_file(const std::string& path);
 
+// Largest number of particles a case may create (fill blocks are refused beyond it).
+inline constexpr int64_t kMaxParticles = 50'000'000;
+
 // Load a case from YAML text; `name` is used in messages, `base_dir` for relative paths.
-Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir);
+Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
+                    int64_t max_particles = kMaxParticles);
 
 // The built-in default case (examples/pour/pour.yaml, compiled in).
 const std::string& default_case_text();

@@ -35,7 +35,7 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   const Particles& p = state.particles;
   const int n = static_cast<int>(p.size());
   double max_d2 = 0.0;
-#pragma omp parallel for reduction(max : max_d2) schedule(static)
+#pragma omp parallel for reduction(max : max_d2) schedule(static) if (n > kMinParallel)
   for (int k = 0; k < n; ++k) max_d2 = std::max(max_d2, norm2(p.x[k] - ws.x_at_build[k]));
   double wall_shift = 0.0;
   for (const PlaneWall& w : model.walls)
@@ -77,7 +77,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
 
   ws.cell.resize(3 * static_cast<size_t>(n));
   std::vector<uint32_t> bucket_of(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int k = 0; k < n; ++k) {
     const int64_t ix = cell_coord(p.x[k].x, inv_h);
     const int64_t iy = cell_coord(p.x[k].y, inv_h);
@@ -125,7 +125,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   };
 
   ws.count.assign(n, 0);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > kMinParallel)
   for (int i = 0; i < n; ++i) {
     int c = 0;
     visit(i, [&](int) { ++c; });
@@ -137,7 +137,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
 
   Contacts fresh;
   fresh.resize(n_new);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > kMinParallel)
   for (int i = 0; i < n; ++i) {
     int at = ws.i_start[i];
     visit(i, [&](int j) {

@@ -33,3 +33,8 @@ struct Workspace {
 };
 
 }  // namespace sg
+
+namespace sg {
+// Loops shorter than this run on one thread: an OpenMP region costs more than it saves there.
+inline constexpr int kMinParallel = 1024;
+}  // namespace sg
