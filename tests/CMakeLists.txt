@@ -34,3 +34,7 @@ sandglass_test(physics_adhesion_tests physics
   physics/adhesion_test.cpp
 )
 add_dependencies(unit_tests sandglass-cli)
+sandglass_test(motion_tests unit
+  unit/motion/schedule_test.cpp
+  unit/motion/rotating_frame_test.cpp
+)
