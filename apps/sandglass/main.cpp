@@ -1,5 +1,6 @@
 // sandglass command line: run a case file (or the built-in default case).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
       if (check->parsed()) {
         std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n",
                     c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
-                    static_cast<long long>(c.model.t_end / c.model.dt + 0.5));
+                    static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
         return 0;
       }
       dir = sg::output_directory(c, options);

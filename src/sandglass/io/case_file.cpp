@@ -34,12 +34,23 @@ class Reader {
     if (!n.IsSequence()) fail(n, key, "expected a list");
   }
 
-  // Every key of map n must be in allowed.
+  // Keys of map n must be scalars and unique (YAML itself lets a repeated key pass silently).
+  void check_unique(const YAML::Node& n, const std::string& path) const {
+    expect_map(n, path.empty() ? "(top level)" : path);
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) fail(kv.first, path.empty() ? "(key)" : path, "a key must be a plain name");
+      const std::string k = kv.first.Scalar();
+      if (!seen.insert(k).second) fail(kv.first, join(path, k), "key given twice");
+    }
+  }
+
+  // Every key of map n must be in allowed, and given once.
   void check_keys(const YAML::Node& n, const std::string& path,
                   std::initializer_list<const char*> allowed) const {
-    expect_map(n, path);
+    check_unique(n, path);
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = kv.first.Scalar();
       if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; }) ==
           allowed.end()) {
         std::string list;
@@ -153,9 +164,9 @@ int material_index(const Reader& rd, const Model& m, const YAML::Node& at, const
 void read_materials(const Reader& rd, const YAML::Node& root, Model& model) {
   const YAML::Node mats = root["materials"];
   if (!mats.IsDefined()) rd.fail(root, "materials", "missing required key");
-  rd.expect_map(mats, "materials");
+  rd.check_unique(mats, "materials");
   for (const auto& kv : mats) {
-    const std::string name = kv.first.as<std::string>();
+    const std::string name = kv.first.Scalar();
     const std::string path = "materials." + name;
     const YAML::Node m = kv.second;
     rd.check_keys(m, path, {"density", "youngs_modulus", "poisson_ratio"});
@@ -219,6 +230,8 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
       else
         rd.fail(r["model"], rp + ".model",
                 "unknown rolling model '" + model_name + "' (none, type_a, type_c)");
+      if (d.rolling == contact::RollingModel::none && r.size() > 1)
+        rd.fail(r, rp, "model none takes no other keys");
       if (d.rolling != contact::RollingModel::none) {
         d.rolling_coefficient = rd.number(r, rp, "coefficient", Dim::none);
         require(rd, d.rolling_coefficient >= 0.0, r["coefficient"], rp + ".coefficient",
@@ -239,6 +252,8 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
       else
         rd.fail(a["model"], ap + ".model",
                 "unknown adhesion model '" + model_name + "' (none, constant)");
+      if (d.adhesion == contact::AdhesionModel::none && a.size() > 1)
+        rd.fail(a, ap, "model none takes no other keys");
       if (d.adhesion == contact::AdhesionModel::constant) {
         d.adhesion_fraction = rd.number(a, ap, "fraction", Dim::none);
         require(rd, d.adhesion_fraction >= 0.0, a["fraction"], ap + ".fraction", "must be >= 0");
@@ -405,8 +420,10 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
     if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
     if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
     w.point = rd.vec3(e["point"], path + ".point", Dim::length);
-    const Vec3 n = rd.vec3(e["normal"], path + ".normal", Dim::none);
-    require(rd, norm(n) > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
+    Vec3 n = rd.vec3(e["normal"], path + ".normal", Dim::none);
+    const double big = std::max({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)});
+    require(rd, big > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
+    n = n / big;  // scale first so the norm cannot overflow
     w.normal = n / norm(n);
     w.velocity = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
     model.walls.push_back(w);
