@@ -36,8 +36,13 @@ struct Sim {
     state.particles.add(mat, r, model.materials[mat].density, x, v, w);
     return static_cast<int>(state.particles.size()) - 1;
   }
+  // A plane wall; a non-zero velocity makes it translate steadily from t = 0 on.
   int add_plane(int mat, Vec3 point, Vec3 normal, Vec3 velocity = {}) {
-    model.walls.push_back({mat, point, normal / norm(normal), velocity});
+    PlaneWall w{mat, point, normal / norm(normal), {}};
+    if (norm(velocity) > 0.0)
+      w.motion = motion::make_schedule(
+          {motion::Segment::translate(0.0, 1e9, velocity, motion::Frame::world)});
+    model.walls.push_back(w);
     return static_cast<int>(model.walls.size()) - 1;
   }
   double min_rayleigh_time() const {

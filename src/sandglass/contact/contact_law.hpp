@@ -25,6 +25,7 @@ struct PairParams {
   double f_adh = 0.0;      // adhesion force over weight (-)
   double delta_adh = 0.0;  // largest gap with adhesion (m)
   double g_adh = 0.0;      // g of Eq. (1) (m/s^2)
+  int g_adh_local = 0;     // 1: g is the local artificial gravity at the contact (centrifuge)
   double restitution = 1.0;  // input e, kept for reports
 };
 
@@ -36,6 +37,7 @@ struct ContactInput {
   double m_min = 0.0;  // mass in Eq. (1): min(m_i, m_j), or m_i against a wall (kg)
   double I_r = 0.0;    // rolling inertia 1/sum 1/(I + m R^2) (kg m^2)
   double I_s = 0.0;    // spin inertia 1/sum 1/I (kg m^2)
+  double g_adh = 0.0;  // g of the adhesion law at this contact (m/s^2)
   Vec3 v_step;         // contact-point relative velocity over the step (moves springs)
   Vec3 v;              // contact-point relative velocity at the evaluation time (damping)
   Vec3 w_step;         // relative angular velocity over the step
@@ -62,7 +64,7 @@ SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactIn
   ContactResult r;
   double F_adh = 0.0;
   if (p.adhesion == AdhesionModel::constant)
-    F_adh = adhesion_constant(p.f_adh, p.g_adh, c.m_min, p.delta_adh, c.delta);
+    F_adh = adhesion_constant(p.f_adh, c.g_adh, c.m_min, p.delta_adh, c.delta);
   if (c.delta <= 0.0) {
     h = ContactHistory{};
     r.F_normal = -F_adh;

@@ -46,19 +46,22 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
     w_step = p.w[i] - p.w[j];
     w = ws.w_eval[i] - ws.w_eval[j];
   } else {
-    const PlaneWall& wall = model.walls[-(j + 1)];
+    const WallFrame& wall = ws.walls_now[-(j + 1)];
     c.n = wall.normal;
-    c.delta = Ri - dot(p.x[i] - wall_point(wall, state.time), wall.normal);
+    c.delta = Ri - dot(p.x[i] - wall.point, wall.normal);
     c.R_star = Ri;
     c.m_star = p.mass[i];
     c.m_min = p.mass[i];
     c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
     c.I_s = p.inertia[i];
     g.r_i = Ri - 0.5 * c.delta;
-    v_rel_step = p.v[i] - wall.velocity - g.r_i * cross(p.w[i], c.n);
-    v_rel = ws.v_eval[i] - wall.velocity - g.r_i * cross(ws.w_eval[i], c.n);
-    w_step = p.w[i];
-    w = ws.w_eval[i];
+    // the wall's material velocity at the contact point, mid-step for springs, now for dashpots
+    const Vec3 x_c = p.x[i] - g.r_i * c.n;
+    const motion::Twist& tw_mid = ws.walls_mid[-(j + 1)].twist;
+    v_rel_step = p.v[i] - motion::velocity_of(tw_mid, x_c) - g.r_i * cross(p.w[i], c.n);
+    v_rel = ws.v_eval[i] - motion::velocity_of(wall.twist, x_c) - g.r_i * cross(ws.w_eval[i], c.n);
+    w_step = p.w[i] - tw_mid.omega;
+    w = ws.w_eval[i] - wall.twist.omega;
   }
   c.v_step = springs_move ? v_rel_step : Vec3{};
   c.w_step = springs_move ? w_step : Vec3{};
@@ -102,6 +105,10 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
       const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
       const contact::PairParams& pp = model.pair(p.material[i], mj);
       Geometry g = contact_geometry(model, state, ws, k, springs_move);
+      g.in.g_adh = pp.g_adh_local ? motion::artificial_gravity_magnitude(
+                                        model.frame, state.time, p.x[i] - g.r_i * g.in.n,
+                                        model.gravity)
+                                  : pp.g_adh;
       const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
       const Vec3 lever_i = -g.r_i * g.in.n;
       ws.force[k] = r.force;
@@ -130,6 +137,8 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     Vec3 f = p.mass[q] * model.gravity;
+    if (model.has_frame)
+      f += p.mass[q] * motion::fictitious_acceleration(model.frame, state.time, p.x[q], ws.v_eval[q]);
     Vec3 t{};
     for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) {
       f += ws.force[k];
@@ -175,6 +184,7 @@ void initialize(const Model& model, State& state, Workspace& ws) {
   ws.v_eval = state.particles.v;
   ws.w_eval = state.particles.w;
   ws.has_list = false;
+  update_wall_frames(model, state, ws);
   rebuild_neighbors(model, state, ws);
   (void)n;
   compute_forces(model, state, ws, false);
@@ -208,6 +218,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   state.time += dt;
   ++state.step;
   if (n_bad > 0) fail_state(model, state);
+  update_wall_frames(model, state, ws);
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
   compute_forces(model, state, ws, true);
   int n_nan = 0;

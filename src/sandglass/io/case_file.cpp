@@ -403,71 +403,7 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
   }
 }
 
-void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
-                std::vector<YAML::Node>& nodes) {
-  const YAML::Node list = root["walls"];
-  if (!list.IsDefined()) return;
-  rd.expect_seq(list, "walls");
-  for (size_t k = 0; k < list.size(); ++k) {
-    const YAML::Node e = list[k];
-    const std::string path = "walls[" + std::to_string(k) + "]";
-    rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity"});
-    const std::string type = rd.text(e, path, "type");
-    if (type != "plane") rd.fail(e["type"], path + ".type", "unknown wall type '" + type + "' (plane)");
-    PlaneWall w;
-    w.material = material_index(rd, model, e["material"], path + ".material",
-                                rd.text(e, path, "material"));
-    if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
-    if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
-    w.point = rd.vec3(e["point"], path + ".point", Dim::length);
-    Vec3 n = rd.vec3(e["normal"], path + ".normal", Dim::none);
-    const double big = std::max({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)});
-    require(rd, big > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
-    n = n / big;  // scale first so the norm cannot overflow
-    w.normal = n / norm(n);
-    w.velocity = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
-    model.walls.push_back(w);
-    nodes.push_back(e);
-  }
-}
-
-Case parse(const YAML::Node& root, const std::string& file, const std::string& base_dir,
-           int64_t max_particles) {
-  Reader rd(file);
-  Case c;
-  c.file = file;
-  c.base_dir = base_dir;
-  Model& model = c.model;
-  if (!root.IsMap()) rd.fail(root, "(top level)", "a case file is a mapping of keys");
-  rd.check_keys(root, "",
-                {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
-                 "output", "domain", "neighbor", "guards", "checkpoint"});
-
-  read_materials(rd, root, model);
-  model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
-  std::vector<YAML::Node> inter_nodes, wall_nodes;
-  const std::vector<InteractionDef> inter = read_interactions(rd, root, model, inter_nodes);
-  resolve_interactions(model, inter);
-  read_particles(rd, root, c, max_particles);
-  read_walls(rd, root, model, wall_nodes);
-  const Particles& p = c.state.particles;
-
-  // every material pair that can touch needs an interaction
-  std::set<int> used_p(p.material.begin(), p.material.end());
-  for (int a : used_p) {
-    for (int b : used_p)
-      if (!model.has_interaction(a, b))
-        rd.fail(root["interactions"], "interactions",
-                "no interaction for particle materials [" + model.materials[a].name + ", " +
-                    model.materials[b].name + "]");
-    for (size_t w = 0; w < model.walls.size(); ++w)
-      if (!model.has_interaction(a, model.walls[w].material))
-        rd.fail(wall_nodes[w], "walls[" + std::to_string(w) + "].material",
-                "no interaction for particle material '" + model.materials[a].name +
-                    "' with wall material '" + model.materials[model.walls[w].material].name + "'");
-  }
-
-  // time
+void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p) {
   const YAML::Node t = root["time"];
   if (!t.IsDefined()) rd.fail(root, "time", "missing required key");
   rd.check_keys(t, "time", {"end", "step", "rayleigh_fraction"});
@@ -494,6 +430,186 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   }
   require(rd, model.dt <= model.t_end, st.IsDefined() ? st : t, "time.step",
           "step is longer than time.end");
+
+}
+
+motion::Segment read_segment(const Reader& rd, const YAML::Node& e, const std::string& path) {
+  rd.check_keys(e, path,
+                {"type", "start", "end", "velocity", "from", "to", "axis", "pivot", "angle",
+                 "rate", "profile", "frame"});
+  motion::Segment g;
+  const std::string type = rd.text(e, path, "type");
+  g.t_start = rd.number(e, path, "start", Dim::time);
+  g.t_end = rd.number(e, path, "end", Dim::time);
+  const auto need_vec = [&](const char* key, Dim dim) {
+    if (!e[key].IsDefined()) rd.fail(e, path + "." + key, "missing required key for " + type);
+    return rd.vec3(e[key], path + "." + key, dim);
+  };
+  if (type == "hold") {
+    g.kind = motion::SegmentKind::hold;
+  } else if (type == "translate") {
+    g.kind = motion::SegmentKind::translate;
+    g.velocity = need_vec("velocity", Dim::velocity);
+  } else if (type == "ramp") {
+    g.kind = motion::SegmentKind::ramp;
+    g.velocity = need_vec("from", Dim::velocity);
+    g.velocity_end = need_vec("to", Dim::velocity);
+  } else if (type == "rotate" || type == "spin") {
+    g.axis = need_vec("axis", Dim::none);
+    g.pivot = need_vec("pivot", Dim::length);
+    if (type == "rotate") {
+      g.kind = motion::SegmentKind::rotate;
+      g.angle = rd.number(e, path, "angle", Dim::angle);
+    } else {
+      g.kind = motion::SegmentKind::spin;
+      g.angular_speed = rd.number(e, path, "rate", Dim::angular_velocity);
+    }
+  } else {
+    rd.fail(e["type"], path + ".type",
+            "unknown motion '" + type + "' (hold, translate, ramp, rotate, spin)");
+  }
+  if (e["profile"].IsDefined()) {
+    const std::string pr = rd.text(e, path, "profile");
+    if (pr == "smootherstep")
+      g.profile = motion::Profile::smootherstep;
+    else if (pr == "cycloidal")
+      g.profile = motion::Profile::cycloidal;
+    else if (pr == "smoothstep")
+      g.profile = motion::Profile::smoothstep;
+    else
+      rd.fail(e["profile"], path + ".profile",
+              "unknown profile '" + pr + "' (smootherstep, cycloidal, smoothstep)");
+  }
+  if (e["frame"].IsDefined()) {
+    const std::string fr = rd.text(e, path, "frame");
+    if (fr == "world")
+      g.frame = motion::Frame::world;
+    else if (fr != "body")
+      rd.fail(e["frame"], path + ".frame", "must be 'body' or 'world', got '" + fr + "'");
+  }
+  return g;
+}
+
+void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
+                std::vector<YAML::Node>& nodes) {
+  const YAML::Node list = root["walls"];
+  if (!list.IsDefined()) return;
+  rd.expect_seq(list, "walls");
+  for (size_t k = 0; k < list.size(); ++k) {
+    const YAML::Node e = list[k];
+    const std::string path = "walls[" + std::to_string(k) + "]";
+    rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity", "motion"});
+    const std::string type = rd.text(e, path, "type");
+    if (type != "plane") rd.fail(e["type"], path + ".type", "unknown wall type '" + type + "' (plane)");
+    PlaneWall w;
+    w.material = material_index(rd, model, e["material"], path + ".material",
+                                rd.text(e, path, "material"));
+    if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
+    if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
+    w.point = rd.vec3(e["point"], path + ".point", Dim::length);
+    Vec3 n = rd.vec3(e["normal"], path + ".normal", Dim::none);
+    const double big = std::max({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)});
+    require(rd, big > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
+    n = n / big;  // scale first so the norm cannot overflow
+    w.normal = n / norm(n);
+    std::vector<motion::Segment> segments;
+    if (e["velocity"].IsDefined()) {
+      if (e["motion"].IsDefined())
+        rd.fail(e["velocity"], path + ".velocity", "give either velocity or motion, not both");
+      // shorthand: a steady translation over the whole run
+      segments.push_back(motion::Segment::translate(
+          0.0, model.t_end + model.dt, rd.vec3(e["velocity"], path + ".velocity", Dim::velocity),
+          motion::Frame::world));
+    }
+    if (const YAML::Node m = e["motion"]; m.IsDefined()) {
+      rd.expect_seq(m, path + ".motion");
+      for (size_t q = 0; q < m.size(); ++q)
+        segments.push_back(read_segment(rd, m[q], path + ".motion[" + std::to_string(q) + "]"));
+      if (const auto err = motion::validate_segments(segments))
+        rd.fail(m[static_cast<size_t>(std::max(err->segment, 0))],
+                path + ".motion[" + std::to_string(err->segment) + "]", err->reason);
+    }
+    if (!segments.empty()) w.motion = motion::make_schedule(segments);
+    model.walls.push_back(w);
+    nodes.push_back(e);
+  }
+}
+
+// Centrifuge: the case runs in the frame of a rotor (motion/rotating_frame.hpp).
+void read_frame(const Reader& rd, const YAML::Node& root, Model& model) {
+  const YAML::Node f = root["frame"];
+  if (!f.IsDefined()) return;
+  const std::string path = "frame";
+  rd.check_keys(f, path, {"type", "axis", "centre", "omega", "g_level", "radius", "spin_up"});
+  const std::string type = rd.text(f, path, "type");
+  if (type != "centrifuge")
+    rd.fail(f["type"], path + ".type", "unknown frame '" + type + "' (centrifuge)");
+  if (!f["axis"].IsDefined()) rd.fail(f, path + ".axis", "missing required key");
+  const Vec3 axis = rd.vec3(f["axis"], path + ".axis", Dim::none);
+  const Vec3 centre = rd.vec3_or(f, path, "centre", Dim::length, {});
+  double omega = 0.0;
+  if (f["omega"].IsDefined() == f["g_level"].IsDefined())
+    rd.fail(f, path + ".omega", "give exactly one of omega or g_level (with radius)");
+  if (f["omega"].IsDefined()) {
+    omega = rd.number(f, path, "omega", Dim::angular_velocity);
+  } else {
+    const double G = rd.number(f, path, "g_level", Dim::none);
+    require(rd, G > 0.0, f["g_level"], path + ".g_level", "must be > 0");
+    const double r = rd.number(f, path, "radius", Dim::length);
+    require(rd, r > 0.0, f["radius"], path + ".radius",
+            "must be > 0 (distance from the axis where the G level is reached)");
+    omega = motion::omega_for_g_level(G, r);
+  }
+  model.frame = motion::constant_frame(axis, centre, omega);
+  if (const YAML::Node s = f["spin_up"]; s.IsDefined()) {
+    rd.check_keys(s, path + ".spin_up", {"from", "start", "end"});
+    const double w0 = rd.number_or(s, path + ".spin_up", "from", Dim::angular_velocity, 0.0);
+    const double t0 = rd.number(s, path + ".spin_up", "start", Dim::time);
+    const double t1 = rd.number(s, path + ".spin_up", "end", Dim::time);
+    require(rd, t0 >= 0.0 && t1 > t0, s["end"], path + ".spin_up.end", "must exceed start >= 0");
+    model.frame = motion::spin_up_frame(axis, centre, w0, omega, t0, t1);
+  }
+  if (const char* why = motion::validate_frame(model.frame)) rd.fail(f, path, why);
+  model.has_frame = true;
+}
+
+Case parse(const YAML::Node& root, const std::string& file, const std::string& base_dir,
+           int64_t max_particles) {
+  Reader rd(file);
+  Case c;
+  c.file = file;
+  c.base_dir = base_dir;
+  Model& model = c.model;
+  if (!root.IsMap()) rd.fail(root, "(top level)", "a case file is a mapping of keys");
+  rd.check_keys(root, "",
+                {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
+                 "output", "domain", "neighbor", "guards", "checkpoint", "frame"});
+
+  read_materials(rd, root, model);
+  model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
+  read_frame(rd, root, model);
+  std::vector<YAML::Node> inter_nodes, wall_nodes;
+  const std::vector<InteractionDef> inter = read_interactions(rd, root, model, inter_nodes);
+  resolve_interactions(model, inter);
+  read_particles(rd, root, c, max_particles);
+  const Particles& p = c.state.particles;
+  read_time(rd, root, model, p);
+  read_walls(rd, root, model, wall_nodes);
+
+  // every material pair that can touch needs an interaction
+  std::set<int> used_p(p.material.begin(), p.material.end());
+  for (int a : used_p) {
+    for (int b : used_p)
+      if (!model.has_interaction(a, b))
+        rd.fail(root["interactions"], "interactions",
+                "no interaction for particle materials [" + model.materials[a].name + ", " +
+                    model.materials[b].name + "]");
+    for (size_t w = 0; w < model.walls.size(); ++w)
+      if (!model.has_interaction(a, model.walls[w].material))
+        rd.fail(wall_nodes[w], "walls[" + std::to_string(w) + "].material",
+                "no interaction for particle material '" + model.materials[a].name +
+                    "' with wall material '" + model.materials[model.walls[w].material].name + "'");
+  }
 
   // neighbour search, guards, domain
   double r_max = 0.0;

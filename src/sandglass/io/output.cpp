@@ -206,8 +206,9 @@ void OutputWriter::write_walls(const Model& model, const State& state) const {
                  "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
                  4 * nw, nw);
   for (const PlaneWall& w : model.walls) {
-    const Vec3 n = w.normal;
-    const Vec3 o = wall_point(w, state.time);
+    const WallFrame f = wall_frame(w, state.time);
+    const Vec3 n = f.normal;
+    const Vec3 o = f.point;
     const Vec3 c = centre - dot(centre - o, n) * n;  // projection of the centre on the plane
     const Vec3 ref = std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
     const Vec3 u = cross(n, ref) / norm(cross(n, ref));

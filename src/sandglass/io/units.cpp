@@ -33,6 +33,7 @@ constexpr Unit kUnits[] = {
     {"rpm", 2.0 * std::numbers::pi / 60.0, Dim::angular_velocity},
     {"N", 1.0, Dim::force},           {"mN", 1e-3, Dim::force},
     {"uN", 1e-6, Dim::force},         {"µN", 1e-6, Dim::force},
+    {"rad", 1.0, Dim::angle},         {"deg", std::numbers::pi / 180.0, Dim::angle},
 };
 
 }  // namespace
@@ -49,6 +50,7 @@ const char* dim_name(Dim d) {
     case Dim::acceleration: return "acceleration";
     case Dim::angular_velocity: return "angular velocity";
     case Dim::force: return "force";
+    case Dim::angle: return "angle";
   }
   return "?";
 }

@@ -34,12 +34,21 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
     p.f_adh = d.adhesion_fraction;
     p.delta_adh = d.adhesion == contact::AdhesionModel::none ? 0.0 : d.adhesion_distance;
     p.g_adh = d.adhesion_gravity_earth ? kEarthGravity : norm(model.gravity);
+    // in a centrifuge, `case` means the local centrifugal plus lab gravity at the contact
+    p.g_adh_local = !d.adhesion_gravity_earth && model.has_frame ? 1 : 0;
     model.pairs[d.material_a * n + d.material_b] = p;
     model.pairs[d.material_b * n + d.material_a] = p;
     model.has_pair[d.material_a * n + d.material_b] = 1;
     model.has_pair[d.material_b * n + d.material_a] = 1;
     model.max_adhesion_distance = std::max(model.max_adhesion_distance, p.delta_adh);
   }
+}
+
+WallFrame wall_frame(const PlaneWall& w, double t) {
+  if (!w.is_moving()) return {w.point, w.normal, {}};
+  const motion::Pose pose = motion::pose_at(w.motion, t);
+  return {motion::apply(pose, w.point), motion::apply_direction(pose, w.normal),
+          motion::twist_at(w.motion, t)};
 }
 
 double rayleigh_time(const Material& m, double radius) {

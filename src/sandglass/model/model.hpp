@@ -6,6 +6,8 @@
 
 #include "sandglass/contact/contact_law.hpp"
 #include "sandglass/core/vec3.hpp"
+#include "sandglass/motion/rotating_frame.hpp"
+#include "sandglass/motion/schedule.hpp"
 
 namespace sg {
 
@@ -31,13 +33,22 @@ struct InteractionDef {
   bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
 };
 
-// An infinite plane; the solid is behind the normal. Moves at a constant velocity.
+// An infinite plane; the solid is behind the normal. point and normal are its pose at t = 0;
+// a prescribed motion schedule (motion/schedule.hpp) moves it rigidly.
 struct PlaneWall {
   int material = -1;
   Vec3 point;
   Vec3 normal;  // unit
-  Vec3 velocity;
+  motion::Schedule motion;  // no pieces: the wall stays put
+  bool is_moving() const { return !motion.pieces.empty(); }
 };
+
+// A wall's pose and velocity field at one time.
+struct WallFrame {
+  Vec3 point, normal;
+  motion::Twist twist;  // velocity of the wall's material at x: velocity_of(twist, x)
+};
+WallFrame wall_frame(const PlaneWall& w, double t);
 
 constexpr double kEarthGravity = 9.80665;  // m/s^2
 
@@ -54,6 +65,9 @@ struct Model {
   double max_overlap_fraction = 0.1;   // guard: overlap / smaller radius
   bool has_domain = false;
   Vec3 domain_min, domain_max;
+  // centrifuge: the simulation runs in a frame rotating about an axis (motion/rotating_frame.hpp)
+  bool has_frame = false;
+  motion::RotatingFrame frame;
 
   int n_materials() const { return static_cast<int>(materials.size()); }
   const contact::PairParams& pair(int a, int b) const { return pairs[a * n_materials() + b]; }

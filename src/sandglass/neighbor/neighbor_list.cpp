@@ -37,10 +37,30 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   double max_d2 = 0.0;
 #pragma omp parallel for reduction(max : max_d2) schedule(static) if (n > kMinParallel)
   for (int k = 0; k < n; ++k) max_d2 = std::max(max_d2, norm2(p.x[k] - ws.x_at_build[k]));
-  double wall_shift = 0.0;
-  for (const PlaneWall& w : model.walls)
-    wall_shift = std::max(wall_shift, norm(w.velocity) * (state.time - ws.wall_shift_at_build_time));
-  return std::sqrt(max_d2) + wall_shift > 0.5 * model.skin;
+  if (std::sqrt(max_d2) > 0.5 * model.skin) return true;
+  // a moving plane may sweep towards particles that were far from it at the last build
+  for (size_t w = 0; w < model.walls.size(); ++w) {
+    if (!model.walls[w].is_moving()) continue;
+    const WallFrame b = wall_frame(model.walls[w], ws.build_time);
+    const WallFrame c = wall_frame(model.walls[w], state.time);
+    double approach = 0.0;
+#pragma omp parallel for reduction(max : approach) schedule(static) if (n > kMinParallel)
+    for (int k = 0; k < n; ++k)
+      approach = std::max(approach, dot(ws.x_at_build[k] - b.point, b.normal) -
+                                        dot(p.x[k] - c.point, c.normal));
+    if (approach > 0.5 * model.skin) return true;
+  }
+  return false;
+}
+
+void update_wall_frames(const Model& model, const State& state, Workspace& ws) {
+  const size_t n = model.walls.size();
+  ws.walls_now.resize(n);
+  ws.walls_mid.resize(n);
+  for (size_t w = 0; w < n; ++w) {
+    ws.walls_now[w] = wall_frame(model.walls[w], state.time);
+    ws.walls_mid[w] = wall_frame(model.walls[w], state.time - 0.5 * model.dt);
+  }
 }
 
 void build_gather_index(const State& state, Workspace& ws) {
@@ -98,13 +118,12 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   }
 
   const int n_walls = static_cast<int>(model.walls.size());
-  std::vector<Vec3> wall_pt(n_walls);
-  for (int w = 0; w < n_walls; ++w) wall_pt[w] = wall_point(model.walls[w], state.time);
+  update_wall_frames(model, state, ws);
 
   // visit every candidate of particle i: walls first (j < 0), then particles j > i
   auto visit = [&](int i, auto&& emit) {
     for (int w = 0; w < n_walls; ++w) {
-      const double d = dot(p.x[i] - wall_pt[w], model.walls[w].normal);
+      const double d = dot(p.x[i] - ws.walls_now[w].point, ws.walls_now[w].normal);
       if (d < p.radius[i] + reach) emit(-(w + 1));
     }
     const int64_t cx = ws.cell[3 * i], cy = ws.cell[3 * i + 1], cz = ws.cell[3 * i + 2];
@@ -167,7 +186,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   build_gather_index(state, ws);
 
   ws.x_at_build = p.x;
-  ws.wall_shift_at_build_time = state.time;
+  ws.build_time = state.time;
   ws.has_list = true;
   ++ws.n_rebuilds;
 }

@@ -10,7 +10,8 @@
 
 namespace sg {
 
-// True when some particle or wall moved more than skin/2 since the last rebuild.
+// True when some particle moved more than skin/2 since the last rebuild, or came more than
+// skin/2 closer to a moving wall.
 bool needs_rebuild(const Model& model, const State& state, const Workspace& ws);
 
 // Rebuild state.contacts (keeping history of surviving pairs) and the gather index in ws.
@@ -19,7 +20,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws);
 // Index of each particle's contacts for the force gather (from the sorted contact list).
 void build_gather_index(const State& state, Workspace& ws);
 
-// Current point of plane wall w (walls move at constant velocity).
-inline Vec3 wall_point(const PlaneWall& w, double time) { return w.point + time * w.velocity; }
+// Wall poses at state.time (and at the middle of the step that ended there) into ws.
+void update_wall_frames(const Model& model, const State& state, Workspace& ws);
 
 }  // namespace sg

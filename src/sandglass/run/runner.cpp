@@ -86,7 +86,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
     k.base_dir = c.base_dir;
     k.state = state;
     k.x_at_build = ws.x_at_build;
-    k.build_time = ws.wall_shift_at_build_time;
+    k.build_time = ws.build_time;
     k.n_rebuilds = ws.n_rebuilds;
     k.output = writer.position();
     write_checkpoint(ckpt_path, k);
@@ -176,7 +176,7 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
   c.state = std::move(k.state);
   Workspace ws;
   ws.x_at_build = std::move(k.x_at_build);
-  ws.wall_shift_at_build_time = k.build_time;
+  ws.build_time = k.build_time;
   ws.n_rebuilds = k.n_rebuilds;
   ws.has_list = true;
   build_gather_index(c.state, ws);

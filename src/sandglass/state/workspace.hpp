@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sandglass/core/vec3.hpp"
+#include "sandglass/model/model.hpp"
 
 namespace sg {
 
@@ -15,7 +16,9 @@ struct Workspace {
   std::vector<int> bucket_particle;  // particles ordered by bucket
   std::vector<int> count;            // per-particle candidate counts
   std::vector<Vec3> x_at_build;      // positions at the last rebuild
-  double wall_shift_at_build_time = 0.0;  // time of the last rebuild (walls move with time)
+  double build_time = 0.0;           // time of the last rebuild
+  std::vector<WallFrame> walls_now;  // wall poses at the current time
+  std::vector<WallFrame> walls_mid;  // at the middle of the last step (moves springs)
   bool has_list = false;
   int64_t n_rebuilds = 0;
 

@@ -200,7 +200,7 @@ TEST(CaseFile, MinimalCaseParses) {
   EXPECT_DOUBLE_EQ(m.walls[0].point.z, 0.0);
   EXPECT_DOUBLE_EQ(m.walls[0].normal.x, 0.0);
   EXPECT_DOUBLE_EQ(m.walls[0].normal.z, 1.0);
-  EXPECT_DOUBLE_EQ(m.walls[0].velocity.z, 0.0);
+  EXPECT_FALSE(m.walls[0].is_moving());
 
   // output and defaults of the absent keys
   EXPECT_EQ(c.output.directory, "out");
@@ -382,7 +382,8 @@ TEST(CaseFile, WallVelocityAndNormalisedNormal) {
   const PlaneWall& w = c.model.walls[0];
   EXPECT_DOUBLE_EQ(w.normal.x, 0.6);
   EXPECT_DOUBLE_EQ(w.normal.z, 0.8);
-  EXPECT_DOUBLE_EQ(w.velocity.z, 5e-3);
+  EXPECT_DOUBLE_EQ(wall_frame(w, 0.5e-3).twist.velocity.z, 5e-3);
+  EXPECT_DOUBLE_EQ(wall_frame(w, 0.5e-3).point.z, 2.5e-6);
 }
 
 TEST(CaseFile, DomainSkinGuards) {

@@ -37,8 +37,8 @@ std::vector<Pair> brute_force_pairs(const Model& model, const State& s) {
   const int n = static_cast<int>(p.size());
   for (int i = 0; i < n; ++i) {
     for (int w = 0; w < static_cast<int>(model.walls.size()); ++w) {
-      const PlaneWall& wall = model.walls[w];
-      if (dot(p.x[i] - wall_point(wall, s.time), wall.normal) < p.radius[i] + reach)
+      const WallFrame wall = wall_frame(model.walls[w], s.time);
+      if (dot(p.x[i] - wall.point, wall.normal) < p.radius[i] + reach)
         out.emplace_back(i, -(w + 1));
     }
     for (int j = i + 1; j < n; ++j) {
@@ -205,7 +205,10 @@ TEST(NeighborList, FindsPairsAtPositiveGapBelowAdhesionDistance) {
 TEST(NeighborList, NeedsRebuildAfterHalfSkin) {
   Model model;
   model.skin = 0.2e-3;
-  model.walls.push_back({0, {0, 0, 0}, {0, 0, 1}, {0, 0, 1e-3}});  // floor rising at 1 mm/s
+  // floor rising at 1 mm/s
+  model.walls.push_back({0, {0, 0, 0}, {0, 0, 1},
+                         motion::make_schedule({motion::Segment::translate(
+                             0.0, 1e3, {0, 0, 1e-3}, motion::Frame::world)})});
   State s;
   s.particles.add(0, 1e-3, kDensity, {0, 0, 1e-3}, {}, {});
   s.particles.add(0, 1e-3, kDensity, {2e-3, 0, 1e-3}, {}, {});
