@@ -232,6 +232,21 @@ void step(const Model& model, State& state, Workspace& ws) {
   if (n_nan > 0) fail_state(model, state);
 }
 
+std::vector<WallLoad> wall_loads(const Model& model, const State& state, const Workspace& ws) {
+  std::vector<WallLoad> loads(model.walls.size());
+  const Contacts& cs = state.contacts;
+  const Particles& p = state.particles;
+  for (size_t k = 0; k < cs.size() && k < ws.force.size(); ++k) {
+    if (cs.j[k] >= 0) continue;
+    const int w = -(cs.j[k] + 1);
+    const Vec3 arm = p.x[cs.i[k]] - ws.walls_now[w].point;
+    // the reaction of the particle's contact force and torque (torque_i is about its centre)
+    loads[w].force -= ws.force[k];
+    loads[w].torque -= cross(arm, ws.force[k]) + ws.torque_i[k];
+  }
+  return loads;
+}
+
 Energies energies(const Model& model, const State& state) {
   Energies e;
   const Particles& p = state.particles;

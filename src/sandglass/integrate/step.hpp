@@ -21,6 +21,14 @@ void initialize(const Model& model, State& state, Workspace& ws);
 // Advance by model.dt. Throws RunError with a diagnosis when the state goes bad.
 void step(const Model& model, State& state, Workspace& ws);
 
+// Total load of the particles on each wall: force, and torque about the wall's current
+// reference point (PlaneWall::point carried by its motion).
+struct WallLoad {
+  Vec3 force;   // N
+  Vec3 torque;  // N m
+};
+std::vector<WallLoad> wall_loads(const Model& model, const State& state, const Workspace& ws);
+
 struct Energies {
   double kinetic = 0.0;      // translational + rotational (J)
   double potential = 0.0;    // -m g.x (J)

@@ -646,7 +646,8 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
 
   // output
   if (const YAML::Node o = root["output"]; o.IsDefined()) {
-    rd.check_keys(o, "output", {"directory", "interval", "particles_csv", "contacts_csv", "vtk"});
+    rd.check_keys(o, "output",
+                  {"directory", "interval", "particles_csv", "contacts_csv", "walls_csv", "vtk"});
     if (o["directory"].IsDefined()) c.output.directory = rd.text(o, "output", "directory");
     c.output.interval = rd.number_or(o, "output", "interval", Dim::time, 0.0);
     if (o["interval"].IsDefined())
@@ -655,7 +656,9 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
     c.output.particles_csv = rd.flag_or(o, "output", "particles_csv", c.output.particles_csv);
     c.output.contacts_csv = rd.flag_or(o, "output", "contacts_csv", c.output.contacts_csv);
     c.output.vtk = rd.flag_or(o, "output", "vtk", c.output.vtk);
+    c.output.walls_csv = rd.flag_or(o, "output", "walls_csv", c.output.walls_csv);
   }
+  if (model.walls.empty()) c.output.walls_csv = false;
   if (c.output.interval <= 0.0) c.output.interval = std::max(model.t_end / 100.0, model.dt);
   if (const YAML::Node k = root["checkpoint"]; k.IsDefined()) {
     rd.check_keys(k, "checkpoint", {"interval", "enabled"});

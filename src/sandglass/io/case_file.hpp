@@ -15,6 +15,7 @@ struct OutputDef {
   bool particles_csv = true;
   bool contacts_csv = true;
   bool vtk = true;
+  bool walls_csv = true;
   double checkpoint_interval = 0.0;  // s of simulated time between checkpoints; 0 = t_end / 10
   bool checkpoint = true;
 };

@@ -109,6 +109,12 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.pod(c.output.n_records);
   o.pod(c.output.particles_csv_bytes);
   o.pod(c.output.contacts_csv_bytes);
+  o.pod(c.output.walls_csv_bytes);
+  o.pod<uint64_t>(c.output.wall_files.size());
+  for (const auto& [t, name] : c.output.wall_files) {
+    o.pod(t);
+    o.str(name);
+  }
   o.pod<uint64_t>(c.output.vtu_files.size());
   for (const auto& [t, name] : c.output.vtu_files) {
     o.pod(t);
@@ -197,6 +203,12 @@ Checkpoint read_checkpoint(const std::string& path) {
   c.output.n_records = in.pod<uint64_t>();
   c.output.particles_csv_bytes = in.pod<uint64_t>();
   c.output.contacts_csv_bytes = in.pod<uint64_t>();
+  c.output.walls_csv_bytes = in.pod<uint64_t>();
+  const uint64_t n_wall_files = in.pod<uint64_t>();
+  for (uint64_t q = 0; q < n_wall_files; ++q) {
+    const double t = in.pod<double>();
+    c.output.wall_files.emplace_back(t, in.str());
+  }
   const uint64_t n_vtu = in.pod<uint64_t>();
   for (uint64_t q = 0; q < n_vtu; ++q) {
     const double t = in.pod<double>();

@@ -21,6 +21,8 @@ struct OutputPosition {
   uint64_t n_records = 0;
   uint64_t particles_csv_bytes = 0;
   uint64_t contacts_csv_bytes = 0;
+  uint64_t walls_csv_bytes = 0;
+  std::vector<std::pair<double, std::string>> wall_files;
   std::vector<std::pair<double, std::string>> vtu_files;
 };
 

@@ -60,16 +60,21 @@ OutputWriter::OutputWriter(std::string directory, const OutputDef& def,
     contacts_ = open_csv(dir_ + "/contacts.csv.part",
                          "time,i,j,overlap,normal_force,tangential_force\n",
                          resume ? &resume->contacts_csv_bytes : nullptr);
+  if (def_.walls_csv)
+    walls_ = open_csv(dir_ + "/walls.csv.part", "time,wall,fx,fy,fz,tx,ty,tz,x,y,z\n",
+                      resume ? &resume->walls_csv_bytes : nullptr);
   if (def_.vtk) fs::create_directories(dir_ + "/vtk", ec);
   if (resume) {
     n_records_ = resume->n_records;
     vtu_files_ = resume->vtu_files;
+    wall_files_ = resume->wall_files;
   }
 }
 
 OutputWriter::~OutputWriter() {
   if (particles_) std::fclose(particles_);
   if (contacts_) std::fclose(contacts_);
+  if (walls_) std::fclose(walls_);
 }
 
 OutputPosition OutputWriter::position() const {
@@ -77,12 +82,15 @@ OutputPosition OutputWriter::position() const {
   pos.n_records = n_records_;
   if (particles_) pos.particles_csv_bytes = static_cast<uint64_t>(std::ftell(particles_));
   if (contacts_) pos.contacts_csv_bytes = static_cast<uint64_t>(std::ftell(contacts_));
+  if (walls_) pos.walls_csv_bytes = static_cast<uint64_t>(std::ftell(walls_));
   pos.vtu_files = vtu_files_;
+  pos.wall_files = wall_files_;
   return pos;
 }
 
 void OutputWriter::finish() {
-  for (auto [file, name] : {std::pair{&particles_, "particles.csv"}, {&contacts_, "contacts.csv"}}) {
+  for (auto [file, name] : {std::pair{&particles_, "particles.csv"}, {&contacts_, "contacts.csv"},
+                            {&walls_, "walls.csv"}}) {
     if (!*file) continue;
     std::fflush(*file);
     ::fsync(fileno(*file));
@@ -92,7 +100,8 @@ void OutputWriter::finish() {
   }
 }
 
-void OutputWriter::record(const Model& model, const State& state) {
+void OutputWriter::record(const Model& model, const State& state,
+                          const std::vector<WallLoad>& loads) {
   const Particles& p = state.particles;
   const double t = state.time;
   if (particles_) {
@@ -118,9 +127,24 @@ void OutputWriter::record(const Model& model, const State& state) {
     std::fwrite(b.data(), 1, b.size(), contacts_);
     std::fflush(contacts_);
   }
+  if (walls_) {
+    fmt::memory_buffer b;
+    for (size_t w = 0; w < loads.size(); ++w) {
+      const Vec3 f = loads[w].force, tq = loads[w].torque;
+      const Vec3 o = wall_frame(model.walls[w], t).point;
+      fmt::format_to(std::back_inserter(b),
+                     "{:.14g},{},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},"
+                     "{:.14g}\n",
+                     t, w, f.x, f.y, f.z, tq.x, tq.y, tq.z, o.x, o.y, o.z);
+    }
+    std::fwrite(b.data(), 1, b.size(), walls_);
+    std::fflush(walls_);
+  }
   if (def_.vtk) {
     write_vtu(model, state);
-    if (vtu_files_.size() == 1) write_walls(model, state);
+    const bool moving = std::any_of(model.walls.begin(), model.walls.end(),
+                                    [](const PlaneWall& w) { return w.is_moving(); });
+    if (moving || vtu_files_.size() == 1) write_walls(model, state, moving);
   }
   ++n_records_;
 }
@@ -171,20 +195,22 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
   const std::string name = fmt::format("vtk/particles_{:06d}.vtu", n_records_);
   write_file_atomic(dir_ + "/" + name, std::string(b.data(), b.size()));
   vtu_files_.emplace_back(state.time, name);
-  write_pvd();
+  write_pvd(dir_ + "/particles.pvd", vtu_files_);
 }
 
-void OutputWriter::write_pvd() const {
+void OutputWriter::write_pvd(const std::string& path,
+                             const std::vector<std::pair<double, std::string>>& files) {
   std::string s =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-  for (const auto& [t, name] : vtu_files_)
+  for (const auto& [t, name] : files)
     s += fmt::format("<DataSet timestep=\"{:.14g}\" part=\"0\" file=\"{}\"/>\n", t, name);
   s += "</Collection>\n</VTKFile>\n";
-  write_file_atomic(dir_ + "/particles.pvd", s);
+  write_file_atomic(path, s);
 }
 
-// Each plane as a square patch around the particles' initial extent, for viewing.
-void OutputWriter::write_walls(const Model& model, const State& state) const {
+// Each plane as a square patch around the particles' extent, for viewing: walls.vtp once, or a
+// vtk/walls_NNNNNN.vtp per record with a walls.pvd series when walls move.
+void OutputWriter::write_walls(const Model& model, const State& state, bool series) {
   const Particles& p = state.particles;
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (size_t q = 0; q < p.size(); ++q) {
@@ -227,7 +253,14 @@ void OutputWriter::write_walls(const Model& model, const State& state) const {
                       "format=\"ascii\">\n");
   for (size_t w = 0; w < nw; ++w) fmt::format_to(out, "{}\n", w);
   fmt::format_to(out, "</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n");
-  write_file_atomic(dir_ + "/walls.vtp", std::string(b.data(), b.size()));
+  if (!series) {
+    write_file_atomic(dir_ + "/walls.vtp", std::string(b.data(), b.size()));
+    return;
+  }
+  const std::string name = fmt::format("vtk/walls_{:06d}.vtp", wall_files_.size());
+  write_file_atomic(dir_ + "/" + name, std::string(b.data(), b.size()));
+  wall_files_.emplace_back(state.time, name);
+  write_pvd(dir_ + "/walls.pvd", wall_files_);
 }
 
 void OutputWriter::write_summary(const RunSummary& s) const {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sandglass/io/case_file.hpp"
+#include "sandglass/integrate/step.hpp"
 #include "sandglass/io/checkpoint.hpp"
 
 namespace sg {
@@ -37,7 +38,7 @@ class OutputWriter {
   OutputWriter(const OutputWriter&) = delete;
   OutputWriter& operator=(const OutputWriter&) = delete;
 
-  void record(const Model& model, const State& state);
+  void record(const Model& model, const State& state, const std::vector<WallLoad>& loads);
   void write_summary(const RunSummary& s) const;
   OutputPosition position() const;
   // Close the CSV files and give them their final names.
@@ -47,13 +48,16 @@ class OutputWriter {
 
  private:
   void write_vtu(const Model& model, const State& state);
-  void write_pvd() const;
-  void write_walls(const Model& model, const State& state) const;
+  static void write_pvd(const std::string& path,
+                        const std::vector<std::pair<double, std::string>>& files);
+  void write_walls(const Model& model, const State& state, bool series);
 
   std::string dir_;
   OutputDef def_;
   std::FILE* particles_ = nullptr;
   std::FILE* contacts_ = nullptr;
+  std::FILE* walls_ = nullptr;
+  std::vector<std::pair<double, std::string>> wall_files_;
   std::vector<std::pair<double, std::string>> vtu_files_;
   size_t n_records_ = 0;
 };

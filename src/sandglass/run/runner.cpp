@@ -103,11 +103,12 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
   try {
     if (fresh) {
       initialize(model, state, ws);
-      writer.record(model, state);
+      writer.record(model, state, wall_loads(model, state, ws));
     }
     for (int64_t s = state.step + 1; s <= n_steps; ++s) {
       step(model, state, ws);
-      if (s % record_every == 0 || s == n_steps) writer.record(model, state);
+      if (s % record_every == 0 || s == n_steps)
+        writer.record(model, state, wall_loads(model, state, ws));
       if (s % ckpt_every == 0 && s != n_steps) checkpoint();
       if (options.stop && *options.stop) {
         checkpoint();
