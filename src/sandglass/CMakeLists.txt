@@ -15,6 +15,11 @@ add_library(sandglass
   io/checkpoint.cpp
   run/runner.cpp
   motion/schedule.cpp
+  geometry/triangle_mesh.cpp
+  geometry/stl_reader.cpp
+  geometry/mesh_query.cpp
+  geometry/primitives.cpp
+  geometry/hourglass.cpp
 )
 add_library(sandglass::sandglass ALIAS sandglass)
 target_compile_features(sandglass PUBLIC cxx_std_20)

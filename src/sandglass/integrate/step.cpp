@@ -165,6 +165,12 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
          << "step too large for the stiffness.";
       throw RunError(os.str());
     }
+    if (norm(v) > model.max_speed) {
+      os << "particle " << q << " reached " << norm(v) << " m/s (guards.max_speed "
+         << model.max_speed << " m/s): kinetic energy grew without a source. Likely cause: a "
+         << "time step too large for the stiffness, or particles placed overlapping.";
+      throw RunError(os.str());
+    }
     if (model.has_domain && (x.x < model.domain_min.x || x.y < model.domain_min.y ||
                              x.z < model.domain_min.z || x.x > model.domain_max.x ||
                              x.y > model.domain_max.y || x.z > model.domain_max.z)) {
@@ -222,14 +228,17 @@ void step(const Model& model, State& state, Workspace& ws) {
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
   compute_forces(model, state, ws, true);
   int n_nan = 0;
-#pragma omp parallel for reduction(+ : n_nan) schedule(static) if (n > kMinParallel)
+  double v2_max = 0.0;
+#pragma omp parallel for reduction(+ : n_nan) reduction(max : v2_max) schedule(static) \
+    if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     p.v[q] += (h / p.mass[q]) * p.f[q];
     p.w[q] += (h / p.inertia[q]) * p.torque[q];
     const Vec3 v = p.v[q];
     if (!std::isfinite(v.x + v.y + v.z)) ++n_nan;
+    v2_max = std::max(v2_max, norm2(v));
   }
-  if (n_nan > 0) fail_state(model, state);
+  if (n_nan > 0 || v2_max > model.max_speed * model.max_speed) fail_state(model, state);
 }
 
 std::vector<WallLoad> wall_loads(const Model& model, const State& state, const Workspace& ws) {

@@ -621,7 +621,9 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
     require(rd, model.skin > 0.0, nb["skin"], "neighbor.skin", "must be > 0");
   }
   if (const YAML::Node g = root["guards"]; g.IsDefined()) {
-    rd.check_keys(g, "guards", {"max_overlap_fraction"});
+    rd.check_keys(g, "guards", {"max_overlap_fraction", "max_speed"});
+    model.max_speed = rd.number_or(g, "guards", "max_speed", Dim::velocity, model.max_speed);
+    require(rd, model.max_speed > 0.0, g["max_speed"], "guards.max_speed", "must be > 0");
     model.max_overlap_fraction =
         rd.number_or(g, "guards", "max_overlap_fraction", Dim::none, model.max_overlap_fraction);
     require(rd, model.max_overlap_fraction > 0.0 && model.max_overlap_fraction <= 1.0,

@@ -63,6 +63,7 @@ struct Model {
   double skin = 0.0;   // Verlet skin (m)
   double max_adhesion_distance = 0.0;  // largest delta_adh of any pair (m)
   double max_overlap_fraction = 0.1;   // guard: overlap / smaller radius
+  double max_speed = 100.0;            // guard: m/s; beyond it energy grew without a source
   bool has_domain = false;
   Vec3 domain_min, domain_max;
   // centrifuge: the simulation runs in a frame rotating about an axis (motion/rotating_frame.hpp)
