@@ -629,6 +629,11 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
     require(rd, model.max_overlap_fraction > 0.0 && model.max_overlap_fraction <= 1.0,
             g["max_overlap_fraction"], "guards.max_overlap_fraction", "must be in (0, 1]");
   }
+  for (size_t q = 0; q < p.size(); ++q)
+    if (norm(p.v[q]) > model.max_speed)
+      rd.fail(root["guards"].IsDefined() ? root["guards"] : root, "guards.max_speed",
+              "particle " + std::to_string(q) + " starts at " + fmt_num(norm(p.v[q])) +
+                  " m/s, above the speed guard " + fmt_num(model.max_speed) + " m/s");
   if (const YAML::Node d = root["domain"]; d.IsDefined()) {
     rd.check_keys(d, "domain", {"min", "max"});
     if (!d["min"].IsDefined()) rd.fail(d, "domain.min", "missing required key");
