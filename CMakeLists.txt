@@ -31,6 +31,11 @@ if(SANDGLASS_SANITIZE)
   target_link_options(sandglass_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(SANDGLASS_BUILD_FUZZ)
+  # coverage feedback and sanitizers for everything the fuzz targets reach
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_subdirectory(src/sandglass)
 add_subdirectory(apps/sandglass)
 

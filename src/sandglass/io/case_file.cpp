@@ -16,6 +16,11 @@
 namespace sg {
 namespace {
 
+// yaml-cpp throws on Type() of a missing key's node; these are safe on any node.
+bool is_seq(const YAML::Node& n) { return n.IsDefined() && n.IsSequence(); }
+bool is_map(const YAML::Node& n) { return n.IsDefined() && n.IsMap(); }
+bool is_scalar(const YAML::Node& n) { return n.IsDefined() && n.IsScalar(); }
+
 // Reads one YAML document with file/line/key context for every error.
 class Reader {
  public:
@@ -28,10 +33,10 @@ class Reader {
   }
 
   void expect_map(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsMap()) fail(n, key, "expected a mapping of keys");
+    if (!is_map(n)) fail(n, key, "expected a mapping of keys");
   }
   void expect_seq(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence()) fail(n, key, "expected a list");
+    if (!is_seq(n)) fail(n, key, "expected a list");
   }
 
   // Keys of map n must be scalars and unique (YAML itself lets a repeated key pass silently).
@@ -39,7 +44,7 @@ class Reader {
     expect_map(n, path.empty() ? "(top level)" : path);
     std::set<std::string> seen;
     for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) fail(kv.first, path.empty() ? "(key)" : path, "a key must be a plain name");
+      if (!is_scalar(kv.first)) fail(kv.first, path.empty() ? "(key)" : path, "a key must be a plain name");
       const std::string k = kv.first.Scalar();
       if (!seen.insert(k).second) fail(kv.first, join(path, k), "key given twice");
     }
@@ -65,7 +70,7 @@ class Reader {
   }
 
   double scalar(const YAML::Node& v, const std::string& key, Dim dim) const {
-    if (!v.IsScalar()) fail(v, key, std::string("expected a ") + dim_name(dim) + " value");
+    if (!is_scalar(v)) fail(v, key, std::string("expected a ") + dim_name(dim) + " value");
     std::string why;
     const auto q = parse_quantity(v.Scalar(), dim, why);
     if (!q) fail(v, key, why);
@@ -84,7 +89,7 @@ class Reader {
   }
 
   Vec3 vec3(const YAML::Node& v, const std::string& key, Dim dim) const {
-    if (!v.IsSequence() || v.size() != 3) fail(v, key, "expected a list of 3 numbers [x, y, z]");
+    if (!is_seq(v) || v.size() != 3) fail(v, key, "expected a list of 3 numbers [x, y, z]");
     return {scalar(v[0], key, dim), scalar(v[1], key, dim), scalar(v[2], key, dim)};
   }
   Vec3 vec3_or(const YAML::Node& parent, const std::string& path, const char* key, Dim dim,
@@ -96,14 +101,14 @@ class Reader {
   std::string text(const YAML::Node& parent, const std::string& path, const char* key) const {
     const YAML::Node v = parent[key];
     if (!v.IsDefined()) fail(parent, join(path, key), "missing required key");
-    if (!v.IsScalar()) fail(v, join(path, key), "expected a text value");
+    if (!is_scalar(v)) fail(v, join(path, key), "expected a text value");
     return v.Scalar();
   }
   bool flag_or(const YAML::Node& parent, const std::string& path, const char* key,
                bool fallback) const {
     const YAML::Node v = parent[key];
     if (!v.IsDefined()) return fallback;
-    if (v.IsScalar()) {
+    if (is_scalar(v)) {
       const std::string s = v.Scalar();
       if (s == "true" || s == "yes" || s == "on") return true;
       if (s == "false" || s == "no" || s == "off") return false;
@@ -115,7 +120,7 @@ class Reader {
     const YAML::Node v = parent[key];
     if (!v.IsDefined()) return fallback;
     try {
-      if (v.IsScalar()) return v.as<int64_t>();
+      if (is_scalar(v)) return v.as<int64_t>();
     } catch (const YAML::Exception&) {
     }
     fail(v, join(path, key), "expected a whole number");
@@ -200,7 +205,7 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
                    "adhesion"});
     InteractionDef d;
     const YAML::Node pair = it["materials"];
-    if (!pair.IsSequence() || pair.size() != 2 || !pair[0].IsScalar() || !pair[1].IsScalar())
+    if (!is_seq(pair) || pair.size() != 2 || !is_scalar(pair[0]) || !is_scalar(pair[1]))
       rd.fail(pair.IsDefined() ? pair : it, path + ".materials",
               "expected a list of two material names");
     d.material_a = material_index(rd, model, pair[0], path + ".materials", pair[0].Scalar());
@@ -416,7 +421,7 @@ void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Par
   for (size_t q = 0; q < p.size(); ++q)
     t_rayleigh = std::min(t_rayleigh, rayleigh_time(model.materials[p.material[q]], p.radius[q]));
   const YAML::Node st = t["step"];
-  const bool is_auto = !st.IsDefined() || (st.IsScalar() && st.Scalar() == "auto");
+  const bool is_auto = !st.IsDefined() || (is_scalar(st) && st.Scalar() == "auto");
   if (is_auto) {
     if (p.size() == 0)
       rd.fail(st.IsDefined() ? st : t, "time.step", "'auto' needs at least one particle");
@@ -580,7 +585,7 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   c.file = file;
   c.base_dir = base_dir;
   Model& model = c.model;
-  if (!root.IsMap()) rd.fail(root, "(top level)", "a case file is a mapping of keys");
+  if (!is_map(root)) rd.fail(root, "(top level)", "a case file is a mapping of keys");
   rd.check_keys(root, "",
                 {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
                  "output", "domain", "neighbor", "guards", "checkpoint", "frame"});

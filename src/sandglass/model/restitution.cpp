@@ -10,7 +10,8 @@ namespace {
 // S_n = 2 E* sqrt(R* x) = 1.5 sqrt(x), and the dashpot is gamma sqrt(1.5) x^(1/4) x'.
 double accel(double x, double v, double c) {
   if (x <= 0.0) return 0.0;
-  const double f = std::pow(x, 1.5) + c * std::pow(x, 0.25) * v;
+  const double sx = std::sqrt(x);
+  const double f = x * sx + c * std::sqrt(sx) * v;  // x^(3/2) + c x^(1/4) v
   return f > 0.0 ? -f : 0.0;
 }
 
@@ -18,8 +19,9 @@ double accel(double x, double v, double c) {
 
 double restitution_for_normal_damping(double gamma_n) {
   const double c = gamma_n * std::sqrt(1.5);
-  // contact time of the undamped impact is 2.94328 (15/16)^(2/5) = 2.8; RK4 at 2e-4 resolves
-  // e to about 1e-7 (checked against 2.5e-5 in tests/unit/model/restitution_test.cpp)
+  // contact time of the undamped impact is 2.94328 (15/16)^(2/5) = 2.8. RK4 at 2e-4 gives e to
+  // about 5e-7 (the x^(1/4) dashpot at first touch limits the order to ~1.25; checked against a
+  // step of 2.5e-5), far inside the 0.005 the calibration must meet.
   const double dt = 2.0e-4;
   double x = 0.0, v = 1.0;
   for (int step = 0; step < 10000000; ++step) {
@@ -43,16 +45,35 @@ double restitution_for_normal_damping(double gamma_n) {
 
 double normal_damping_for_restitution(double e) {
   if (e >= 1.0) return 0.0;
+  // bracket, then the Illinois variant of regula falsi on e(gamma) - e: e falls monotonically
+  // with gamma, and about ten forward solves reach 1e-10
   double lo = 0.0, hi = 1.0;
-  while (restitution_for_normal_damping(hi) > e) hi *= 2.0;
-  for (int it = 0; it < 60 && hi - lo > 1e-9 * hi; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (restitution_for_normal_damping(mid) > e)
-      lo = mid;
-    else
-      hi = mid;
+  double f_lo = 1.0 - e, f_hi = restitution_for_normal_damping(hi) - e;
+  while (f_hi > 0.0) {
+    lo = hi;
+    f_lo = f_hi;
+    hi *= 2.0;
+    f_hi = restitution_for_normal_damping(hi) - e;
   }
-  return 0.5 * (lo + hi);
+  int side = 0;
+  double x = hi;
+  for (int it = 0; it < 100 && hi - lo > 1e-10 * hi; ++it) {
+    x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    const double f = restitution_for_normal_damping(x) - e;
+    if (f == 0.0) return x;
+    if (f > 0.0) {
+      lo = x;
+      f_lo = f;
+      if (side == -1) f_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = x;
+      f_hi = f;
+      if (side == 1) f_lo *= 0.5;
+      side = 1;
+    }
+  }
+  return x;
 }
 
 double tangential_damping_for_restitution(double e) {
