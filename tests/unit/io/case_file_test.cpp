@@ -848,6 +848,12 @@ TEST(CaseFileErrors, ModelNoneTakesNoOtherKeys) {
                      "interactions[0].rolling", 10);
 }
 
+// Found by fuzzing (fuzz/case_file_fuzz.cpp): a list entry without a required key made yaml-cpp
+// throw InvalidNode instead of an InputError naming the key.
+TEST(CaseFileErrors, FuzzRegressionEntryWithoutRequiredKey) {
+  EXPECT_INPUT_ERROR(with(kBase, "  - materials: [alumina, alumina]\n", "  - restitution: 0.5\n  - materials: [alumina, alumina]\n"), "interactions[0].materials", 6);
+}
+
 TEST(CaseFile, HugeNormalIsNormalised) {
   const Case c = load(with(kBase, "normal: [0, 0, 1]", "normal: [1e200, 1e200, 0]"));
   EXPECT_NEAR(c.model.walls[0].normal.x, std::sqrt(0.5), 1e-15);
