@@ -38,3 +38,12 @@ sandglass_test(motion_tests unit
   unit/motion/schedule_test.cpp
   unit/motion/rotating_frame_test.cpp
 )
+sandglass_test(geometry_tests unit
+  unit/geometry/sphere_triangle_test.cpp
+  unit/geometry/mesh_contact_test.cpp
+  unit/geometry/triangle_mesh_test.cpp
+  unit/geometry/stl_reader_test.cpp
+  unit/geometry/primitives_test.cpp
+  unit/geometry/hourglass_test.cpp
+)
+sandglass_test(physics_motion_tests physics physics/moving_walls_test.cpp physics/centrifuge_test.cpp)

@@ -13,7 +13,9 @@ struct Aabb {
 };
 
 // True when the box holds no point (lo > hi on some axis).
-SG_HD inline bool is_empty(const Aabb& b) { return b.lo.x > b.hi.x || b.lo.y > b.hi.y || b.lo.z > b.hi.z; }
+SG_HD inline bool is_empty(const Aabb& b) {
+  return b.lo.x > b.hi.x || b.lo.y > b.hi.y || b.lo.z > b.hi.z;
+}
 
 // The box grown to hold the point p.
 SG_HD inline Aabb grown(Aabb b, Vec3 p) {

@@ -107,8 +107,8 @@ double hourglass_mesh_volume(const HourglassDef& d) {
 TriangleMesh make_hourglass(const HourglassDef& d) {
   if (const auto problem = check_hourglass(d))
     throw std::invalid_argument("hourglass " + problem->key + ": " + problem->reason);
-  if (!d.axisymmetric) return extrude_outline(hourglass_outline(d), -0.5 * d.thickness,
-                                              0.5 * d.thickness);
+  if (!d.axisymmetric)
+    return extrude_outline(hourglass_outline(d), -0.5 * d.thickness, 0.5 * d.thickness);
   std::vector<Point2> prof = right_half(d);
   prof.insert(prof.begin(), Point2{0.0, prof.front().z});
   prof.push_back({0.0, prof.back().z});

@@ -35,7 +35,7 @@ struct HourglassDef {
   double throat_width = 6e-3;           // w: throat width or diameter, < W (m)
   double throat_length = 2e-3;          // L_t: straight throat, >= 0 (0: a sharp edge) (m)
   bool axisymmetric = false;
-  int segments = 48;                    // around the axis when axisymmetric, >= 3
+  int segments = 48;  // around the axis when axisymmetric, >= 3
 };
 
 // A problem with a definition: the member's name and what is wrong with it.

@@ -37,10 +37,11 @@
 //     delta_k = min(R - d_k, min_a h_ka),
 // so it starts from zero when it is switched on and ends at zero when it is switched off, and a
 // crease of vanishing angle tends to the flat result (one contact). Measured on the 1 degree
-// crease at delta = 1e-3 R (mesh_contact_test): largest force step 100% of F without, 1.6% with. For separate faces the cap does not bind: in a 90 degree corner h ~ R, at
-// 150 degrees h ~ 0.13 R, against overlaps of a few 1e-3 R. What remains is a tilt by phi of the
-// two normals when the nearer contact changes sides at the crease bisector (magnitudes continuous),
-// bounded by F phi with phi < sqrt(2 delta / R) where the cap binds.
+// crease at delta = 1e-3 R (mesh_contact_test): largest force step 100% of F without, 1.6% with.
+// For separate faces the cap does not bind: in a 90 degree corner h ~ R, at 150 degrees h ~ 0.13 R,
+// against overlaps of a few 1e-3 R. What remains is a tilt by phi of the two normals when the
+// nearer contact changes sides at the crease bisector (magnitudes continuous), bounded by F phi
+// with phi < sqrt(2 delta / R) where the cap binds.
 //
 // Capacity: at most kMaxMeshContacts = 4 contacts per sphere and mesh (a sphere in the corner of a
 // box has 3). The 4 nearest are kept; is_truncated says a fifth distinct contact was dropped.
@@ -64,8 +65,8 @@ struct MeshCandidate {
 };
 
 struct MeshContactOptions {
-  double eps = 1e-6;          // tolerance of the tangent-plane test, relative to R (-)
-  bool cap_shadowed = true;   // cap later overlaps by their height above nearer tangent planes
+  double eps = 1e-6;         // tolerance of the tangent-plane test, relative to R (-)
+  bool cap_shadowed = true;  // cap later overlaps by their height above nearer tangent planes
 };
 
 struct MeshContact {

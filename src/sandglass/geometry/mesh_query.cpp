@@ -7,8 +7,8 @@ namespace sg::geometry {
 
 // Closest point of triangle t to c, as a candidate.
 MeshCandidate mesh_candidate(const TriangleMesh& mesh, int t, Vec3 c) {
-  return mesh_candidate(c, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2),
-                        mesh.normals[t], t);
+  return mesh_candidate(c, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2), mesh.normals[t],
+                        t);
 }
 
 // Candidates computed once, then selected.

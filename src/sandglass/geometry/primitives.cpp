@@ -14,7 +14,9 @@ namespace {
 using Tri = std::array<int, 3>;
 
 // True when both coordinates are finite.
-bool is_finite(Point2 p) { return std::isfinite(p.u) && std::isfinite(p.z); }
+bool is_finite(Point2 p) {
+  return std::isfinite(p.u) && std::isfinite(p.z);
+}
 
 // 2D cross product (b - a) x (c - a) in the (u, z) plane.
 double cross2(Point2 a, Point2 b, Point2 c) {
@@ -85,11 +87,11 @@ TriangleMesh make_box(Vec3 lo, Vec3 hi, bool is_open_top) {
   for (int c = 0; c < 8; ++c)
     v[c] = {(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z};
   std::vector<Tri> t;
-  add_quad(t, 0, 2, 3, 1);  // z = lo (-z)
-  add_quad(t, 0, 1, 5, 4);  // y = lo (-y)
-  add_quad(t, 1, 3, 7, 5);  // x = hi (+x)
-  add_quad(t, 3, 2, 6, 7);  // y = hi (+y)
-  add_quad(t, 2, 0, 4, 6);  // x = lo (-x)
+  add_quad(t, 0, 2, 3, 1);                    // z = lo (-z)
+  add_quad(t, 0, 1, 5, 4);                    // y = lo (-y)
+  add_quad(t, 1, 3, 7, 5);                    // x = hi (+x)
+  add_quad(t, 3, 2, 6, 7);                    // y = hi (+y)
+  add_quad(t, 2, 0, 4, 6);                    // x = lo (-x)
   if (!is_open_top) add_quad(t, 4, 5, 7, 6);  // z = hi (+z)
   return build_mesh(v, t);
 }
@@ -106,7 +108,8 @@ TriangleMesh revolve_profile(const std::vector<Point2>& prof, int n) {
       throw std::invalid_argument(
           fmt::format("revolve_profile: point {}: r = 0 is allowed only at the ends", j));
     if (j > 0 && prof[j].u == prof[j - 1].u && prof[j].z == prof[j - 1].z)
-      throw std::invalid_argument(fmt::format("revolve_profile: point {} repeats point {}", j, j - 1));
+      throw std::invalid_argument(
+          fmt::format("revolve_profile: point {} repeats point {}", j, j - 1));
   }
   if (np == 2 && prof[0].u == 0.0 && prof[1].u == 0.0)
     throw std::invalid_argument("revolve_profile: a profile along the axis has no surface");

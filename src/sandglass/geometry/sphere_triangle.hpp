@@ -52,9 +52,10 @@ SG_HD inline TriangleClosest closest_on_degenerate(Vec3 p, Vec3 a, Vec3 b, Vec3 
     TriangleClosest r;
     r.point = s + t * (e - s);
     r.dist2 = norm2(p - r.point);
-    r.region = t <= 0.0   ? static_cast<TriRegion>(static_cast<int>(TriRegion::vertex0) + k)
-               : t >= 1.0 ? static_cast<TriRegion>(static_cast<int>(TriRegion::vertex0) + (k + 1) % 3)
-                          : static_cast<TriRegion>(static_cast<int>(TriRegion::edge0) + k);
+    r.region = t <= 0.0 ? static_cast<TriRegion>(static_cast<int>(TriRegion::vertex0) + k)
+               : t >= 1.0
+                   ? static_cast<TriRegion>(static_cast<int>(TriRegion::vertex0) + (k + 1) % 3)
+                   : static_cast<TriRegion>(static_cast<int>(TriRegion::edge0) + k);
     if (best.dist2 < 0.0 || r.dist2 < best.dist2) best = r;
   }
   return best;

@@ -64,6 +64,7 @@ bool is_keyword(std::string_view tok, std::string_view kw) {
   return true;
 }
 
+// True for the whitespace that separates STL tokens.
 bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
 }
@@ -80,7 +81,8 @@ bool has_control_bytes(std::string_view d) {
 // Offset after a UTF-8 byte-order mark, if any.
 std::size_t skip_bom(std::string_view d) {
   return d.size() >= 3 && static_cast<unsigned char>(d[0]) == 0xef &&
-                 static_cast<unsigned char>(d[1]) == 0xbb && static_cast<unsigned char>(d[2]) == 0xbf
+                 static_cast<unsigned char>(d[1]) == 0xbb &&
+                 static_cast<unsigned char>(d[2]) == 0xbf
              ? 3
              : 0;
 }
@@ -96,19 +98,19 @@ bool starts_with_solid(std::string_view d) {
 // Check one facet (1-based number no, source line) and append it to the soup.
 void add_facet(Soup& soup, const std::array<Vec3, 3>& f, const std::string& file, int line,
                std::size_t no) {
-  const std::string key = fmt::format("facet {}", no);
+  const auto key = [no] { return fmt::format("facet {}", no); };  // built only for an error
   for (int k = 0; k < 3; ++k) {
     const Vec3 v = f[k];
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-      throw InputError(file, line, key,
+      throw InputError(file, line, key(),
                        fmt::format("non-finite vertex {} ({}, {}, {})", k + 1, v.x, v.y, v.z));
   }
   const double l2 = std::max({norm2(f[1] - f[0]), norm2(f[2] - f[1]), norm2(f[0] - f[2])});
   const double area = 0.5 * norm(cross(f[1] - f[0], f[2] - f[0]));
   if (!std::isfinite(l2) || !std::isfinite(area))
-    throw InputError(file, line, key, "coordinates too large (edge lengths overflow)");
+    throw InputError(file, line, key(), "coordinates too large (edge lengths overflow)");
   if (!(area > 1e-12 * l2))
-    throw InputError(file, line, key,
+    throw InputError(file, line, key(),
                      fmt::format("degenerate facet: area {:.3g} is not above 1e-12 of its longest "
                                  "edge squared ({:.3g})",
                                  area, l2));
@@ -165,30 +167,32 @@ Soup parse_ascii(std::string_view d, const std::string& file, double scale) {
   Tokens tk(d);
   Soup soup;
   std::size_t no = 0;  // facets started
-  std::string key = "stl";
+  const auto key = [&no] { return no == 0 ? std::string("stl") : fmt::format("facet {}", no); };
   // a required keyword
   auto expect = [&](std::string_view kw) {
     const std::string_view t = tk.next();
     if (t.empty())
-      throw InputError(file, tk.line(), key,
+      throw InputError(file, tk.line(), key(),
                        fmt::format("truncated file: it ends where '{}' was expected", kw));
     if (!is_keyword(t, kw))
-      throw InputError(file, tk.line(), key,
+      throw InputError(file, tk.line(), key(),
                        fmt::format("expected '{}', found '{}'", kw, printable(t)));
   };
   // a number
   auto number = [&]() {
     std::string_view t = tk.next();
     if (t.empty())
-      throw InputError(file, tk.line(), key, "truncated file: it ends where a number was expected");
+      throw InputError(file, tk.line(), key(),
+                       "truncated file: it ends where a number was expected");
     const std::string_view all = t;
     if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
     double v = 0.0;
     const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec == std::errc::result_out_of_range)
-      throw InputError(file, tk.line(), key, fmt::format("number out of range '{}'", printable(all)));
+      throw InputError(file, tk.line(), key(),
+                       fmt::format("number out of range '{}'", printable(all)));
     if (ec != std::errc() || ptr != t.data() + t.size())
-      throw InputError(file, tk.line(), key, fmt::format("bad number '{}'", printable(all)));
+      throw InputError(file, tk.line(), key(), fmt::format("bad number '{}'", printable(all)));
     return v;
   };
   expect("solid");
@@ -208,9 +212,8 @@ Soup parse_ascii(std::string_view d, const std::string& file, double scale) {
       continue;
     }
     ++no;
-    key = fmt::format("facet {}", no);
     if (!is_keyword(t, "facet"))
-      throw InputError(file, tk.line(), key,
+      throw InputError(file, tk.line(), key(),
                        fmt::format("expected 'facet' or 'endsolid', found '{}'", printable(t)));
     const int line = tk.line();
     expect("normal");

@@ -21,7 +21,9 @@ namespace sg::geometry {
 namespace {
 
 // True when all three coordinates are finite.
-bool is_finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool is_finite(Vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // Unit normal (v1 - v0) x (v2 - v0) / |...| of a triangle (zero for a degenerate one).
 Vec3 unit_normal(Vec3 a, Vec3 b, Vec3 c) {
@@ -41,16 +43,22 @@ bool within(Vec3 a, Vec3 b, double tol) {
   return std::abs(a.x - b.x) <= tol && std::abs(a.y - b.y) <= tol && std::abs(a.z - b.z) <= tol;
 }
 
-// Little-endian bytes of a float32 and of unsigned integers, whatever the host's byte order.
+// Little-endian bytes of a uint32, whatever the host's byte order.
 void put_u32(std::string& out, std::uint32_t v) {
   for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((v >> (8 * k)) & 0xffu));
 }
+// Little-endian bytes of v rounded to float32 (+-inf beyond the float range, NaN kept).
 void put_f32(std::string& out, double v) {
-  const float f = static_cast<float>(v);
+  constexpr double kMax = std::numeric_limits<float>::max();
+  const float f = std::abs(v) <= kMax ? static_cast<float>(v)
+                  : std::isnan(v)     ? std::numeric_limits<float>::quiet_NaN()
+                  : v > 0.0           ? std::numeric_limits<float>::infinity()
+                                      : -std::numeric_limits<float>::infinity();
   std::uint32_t u = 0;
   std::memcpy(&u, &f, sizeof u);
   put_u32(out, u);
 }
+// Three float32 coordinates.
 void put_vec(std::string& out, Vec3 v) {
   put_f32(out, v.x);
   put_f32(out, v.y);
@@ -87,7 +95,8 @@ Welded weld_vertices(const std::vector<Vec3>& points, double tol) {
   std::vector<Cell> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 q = (points[i] - box.lo) / h;
-    cell[i] = {static_cast<std::int64_t>(std::floor(q.x)), static_cast<std::int64_t>(std::floor(q.y)),
+    cell[i] = {static_cast<std::int64_t>(std::floor(q.x)),
+               static_cast<std::int64_t>(std::floor(q.y)),
                static_cast<std::int64_t>(std::floor(q.z))};
   }
   std::vector<int> order(n);
@@ -160,8 +169,10 @@ TriangleMesh build_mesh(const std::vector<Vec3>& vertices,
     for (int k = 0; k < 3; ++k) {
       const int v = triangles[t][k];
       if (v < 0 || v >= nv)
-        throw std::invalid_argument(fmt::format("build_mesh: triangle {}: vertex id {} out of "
-                                                "range [0, {})", t, v, nv));
+        throw std::invalid_argument(
+            fmt::format("build_mesh: triangle {}: vertex id {} out of "
+                        "range [0, {})",
+                        t, v, nv));
       is_used[v] = 1;
     }
     const Vec3 a = vertices[triangles[t][0]], b = vertices[triangles[t][1]],
@@ -191,7 +202,8 @@ TriangleMesh build_mesh(const std::vector<Vec3>& vertices,
     if (tr[0] == tr[1] || tr[1] == tr[2] || tr[2] == tr[0])
       throw std::invalid_argument(
           fmt::format("build_mesh: triangle {}: corners welded together (an edge shorter than "
-                      "{} of the mesh size)", t, kWeldRelTol));
+                      "{} of the mesh size)",
+                      t, kWeldRelTol));
   }
   m.rebuild();
   return m;
@@ -293,8 +305,7 @@ double TriangleMesh::area() const {
 // Divergence theorem: sum over triangles of v0 . (v1 x v2) / 6.
 double TriangleMesh::enclosed_volume() const {
   double v = 0.0;
-  for (int t = 0; t < n_triangles(); ++t)
-    v += dot(vertex(t, 0), cross(vertex(t, 1), vertex(t, 2)));
+  for (int t = 0; t < n_triangles(); ++t) v += dot(vertex(t, 0), cross(vertex(t, 1), vertex(t, 2)));
   return v / 6.0;
 }
 

@@ -20,10 +20,10 @@ namespace sg::geometry {
 enum class StlFormat { ascii, binary };
 
 struct TriangleMesh {
-  std::vector<Vec3> vertices;                  // m
-  std::vector<std::array<int, 3>> triangles;   // vertex ids
-  std::vector<Vec3> normals;                   // per triangle, unit
-  std::vector<std::array<int, 3>> neighbors;   // per triangle edge: triangle across, or -1
+  std::vector<Vec3> vertices;                 // m
+  std::vector<std::array<int, 3>> triangles;  // vertex ids
+  std::vector<Vec3> normals;                  // per triangle, unit
+  std::vector<std::array<int, 3>> neighbors;  // per triangle edge: triangle across, or -1
 
   int n_vertices() const { return static_cast<int>(vertices.size()); }
   int n_triangles() const { return static_cast<int>(triangles.size()); }
@@ -68,6 +68,7 @@ struct Welded {
   std::vector<Vec3> vertices;
   std::vector<int> id;  // per input point
 };
+// Weld points (see Welded): O(n log n), deterministic (depends on the point order only).
 Welded weld_vertices(const std::vector<Vec3>& points, double tol);
 
 // Relative welding tolerance: 1e-12 of the bounding-box diagonal.
