@@ -47,3 +47,6 @@ sandglass_test(geometry_tests unit
   unit/geometry/hourglass_test.cpp
 )
 sandglass_test(physics_motion_tests physics physics/moving_walls_test.cpp physics/centrifuge_test.cpp)
+sandglass_test(physics_servo_tests physics physics/servo_test.cpp)
+sandglass_test(hardening_tests unit unit/io/bad_cases_test.cpp unit/run/guards_test.cpp unit/run/checkpoint_test.cpp)
+add_dependencies(hardening_tests sandglass-cli)

@@ -1,5 +1,6 @@
 #include "sandglass/integrate/step.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -185,8 +186,41 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
 
 }  // namespace
 
+// Servo walls: move along the normal towards the target force (explicit, once a step).
+void update_servos(const Model& model, State& state, const Workspace& ws) {
+  const size_t n_w = model.walls.size();
+  bool any = false;
+  for (const PlaneWall& w : model.walls) any = any || w.has_servo;
+  if (!any) return;
+  std::vector<double> push(n_w, 0.0);       // the particles' push on each wall along -normal (N)
+  std::vector<double> stiffness(n_w, 0.0);  // summed S_n of its contacts (N/m)
+  const Contacts& cs = state.contacts;
+  const Particles& p = state.particles;
+  for (size_t k = 0; k < cs.size(); ++k)
+    if (cs.j[k] < 0) {
+      const int w = -(cs.j[k] + 1);
+      push[w] += dot(ws.force[k], ws.walls_now[w].normal);
+      if (cs.delta[k] > 0.0)
+        stiffness[w] += 2.0 * model.pair(p.material[cs.i[k]], model.walls[w].material).E_star *
+                        std::sqrt(p.radius[cs.i[k]] * cs.delta[k]);
+    }
+  for (size_t w = 0; w < n_w; ++w) {
+    const PlaneWall& wall = model.walls[w];
+    if (!wall.has_servo) continue;
+    const double gain = wall.servo_gain > 0.0 ? wall.servo_gain
+                        : stiffness[w] > 0.0  ? wall.servo_relaxation / (model.dt * stiffness[w])
+                                              : 1e300;  // no contact yet: approach at max_speed
+    double rate = gain * (wall.servo_force - push[w]);
+    rate = std::clamp(rate, -wall.servo_max_speed, wall.servo_max_speed);
+    state.wall_offset_rate[w] = rate;
+    state.wall_offset[w] += rate * model.dt;
+  }
+}
+
 void initialize(const Model& model, State& state, Workspace& ws) {
   const size_t n = state.particles.size();
+  state.wall_offset.resize(model.walls.size(), 0.0);
+  state.wall_offset_rate.resize(model.walls.size(), 0.0);
   ws.v_eval = state.particles.v;
   ws.w_eval = state.particles.w;
   ws.has_list = false;
@@ -227,6 +261,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   update_wall_frames(model, state, ws);
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
   compute_forces(model, state, ws, true);
+  update_servos(model, state, ws);
   int n_nan = 0;
   double v2_max = 0.0;
 #pragma omp parallel for reduction(+ : n_nan) reduction(max : v2_max) schedule(static) \

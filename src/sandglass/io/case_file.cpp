@@ -503,7 +503,7 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
   for (size_t k = 0; k < list.size(); ++k) {
     const YAML::Node e = list[k];
     const std::string path = "walls[" + std::to_string(k) + "]";
-    rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity", "motion"});
+    rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity", "motion", "servo"});
     const std::string type = rd.text(e, path, "type");
     if (type != "plane") rd.fail(e["type"], path + ".type", "unknown wall type '" + type + "' (plane)");
     PlaneWall w;
@@ -535,6 +535,32 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
                 path + ".motion[" + std::to_string(err->segment) + "]", err->reason);
     }
     if (!segments.empty()) w.motion = motion::make_schedule(segments);
+    if (const YAML::Node sv = e["servo"]; sv.IsDefined()) {
+      const std::string sp = path + ".servo";
+      rd.check_keys(sv, sp, {"force", "stress", "area", "gain", "relaxation", "max_speed"});
+      if (sv["force"].IsDefined() == sv["stress"].IsDefined())
+        rd.fail(sv, sp + ".force", "give exactly one of force or stress (with area)");
+      if (sv["force"].IsDefined()) {
+        w.servo_force = rd.number(sv, sp, "force", Dim::force);
+      } else {
+        const double area = rd.number(sv, sp, "area", Dim::area);
+        require(rd, area > 0.0, sv["area"], sp + ".area", "must be > 0");
+        w.servo_force = rd.number(sv, sp, "stress", Dim::pressure) * area;
+      }
+      require(rd, w.servo_force > 0.0, sv["force"].IsDefined() ? sv["force"] : sv["stress"],
+              sp + (sv["force"].IsDefined() ? ".force" : ".stress"),
+              "must be > 0 (the wall pushes on the particles)");
+      w.servo_max_speed = rd.number_or(sv, sp, "max_speed", Dim::velocity, 0.01);
+      require(rd, w.servo_max_speed > 0.0, sv["max_speed"], sp + ".max_speed", "must be > 0");
+      if (sv["gain"].IsDefined()) {
+        w.servo_gain = rd.scalar(sv["gain"], sp + ".gain", Dim::none);
+        require(rd, w.servo_gain > 0.0, sv["gain"], sp + ".gain", "must be > 0 (m/(s N))");
+      }
+      w.servo_relaxation = rd.number_or(sv, sp, "relaxation", Dim::none, w.servo_relaxation);
+      require(rd, w.servo_relaxation > 0.0 && w.servo_relaxation <= 0.5, sv["relaxation"],
+              sp + ".relaxation", "must be in (0, 0.5]");
+      w.has_servo = true;
+    }
     model.walls.push_back(w);
     nodes.push_back(e);
   }

@@ -103,7 +103,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.vec(k.F_normal);
   o.vec(k.F_t);
   o.vec(k.is_active);
+  o.vec(s.wall_offset);
+  o.vec(s.wall_offset_rate);
   o.vec(c.x_at_build);
+  o.vec(c.walls_build);
   o.pod(c.build_time);
   o.pod(c.n_rebuilds);
   o.pod(c.output.n_records);
@@ -197,7 +200,10 @@ Checkpoint read_checkpoint(const std::string& path) {
   in.vec(k.F_normal);
   in.vec(k.F_t);
   in.vec(k.is_active);
+  in.vec(s.wall_offset);
+  in.vec(s.wall_offset_rate);
   in.vec(c.x_at_build);
+  in.vec(c.walls_build);
   c.build_time = in.pod<double>();
   c.n_rebuilds = in.pod<int64_t>();
   c.output.n_records = in.pod<uint64_t>();

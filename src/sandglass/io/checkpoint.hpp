@@ -32,6 +32,7 @@ struct Checkpoint {
   std::string base_dir;
   State state;
   std::vector<Vec3> x_at_build;
+  std::vector<WallFrame> walls_build;
   double build_time = 0.0;
   int64_t n_rebuilds = 0;
   OutputPosition output;

@@ -282,10 +282,14 @@ void OutputWriter::write_summary(const RunSummary& s) const {
       "  \"wall_seconds\": {:.6g},\n  \"particle_steps_per_second\": {:.6g},\n"
       "  \"threads\": {},\n  \"neighbor_rebuilds\": {},\n  \"records\": {},\n"
       "  \"kinetic_energy\": {:.14g},\n  \"max_overlap_fraction\": {:.6g},\n"
-      "  \"active_contacts\": {}\n}}\n",
+      "  \"active_contacts\": {},\n  \"warnings\": [{}]\n}}\n",
       s.status, esc(s.message), s.n_particles, s.steps, s.time_step, s.simulated_time,
       s.wall_seconds, s.particle_steps_per_second, s.threads, s.n_rebuilds, s.n_records,
-      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts);
+      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, [&] {
+        std::string w;
+        for (const std::string& x : s.warnings) w += (w.empty() ? "\"" : ", \"") + esc(x) + "\"";
+        return w;
+      }());
   write_file_atomic(dir_ + "/summary.json", json);
 }
 

@@ -33,6 +33,8 @@ constexpr Unit kUnits[] = {
     {"rpm", 2.0 * std::numbers::pi / 60.0, Dim::angular_velocity},
     {"N", 1.0, Dim::force},           {"mN", 1e-3, Dim::force},
     {"uN", 1e-6, Dim::force},         {"µN", 1e-6, Dim::force},
+    {"m^2", 1.0, Dim::area},          {"mm^2", 1e-6, Dim::area},
+    {"cm^2", 1e-4, Dim::area},        {"m2", 1.0, Dim::area},
     {"rad", 1.0, Dim::angle},         {"deg", std::numbers::pi / 180.0, Dim::angle},
 };
 
@@ -51,6 +53,7 @@ const char* dim_name(Dim d) {
     case Dim::angular_velocity: return "angular velocity";
     case Dim::force: return "force";
     case Dim::angle: return "angle";
+    case Dim::area: return "area";
   }
   return "?";
 }

@@ -8,7 +8,7 @@
 namespace sg {
 
 enum class Dim { none, length, time, mass, density, pressure, velocity, acceleration,
-                 angular_velocity, force, angle };
+                 angular_velocity, force, angle, area };
 
 const char* dim_name(Dim d);
 

@@ -44,11 +44,16 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
   }
 }
 
-WallFrame wall_frame(const PlaneWall& w, double t) {
-  if (!w.is_moving()) return {w.point, w.normal, {}};
-  const motion::Pose pose = motion::pose_at(w.motion, t);
-  return {motion::apply(pose, w.point), motion::apply_direction(pose, w.normal),
-          motion::twist_at(w.motion, t)};
+WallFrame wall_frame(const PlaneWall& w, double t, double offset, double rate) {
+  WallFrame f{w.point, w.normal, {}};
+  if (!w.motion.pieces.empty()) {
+    const motion::Pose pose = motion::pose_at(w.motion, t);
+    f = {motion::apply(pose, w.point), motion::apply_direction(pose, w.normal),
+         motion::twist_at(w.motion, t)};
+  }
+  f.point += offset * f.normal;
+  f.twist.velocity += rate * f.normal;
+  return f;
 }
 
 double rayleigh_time(const Material& m, double radius) {

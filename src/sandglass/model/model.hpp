@@ -40,7 +40,17 @@ struct PlaneWall {
   Vec3 point;
   Vec3 normal;  // unit
   motion::Schedule motion;  // no pieces: the wall stays put
-  bool is_moving() const { return !motion.pieces.empty(); }
+  // servo: on top of its motion the wall moves along its normal to hold a target normal force,
+  //   velocity = clamp(gain (F_target - F), +-max_speed),  F = the particles' push on the wall,
+  // gain = servo_gain if set (m/(s N)), else relaxation / (dt K) with K the summed Hertz
+  // stiffness S_n of the wall's contacts: the wall then corrects that fraction of the force error
+  // a step, which stays stable whatever the stiffness (a fixed gain with gain K dt > 1 chatters).
+  bool has_servo = false;
+  double servo_force = 0.0;        // target (N)
+  double servo_gain = 0.0;         // m/(s N); 0: from relaxation
+  double servo_relaxation = 0.02;  // fraction of the force error corrected per step
+  double servo_max_speed = 0.0;    // m/s
+  bool is_moving() const { return !motion.pieces.empty() || has_servo; }
 };
 
 // A wall's pose and velocity field at one time.
@@ -48,7 +58,9 @@ struct WallFrame {
   Vec3 point, normal;
   motion::Twist twist;  // velocity of the wall's material at x: velocity_of(twist, x)
 };
-WallFrame wall_frame(const PlaneWall& w, double t);
+// Pose at time t: the prescribed motion, then `offset` (m) along the normal moving at `rate`
+// (m/s), the servo's part (State::wall_offset).
+WallFrame wall_frame(const PlaneWall& w, double t, double offset = 0.0, double rate = 0.0);
 
 constexpr double kEarthGravity = 9.80665;  // m/s^2
 

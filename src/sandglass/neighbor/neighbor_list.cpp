@@ -28,6 +28,10 @@ double max_radius(const Particles& p) {
   return r;
 }
 
+double offset_of(const State& s, size_t w) {
+  return w < s.wall_offset.size() ? s.wall_offset[w] : 0.0;
+}
+
 }  // namespace
 
 bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) {
@@ -41,8 +45,8 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   // a moving plane may sweep towards particles that were far from it at the last build
   for (size_t w = 0; w < model.walls.size(); ++w) {
     if (!model.walls[w].is_moving()) continue;
-    const WallFrame b = wall_frame(model.walls[w], ws.build_time);
-    const WallFrame c = wall_frame(model.walls[w], state.time);
+    const WallFrame& b = ws.walls_build[w];
+    const WallFrame c = wall_frame(model.walls[w], state.time, offset_of(state, w));
     double approach = 0.0;
 #pragma omp parallel for reduction(max : approach) schedule(static) if (n > kMinParallel)
     for (int k = 0; k < n; ++k)
@@ -58,8 +62,10 @@ void update_wall_frames(const Model& model, const State& state, Workspace& ws) {
   ws.walls_now.resize(n);
   ws.walls_mid.resize(n);
   for (size_t w = 0; w < n; ++w) {
-    ws.walls_now[w] = wall_frame(model.walls[w], state.time);
-    ws.walls_mid[w] = wall_frame(model.walls[w], state.time - 0.5 * model.dt);
+    const double s = offset_of(state, w);
+    const double r = w < state.wall_offset_rate.size() ? state.wall_offset_rate[w] : 0.0;
+    ws.walls_now[w] = wall_frame(model.walls[w], state.time, s, r);
+    ws.walls_mid[w] = wall_frame(model.walls[w], state.time - 0.5 * model.dt, s - 0.5 * model.dt * r, r);
   }
 }
 
@@ -187,6 +193,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
 
   ws.x_at_build = p.x;
   ws.build_time = state.time;
+  ws.walls_build = ws.walls_now;
   ws.has_list = true;
   ++ws.n_rebuilds;
 }

@@ -86,6 +86,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
     k.base_dir = c.base_dir;
     k.state = state;
     k.x_at_build = ws.x_at_build;
+    k.walls_build = ws.walls_build;
     k.build_time = ws.build_time;
     k.n_rebuilds = ws.n_rebuilds;
     k.output = writer.position();
@@ -141,6 +142,24 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
     throw RunError(msg);
   }
   if (show) std::fprintf(stderr, "\r[100.0%%] done%60s\n", "");
+  // a servo wall that ends far from its target says so
+  const std::vector<WallLoad> loads = wall_loads(model, state, ws);
+  for (size_t w = 0; w < model.walls.size(); ++w) {
+    const PlaneWall& wall = model.walls[w];
+    if (!wall.has_servo) continue;
+    const double push = -dot(loads[w].force, ws.walls_now[w].normal);
+    if (std::fabs(push - wall.servo_force) > 0.05 * wall.servo_force) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "wall %zu: servo ends at %.4g N against a target of %.4g N (%.1f %% off); "
+                    "its last speed was %.3g m/s (max_speed %.3g m/s): raise servo.max_speed or "
+                    "servo.relaxation, run longer, or check that particles are within reach",
+                    w, push, wall.servo_force, 100.0 * (push - wall.servo_force) / wall.servo_force,
+                    state.wall_offset_rate[w], wall.servo_max_speed);
+      summary.warnings.emplace_back(buf);
+      std::fprintf(stderr, "sandglass: warning: %s\n", buf);
+    }
+  }
   writer.finish();
   checkpoint();  // the final state, so a finished run can be extended or inspected
   finish("completed", "");
@@ -177,6 +196,7 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
   c.state = std::move(k.state);
   Workspace ws;
   ws.x_at_build = std::move(k.x_at_build);
+  ws.walls_build = std::move(k.walls_build);
   ws.build_time = k.build_time;
   ws.n_rebuilds = k.n_rebuilds;
   ws.has_list = true;

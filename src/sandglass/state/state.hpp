@@ -42,6 +42,8 @@ struct Contacts {
 struct State {
   Particles particles;
   Contacts contacts;
+  std::vector<double> wall_offset;       // servo displacement of each wall along its normal (m)
+  std::vector<double> wall_offset_rate;  // its rate (m/s)
   double time = 0.0;
   int64_t step = 0;
 };

@@ -19,6 +19,7 @@ struct Workspace {
   double build_time = 0.0;           // time of the last rebuild
   std::vector<WallFrame> walls_now;  // wall poses at the current time
   std::vector<WallFrame> walls_mid;  // at the middle of the last step (moves springs)
+  std::vector<WallFrame> walls_build;  // at the last rebuild
   bool has_list = false;
   int64_t n_rebuilds = 0;
 
