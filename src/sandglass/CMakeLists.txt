@@ -8,6 +8,7 @@ add_library(sandglass
   model/restitution.cpp
   state/state.cpp
   neighbor/neighbor_list.cpp
+  neighbor/mesh_grid.cpp
   integrate/step.cpp
   io/units.cpp
   io/case_file.cpp

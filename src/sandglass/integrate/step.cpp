@@ -5,70 +5,150 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/geometry/mesh_contact.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 
 namespace sg {
 namespace {
 
-// Geometry and kinematics of contact k, or false when contact k is out of range.
+// Geometry and kinematics of one contact.
 struct Geometry {
   contact::ContactInput in;
   double r_i = 0.0, r_j = 0.0;  // lever arms (m): centre to contact point along -n / +n
 };
+
+// Particle i against wall w, with normal n (from the wall to the centre) and overlap delta: the
+// same for a plane and for each contact of a mesh.
+Geometry wall_contact_geometry(const Model& model, const State& state, const Workspace& ws, int i,
+                               int w, Vec3 n, double delta, bool springs_move) {
+  const Particles& p = state.particles;
+  const double Ri = p.radius[i];
+  Geometry g;
+  contact::ContactInput& c = g.in;
+  c.dt = model.dt;
+  c.n = n;
+  c.delta = delta;
+  c.R_star = Ri;
+  c.m_star = p.mass[i];
+  c.m_min = p.mass[i];
+  c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
+  c.I_s = p.inertia[i];
+  g.r_i = Ri - 0.5 * delta;
+  // the wall's material velocity at the contact point, mid-step for springs, now for dashpots
+  const Vec3 x_c = p.x[i] - g.r_i * n;
+  const motion::Twist& tw_now = ws.walls_now[w].twist;
+  const motion::Twist& tw_mid = ws.walls_mid[w].twist;
+  c.v = ws.v_eval[i] - motion::velocity_of(tw_now, x_c) - g.r_i * cross(ws.w_eval[i], n);
+  c.w = ws.w_eval[i] - tw_now.omega;
+  if (springs_move) {
+    c.v_step = p.v[i] - motion::velocity_of(tw_mid, x_c) - g.r_i * cross(p.w[i], n);
+    c.w_step = p.w[i] - tw_mid.omega;
+  }
+  return g;
+}
 
 Geometry contact_geometry(const Model& model, const State& state, const Workspace& ws, int k,
                           bool springs_move) {
   const Particles& p = state.particles;
   const int i = state.contacts.i[k];
   const int j = state.contacts.j[k];
+  if (j < 0) {
+    const WallFrame& wall = ws.walls_now[-(j + 1)];
+    return wall_contact_geometry(model, state, ws, i, -(j + 1), wall.normal,
+                                 p.radius[i] - dot(p.x[i] - wall.point, wall.normal), springs_move);
+  }
   Geometry g;
   contact::ContactInput& c = g.in;
   c.dt = model.dt;
-  const double Ri = p.radius[i];
-  Vec3 v_rel_step, v_rel, w_step, w;
-  if (j >= 0) {
-    const double Rj = p.radius[j];
-    const Vec3 d = p.x[i] - p.x[j];
-    const double dist = norm(d);
-    c.n = dist > 0.0 ? d / dist : Vec3{0, 0, 1};
-    c.delta = Ri + Rj - dist;
-    c.R_star = Ri * Rj / (Ri + Rj);
-    c.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    c.m_min = std::min(p.mass[i], p.mass[j]);
-    c.I_r = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * Ri * Ri) +
-                   1.0 / (p.inertia[j] + p.mass[j] * Rj * Rj));
-    c.I_s = 1.0 / (1.0 / p.inertia[i] + 1.0 / p.inertia[j]);
-    g.r_i = Ri - 0.5 * c.delta;
-    g.r_j = Rj - 0.5 * c.delta;
-    // v_i + w_i x (-r_i n) - v_j - w_j x (r_j n)
-    v_rel_step = p.v[i] - p.v[j] - g.r_i * cross(p.w[i], c.n) - g.r_j * cross(p.w[j], c.n);
-    v_rel = ws.v_eval[i] - ws.v_eval[j] - g.r_i * cross(ws.w_eval[i], c.n) -
-            g.r_j * cross(ws.w_eval[j], c.n);
-    w_step = p.w[i] - p.w[j];
-    w = ws.w_eval[i] - ws.w_eval[j];
-  } else {
-    const WallFrame& wall = ws.walls_now[-(j + 1)];
-    c.n = wall.normal;
-    c.delta = Ri - dot(p.x[i] - wall.point, wall.normal);
-    c.R_star = Ri;
-    c.m_star = p.mass[i];
-    c.m_min = p.mass[i];
-    c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
-    c.I_s = p.inertia[i];
-    g.r_i = Ri - 0.5 * c.delta;
-    // the wall's material velocity at the contact point, mid-step for springs, now for dashpots
-    const Vec3 x_c = p.x[i] - g.r_i * c.n;
-    const motion::Twist& tw_mid = ws.walls_mid[-(j + 1)].twist;
-    v_rel_step = p.v[i] - motion::velocity_of(tw_mid, x_c) - g.r_i * cross(p.w[i], c.n);
-    v_rel = ws.v_eval[i] - motion::velocity_of(wall.twist, x_c) - g.r_i * cross(ws.w_eval[i], c.n);
-    w_step = p.w[i] - tw_mid.omega;
-    w = ws.w_eval[i] - wall.twist.omega;
+  const double Ri = p.radius[i], Rj = p.radius[j];
+  const Vec3 d = p.x[i] - p.x[j];
+  const double dist = norm(d);
+  c.n = dist > 0.0 ? d / dist : Vec3{0, 0, 1};
+  c.delta = Ri + Rj - dist;
+  c.R_star = Ri * Rj / (Ri + Rj);
+  c.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+  c.m_min = std::min(p.mass[i], p.mass[j]);
+  c.I_r = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * Ri * Ri) +
+                 1.0 / (p.inertia[j] + p.mass[j] * Rj * Rj));
+  c.I_s = 1.0 / (1.0 / p.inertia[i] + 1.0 / p.inertia[j]);
+  g.r_i = Ri - 0.5 * c.delta;
+  g.r_j = Rj - 0.5 * c.delta;
+  // v_i + w_i x (-r_i n) - v_j - w_j x (r_j n)
+  c.v = ws.v_eval[i] - ws.v_eval[j] - g.r_i * cross(ws.w_eval[i], c.n) -
+        g.r_j * cross(ws.w_eval[j], c.n);
+  c.w = ws.w_eval[i] - ws.w_eval[j];
+  if (springs_move) {
+    c.v_step = p.v[i] - p.v[j] - g.r_i * cross(p.w[i], c.n) - g.r_j * cross(p.w[j], c.n);
+    c.w_step = p.w[i] - p.w[j];
   }
-  c.v_step = springs_move ? v_rel_step : Vec3{};
-  c.w_step = springs_move ? w_step : Vec3{};
-  c.v = v_rel;
-  c.w = w;
   return g;
+}
+
+double adhesion_g(const Model& model, const State& state, const contact::PairParams& pp,
+                  const Geometry& g, Vec3 x_i) {
+  return pp.g_adh_local ? motion::artificial_gravity_magnitude(model.frame, state.time,
+                                                               x_i - g.r_i * g.in.n, model.gravity)
+                        : pp.g_adh;
+}
+
+// Contact entry k of particle i with a mesh wall: select the distinct contacts among its
+// candidate triangles, carry each one's history by matching normals, and evaluate the law for
+// each. Writes the summed force and torque of the entry; returns the largest overlap.
+double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool springs_move,
+                  const contact::PairParams& pp) {
+  const Particles& p = state.particles;
+  Contacts& cs = state.contacts;
+  const int i = cs.i[k], w = -(cs.j[k] + 1);
+  const geometry::TriangleMesh& mesh = model.meshes[model.walls[w].mesh];
+  const std::vector<Vec3>& V = ws.mesh_vertices[w];
+  const std::vector<Vec3>& N = ws.mesh_normals[w];
+  const int set = cs.mesh_set[k];
+  const int t0 = ws.tri_start[set], n_t = ws.tri_start[set + 1] - t0;
+  const Vec3 c = p.x[i];
+  const auto at = [&](int q) {
+    const int t = ws.tri_ids[t0 + q];
+    const auto& tri = mesh.triangles[t];
+    return geometry::mesh_candidate(c, V[tri[0]], V[tri[1]], V[tri[2]], N[t], t);
+  };
+  const geometry::MeshContacts now =
+      geometry::select_mesh_contacts(n_t, at, c, p.radius[i], pp.delta_adh);
+  MeshSlots& slots = state.mesh_slots[set];
+  geometry::MeshContacts before;
+  before.n = slots.n;
+  for (int q = 0; q < slots.n; ++q) before.item[q].n = slots.normal[q];
+  int match[geometry::kMaxMeshContacts];
+  geometry::match_mesh_contacts(before, now, 0.5, match);  // continue within 60 degrees
+
+  MeshSlots next;
+  next.n = now.n;
+  Vec3 force{}, torque{};
+  double worst = -1e300, F_normal = 0.0, F_t = 0.0;
+  for (int q = 0; q < now.n; ++q) {
+    contact::ContactHistory h = match[q] >= 0 ? slots.history[match[q]] : contact::ContactHistory{};
+    Geometry g = wall_contact_geometry(model, state, ws, i, w, now.item[q].n, now.item[q].delta,
+                                       springs_move);
+    g.in.g_adh = adhesion_g(model, state, pp, g, c);
+    const contact::ContactResult r = contact::evaluate_contact(pp, g.in, h);
+    force += r.force;
+    torque += cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
+    next.history[q] = h;
+    next.normal[q] = g.in.n;
+    next.delta[q] = g.in.delta;
+    next.F_normal[q] = r.F_normal;
+    next.F_t[q] = norm(r.F_t);
+    worst = std::max(worst, g.in.delta);
+    F_normal += r.F_normal;
+    F_t += next.F_t[q];
+  }
+  slots = next;
+  ws.force[k] = force;
+  ws.torque_i[k] = torque;
+  ws.torque_j[k] = {};
+  cs.delta[k] = now.n > 0 ? worst : -1.0;
+  cs.F_normal[k] = F_normal;
+  cs.F_t[k] = F_t;
+  cs.is_active[k] = now.n > 0 && (worst > 0.0 || F_normal != 0.0);
+  return cs.delta[k];
 }
 
 [[noreturn]] void fail_overlap(const Model& model, const State& state, int k, double ratio) {
@@ -105,22 +185,24 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
       const int i = cs.i[k], j = cs.j[k];
       const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
       const contact::PairParams& pp = model.pair(p.material[i], mj);
-      Geometry g = contact_geometry(model, state, ws, k, springs_move);
-      g.in.g_adh = pp.g_adh_local ? motion::artificial_gravity_magnitude(
-                                        model.frame, state.time, p.x[i] - g.r_i * g.in.n,
-                                        model.gravity)
-                                  : pp.g_adh;
-      const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
-      const Vec3 lever_i = -g.r_i * g.in.n;
-      ws.force[k] = r.force;
-      ws.torque_i[k] = cross(lever_i, r.F_t) + r.torque_roll;
-      ws.torque_j[k] = j >= 0 ? cross(g.r_j * g.in.n, -r.F_t) - r.torque_roll : Vec3{};
-      cs.delta[k] = g.in.delta;
-      cs.F_normal[k] = r.F_normal;
-      cs.F_t[k] = norm(r.F_t);
-      cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
+      double delta;
+      if (cs.mesh_set[k] >= 0) {
+        delta = mesh_entry(model, state, ws, k, springs_move, pp);
+      } else {
+        Geometry g = contact_geometry(model, state, ws, k, springs_move);
+        g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
+        const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
+        ws.force[k] = r.force;
+        ws.torque_i[k] = cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
+        ws.torque_j[k] = j >= 0 ? cross(g.r_j * g.in.n, -r.F_t) - r.torque_roll : Vec3{};
+        cs.delta[k] = g.in.delta;
+        cs.F_normal[k] = r.F_normal;
+        cs.F_t[k] = norm(r.F_t);
+        cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
+        delta = g.in.delta;
+      }
       const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
-      const double ratio = g.in.delta / r_min;
+      const double ratio = delta / r_min;
       if (ratio > t_worst || !(ratio == ratio)) {
         t_worst = ratio == ratio ? ratio : 1e300;
         t_k = k;

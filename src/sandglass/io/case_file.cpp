@@ -70,7 +70,7 @@ class Reader {
   }
 
   double scalar(const YAML::Node& v, const std::string& key, Dim dim) const {
-    if (!is_scalar(v)) fail(v, key, std::string("expected a ") + dim_name(dim) + " value");
+    if (!is_scalar(v)) fail(v, key, std::string("expected one value of ") + dim_name(dim));
     std::string why;
     const auto q = parse_quantity(v.Scalar(), dim, why);
     if (!q) fail(v, key, why);

@@ -98,6 +98,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   const Contacts& k = s.contacts;
   o.vec(k.i);
   o.vec(k.j);
+  o.vec(k.mesh_set);
+  o.vec(s.mesh_slots);
   o.vec(k.history);
   o.vec(k.delta);
   o.vec(k.F_normal);
@@ -195,6 +197,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   Contacts& k = s.contacts;
   in.vec(k.i);
   in.vec(k.j);
+  in.vec(k.mesh_set);
+  in.vec(s.mesh_slots);
   in.vec(k.history);
   in.vec(k.delta);
   in.vec(k.F_normal);
@@ -222,7 +226,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   }
   const size_t np = p.x.size();
   if (p.v.size() != np || p.w.size() != np || p.radius.size() != np || p.material.size() != np ||
-      k.j.size() != k.i.size() || k.history.size() != k.i.size() || c.x_at_build.size() != np)
+      k.j.size() != k.i.size() || k.mesh_set.size() != k.i.size() || k.history.size() != k.i.size() || c.x_at_build.size() != np)
     throw RunError(path + ": checkpoint is inconsistent (array sizes differ)");
   return c;
 }

@@ -121,6 +121,14 @@ void OutputWriter::record(const Model& model, const State& state,
     fmt::memory_buffer b;
     for (size_t k = 0; k < c.size(); ++k) {
       if (!c.is_active[k]) continue;
+      if (c.mesh_set[k] >= 0) {  // one row per distinct contact with the mesh
+        const MeshSlots& m = state.mesh_slots[c.mesh_set[k]];
+        for (int q = 0; q < m.n; ++q)
+          if (m.delta[q] > 0.0 || m.F_normal[q] != 0.0)
+            fmt::format_to(std::back_inserter(b), "{:.14g},{},{},{:.14g},{:.14g},{:.14g}\n", t,
+                           c.i[k], c.j[k], m.delta[q], m.F_normal[q], m.F_t[q]);
+        continue;
+      }
       fmt::format_to(std::back_inserter(b), "{:.14g},{},{},{:.14g},{:.14g},{:.14g}\n", t, c.i[k],
                      c.j[k], c.delta[k], c.F_normal[k], c.F_t[k]);
     }
@@ -131,7 +139,7 @@ void OutputWriter::record(const Model& model, const State& state,
     fmt::memory_buffer b;
     for (size_t w = 0; w < loads.size(); ++w) {
       const Vec3 f = loads[w].force, tq = loads[w].torque;
-      const Vec3 o = wall_frame(model.walls[w], t).point;
+      const Vec3 o = wall_frame(model.walls[w], t, state.wall_offset.size() > w ? state.wall_offset[w] : 0.0).point;
       fmt::format_to(std::back_inserter(b),
                      "{:.14g},{},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},"
                      "{:.14g}\n",
@@ -223,35 +231,51 @@ void OutputWriter::write_walls(const Model& model, const State& state, bool seri
   }
   const double half = p.size() ? 0.6 * norm(hi - lo) + 1e-3 : 1.0;
   const Vec3 centre = p.size() ? 0.5 * (lo + hi) : Vec3{};
-  fmt::memory_buffer b;
-  auto out = std::back_inserter(b);
-  const size_t nw = model.walls.size();
-  fmt::format_to(out,
-                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
-                 "<Piece NumberOfPoints=\"{}\" NumberOfPolys=\"{}\">\n<Points>\n<DataArray "
-                 "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
-                 4 * nw, nw);
-  for (const PlaneWall& w : model.walls) {
-    const WallFrame f = wall_frame(w, state.time);
+  // polygons (3 or 4 corners) and the wall each belongs to
+  std::vector<Vec3> points;
+  std::vector<size_t> offsets;
+  std::vector<size_t> owner;
+  for (size_t w = 0; w < model.walls.size(); ++w) {
+    const PlaneWall& wall = model.walls[w];
+    const double s = w < state.wall_offset.size() ? state.wall_offset[w] : 0.0;
+    const WallFrame f = wall_frame(wall, state.time, s);
+    if (wall.mesh >= 0) {
+      const geometry::TriangleMesh& m = model.meshes[wall.mesh];
+      for (const auto& tri : m.triangles) {
+        for (int k = 0; k < 3; ++k) points.push_back(motion::apply(f.pose, m.vertices[tri[k]]) + s * f.normal);
+        offsets.push_back(points.size());
+        owner.push_back(w);
+      }
+      continue;
+    }
+    // a plane as a square patch around the particles
     const Vec3 n = f.normal;
-    const Vec3 o = f.point;
-    const Vec3 c = centre - dot(centre - o, n) * n;  // projection of the centre on the plane
+    const Vec3 c = centre - dot(centre - f.point, n) * n;  // the centre projected on the plane
     const Vec3 ref = std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
     const Vec3 u = cross(n, ref) / norm(cross(n, ref));
     const Vec3 v = cross(n, u);
     for (const Vec3 corner : {c - half * u - half * v, c + half * u - half * v,
                               c + half * u + half * v, c - half * u + half * v})
-      fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", corner.x, corner.y, corner.z);
+      points.push_back(corner);
+    offsets.push_back(points.size());
+    owner.push_back(w);
   }
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(out,
+                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
+                 "<Piece NumberOfPoints=\"{}\" NumberOfPolys=\"{}\">\n<Points>\n<DataArray "
+                 "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+                 points.size(), offsets.size());
+  for (const Vec3& q : points) fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", q.x, q.y, q.z);
   fmt::format_to(out, "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" "
                       "Name=\"connectivity\" format=\"ascii\">\n");
-  for (size_t w = 0; w < nw; ++w)
-    fmt::format_to(out, "{} {} {} {}\n", 4 * w, 4 * w + 1, 4 * w + 2, 4 * w + 3);
+  for (size_t q = 0; q < points.size(); ++q) fmt::format_to(out, "{}\n", q);
   fmt::format_to(out, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-  for (size_t w = 0; w < nw; ++w) fmt::format_to(out, "{}\n", 4 * (w + 1));
+  for (size_t o : offsets) fmt::format_to(out, "{}\n", o);
   fmt::format_to(out, "</DataArray>\n</Polys>\n<CellData>\n<DataArray type=\"Int32\" Name=\"wall\" "
                       "format=\"ascii\">\n");
-  for (size_t w = 0; w < nw; ++w) fmt::format_to(out, "{}\n", w);
+  for (size_t w : owner) fmt::format_to(out, "{}\n", w);
   fmt::format_to(out, "</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n");
   if (!series) {
     write_file_atomic(dir_ + "/walls.vtp", std::string(b.data(), b.size()));

@@ -77,13 +77,13 @@ std::optional<double> parse_quantity(const std::string& text, Dim expected, std:
   for (const Unit& u : kUnits) {
     if (u.name != rest) continue;
     if (u.dim != expected) {
-      why = "unit '" + std::string(rest) + "' is a " + dim_name(u.dim) + ", expected a " +
+      why = "unit '" + std::string(rest) + "' is of " + dim_name(u.dim) + ", expected " +
             dim_name(expected);
       return std::nullopt;
     }
     return value * u.to_si;
   }
-  why = "unknown unit '" + std::string(rest) + "' (expected a " + dim_name(expected) + ")";
+  why = "unknown unit '" + std::string(rest) + "' (expected " + dim_name(expected) + ")";
   return std::nullopt;
 }
 

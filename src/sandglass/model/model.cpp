@@ -45,11 +45,11 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
 }
 
 WallFrame wall_frame(const PlaneWall& w, double t, double offset, double rate) {
-  WallFrame f{w.point, w.normal, {}};
+  WallFrame f{w.point, w.normal, {}, {}};
   if (!w.motion.pieces.empty()) {
     const motion::Pose pose = motion::pose_at(w.motion, t);
     f = {motion::apply(pose, w.point), motion::apply_direction(pose, w.normal),
-         motion::twist_at(w.motion, t)};
+         motion::twist_at(w.motion, t), pose};
   }
   f.point += offset * f.normal;
   f.twist.velocity += rate * f.normal;

@@ -6,6 +6,7 @@
 
 #include "sandglass/contact/contact_law.hpp"
 #include "sandglass/core/vec3.hpp"
+#include "sandglass/geometry/triangle_mesh.hpp"
 #include "sandglass/motion/rotating_frame.hpp"
 #include "sandglass/motion/schedule.hpp"
 
@@ -33,8 +34,9 @@ struct InteractionDef {
   bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
 };
 
-// An infinite plane; the solid is behind the normal. point and normal are its pose at t = 0;
-// a prescribed motion schedule (motion/schedule.hpp) moves it rigidly.
+// A wall: an infinite plane (the solid is behind the normal; point and normal are its pose at
+// t = 0), or, when mesh >= 0, the triangle mesh Model::meshes[mesh] in its t = 0 coordinates,
+// acting on both sides. A prescribed motion schedule (motion/schedule.hpp) moves it rigidly.
 struct PlaneWall {
   int material = -1;
   Vec3 point;
@@ -50,6 +52,7 @@ struct PlaneWall {
   double servo_gain = 0.0;         // m/(s N); 0: from relaxation
   double servo_relaxation = 0.02;  // fraction of the force error corrected per step
   double servo_max_speed = 0.0;    // m/s
+  int mesh = -1;                   // >= 0: a mesh wall
   bool is_moving() const { return !motion.pieces.empty() || has_servo; }
 };
 
@@ -57,6 +60,7 @@ struct PlaneWall {
 struct WallFrame {
   Vec3 point, normal;
   motion::Twist twist;  // velocity of the wall's material at x: velocity_of(twist, x)
+  motion::Pose pose;    // t = 0 coordinates -> world (meshes)
 };
 // Pose at time t: the prescribed motion, then `offset` (m) along the normal moving at `rate`
 // (m/s), the servo's part (State::wall_offset).
@@ -69,6 +73,7 @@ struct Model {
   std::vector<contact::PairParams> pairs;  // n_materials^2, symmetric
   std::vector<char> has_pair;              // n_materials^2
   std::vector<PlaneWall> walls;
+  std::vector<geometry::TriangleMesh> meshes;  // of the mesh walls, t = 0 coordinates
   Vec3 gravity;
   double dt = 0.0;     // s
   double t_end = 0.0;  // s

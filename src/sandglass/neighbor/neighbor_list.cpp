@@ -57,16 +57,79 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   return false;
 }
 
+// World vertices and normals of mesh wall w in the pose f.
+void place_mesh(const Model& model, size_t w, const WallFrame& f, Workspace& ws) {
+  const geometry::TriangleMesh& m = model.meshes[model.walls[w].mesh];
+  std::vector<Vec3>& V = ws.mesh_vertices[w];
+  std::vector<Vec3>& N = ws.mesh_normals[w];
+  V.resize(m.vertices.size());
+  N.resize(m.normals.size());
+  for (size_t v = 0; v < V.size(); ++v) V[v] = motion::apply(f.pose, m.vertices[v]);
+  for (size_t t = 0; t < N.size(); ++t) N[t] = motion::apply_direction(f.pose, m.normals[t]);
+}
+
 void update_wall_frames(const Model& model, const State& state, Workspace& ws) {
   const size_t n = model.walls.size();
   ws.walls_now.resize(n);
   ws.walls_mid.resize(n);
+  ws.mesh_vertices.resize(n);
+  ws.mesh_normals.resize(n);
   for (size_t w = 0; w < n; ++w) {
     const double s = offset_of(state, w);
     const double r = w < state.wall_offset_rate.size() ? state.wall_offset_rate[w] : 0.0;
     ws.walls_now[w] = wall_frame(model.walls[w], state.time, s, r);
     ws.walls_mid[w] = wall_frame(model.walls[w], state.time - 0.5 * model.dt, s - 0.5 * model.dt * r, r);
+    if (model.walls[w].mesh >= 0 && (model.walls[w].is_moving() || ws.mesh_vertices[w].empty()))
+      place_mesh(model, w, ws.walls_now[w], ws);
   }
+}
+
+namespace {
+
+// Largest search distance from a particle centre to a wall or particle surface (m).
+double search_reach(const Model& model) { return model.max_adhesion_distance + model.skin; }
+
+// Bin the mesh walls' triangles (at their current ws.mesh_vertices) with cell edge h.
+void bin_meshes(const Model& model, Workspace& ws, double h, double r_max) {
+  ws.mesh_grids.resize(model.walls.size());
+  for (size_t w = 0; w < model.walls.size(); ++w) {
+    if (model.walls[w].mesh < 0) continue;
+    bin_triangles(ws.mesh_grids[w], ws.mesh_vertices[w],
+                  model.meshes[model.walls[w].mesh].triangles, h, r_max + search_reach(model));
+  }
+}
+
+// Candidate triangles of every mesh entry, for particle positions x (ws.tri_start/tri_ids).
+void assign_mesh_triangles(const Model& model, const State& state, const std::vector<Vec3>& x,
+                           Workspace& ws) {
+  const Contacts& c = state.contacts;
+  ws.tri_start.assign(state.mesh_slots.size() + 1, 0);
+  ws.tri_ids.clear();
+  std::vector<int> near;
+  for (size_t k = 0; k < c.size(); ++k) {
+    if (c.mesh_set[k] < 0) continue;
+    const int w = -(c.j[k] + 1);
+    triangles_near(ws.mesh_grids[w], ws.mesh_vertices[w],
+                   model.meshes[model.walls[w].mesh].triangles, x[c.i[k]],
+                   state.particles.radius[c.i[k]] + search_reach(model), near);
+    ws.tri_ids.insert(ws.tri_ids.end(), near.begin(), near.end());
+    ws.tri_start[c.mesh_set[k] + 1] = static_cast<int>(ws.tri_ids.size());
+  }
+}
+
+}  // namespace
+
+void restore_mesh_candidates(const Model& model, const State& state, Workspace& ws) {
+  if (model.meshes.empty()) return;
+  ws.mesh_vertices.resize(model.walls.size());
+  ws.mesh_normals.resize(model.walls.size());
+  for (size_t w = 0; w < model.walls.size(); ++w)
+    if (model.walls[w].mesh >= 0) place_mesh(model, w, ws.walls_build[w], ws);
+  double r_max = 0.0;
+  for (double r : state.particles.radius) r_max = std::max(r_max, r);
+  bin_meshes(model, ws, 2.0 * r_max + search_reach(model), r_max);
+  assign_mesh_triangles(model, state, ws.x_at_build, ws);
+  for (size_t w = 0; w < model.walls.size(); ++w) ws.mesh_vertices[w].clear();  // placed anew
 }
 
 void build_gather_index(const State& state, Workspace& ws) {
@@ -125,10 +188,19 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
 
   const int n_walls = static_cast<int>(model.walls.size());
   update_wall_frames(model, state, ws);
+  bin_meshes(model, ws, h, max_radius(p));
 
   // visit every candidate of particle i: walls first (j < 0), then particles j > i
   auto visit = [&](int i, auto&& emit) {
     for (int w = 0; w < n_walls; ++w) {
+      if (model.walls[w].mesh >= 0) {
+        thread_local std::vector<int> near;
+        triangles_near(ws.mesh_grids[w], ws.mesh_vertices[w],
+                       model.meshes[model.walls[w].mesh].triangles, p.x[i], p.radius[i] + reach,
+                       near);
+        if (!near.empty()) emit(-(w + 1));
+        continue;
+      }
       const double d = dot(p.x[i] - ws.walls_now[w].point, ws.walls_now[w].normal);
       if (d < p.radius[i] + reach) emit(-(w + 1));
     }
@@ -175,8 +247,14 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
 
   // carry history: both lists are sorted by (i, j)
   const Contacts& old = state.contacts;
+  std::vector<MeshSlots> slots;
   size_t o = 0;
   for (int k = 0; k < n_new; ++k) {
+    const bool is_mesh = fresh.j[k] < 0 && model.walls[-(fresh.j[k] + 1)].mesh >= 0;
+    if (is_mesh) {
+      fresh.mesh_set[k] = static_cast<int>(slots.size());
+      slots.emplace_back();
+    }
     while (o < old.size() && (old.i[o] < fresh.i[k] || (old.i[o] == fresh.i[k] && old.j[o] < fresh.j[k])))
       ++o;
     if (o < old.size() && old.i[o] == fresh.i[k] && old.j[o] == fresh.j[k]) {
@@ -185,9 +263,12 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
       fresh.F_normal[k] = old.F_normal[o];
       fresh.F_t[k] = old.F_t[o];
       fresh.is_active[k] = old.is_active[o];
+      if (is_mesh && old.mesh_set[o] >= 0) slots.back() = state.mesh_slots[old.mesh_set[o]];
     }
   }
   state.contacts = std::move(fresh);
+  state.mesh_slots = std::move(slots);
+  assign_mesh_triangles(model, state, p.x, ws);
 
   build_gather_index(state, ws);
 

@@ -20,6 +20,10 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws);
 // Index of each particle's contacts for the force gather (from the sorted contact list).
 void build_gather_index(const State& state, Workspace& ws);
 
+// Candidate triangles of the mesh entries of a restored contact list (resume from a checkpoint):
+// from the positions and wall poses of the last rebuild (ws.x_at_build, ws.walls_build).
+void restore_mesh_candidates(const Model& model, const State& state, Workspace& ws);
+
 // Wall poses at state.time (and at the middle of the step that ended there) into ws.
 void update_wall_frames(const Model& model, const State& state, Workspace& ws);
 

@@ -111,7 +111,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
       if (s % record_every == 0 || s == n_steps)
         writer.record(model, state, wall_loads(model, state, ws));
       if (s % ckpt_every == 0 && s != n_steps) checkpoint();
-      if (options.stop && *options.stop) {
+      if (options.stop && *options.stop && s < n_steps) {
         checkpoint();
         if (show) std::fputc('\n', stderr);
         finish("interrupted", "stopped by a signal at step " + std::to_string(state.step) +
@@ -201,6 +201,7 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
   ws.n_rebuilds = k.n_rebuilds;
   ws.has_list = true;
   build_gather_index(c.state, ws);
+  restore_mesh_candidates(c.model, c.state, ws);
   OutputWriter writer(dir, c.output, &k.output);
   return drive(c, ws, writer, options, false);
 }

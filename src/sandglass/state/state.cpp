@@ -21,6 +21,7 @@ void Particles::add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 
 void Contacts::resize(size_t n) {
   i.resize(n);
   j.resize(n);
+  mesh_set.resize(n, -1);
   history.resize(n);
   delta.resize(n);
   F_normal.resize(n);

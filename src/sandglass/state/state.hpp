@@ -27,8 +27,21 @@ struct Particles {
 
 // Candidate contacts from the neighbour list, sorted by (i, j). j >= 0 is a particle with j > i;
 // j < 0 is wall -(j+1). History and the last evaluation's results sit beside the keys.
+// The contacts of one particle with one mesh wall (geometry/mesh_contact.hpp: at most 4, e.g. in
+// a corner), each with its own history, carried from step to step by matching normals.
+struct MeshSlots {
+  static constexpr int kMax = 4;
+  int n = 0;
+  contact::ContactHistory history[kMax];
+  Vec3 normal[kMax];
+  double delta[kMax] = {};
+  double F_normal[kMax] = {};
+  double F_t[kMax] = {};
+};
+
 struct Contacts {
   std::vector<int> i, j;
+  std::vector<int> mesh_set;  // index into State::mesh_slots for a mesh-wall entry, else -1
   std::vector<contact::ContactHistory> history;
   std::vector<double> delta;      // overlap of the last evaluation (m), negative = gap
   std::vector<double> F_normal;   // net signed normal force (N)
@@ -42,6 +55,7 @@ struct Contacts {
 struct State {
   Particles particles;
   Contacts contacts;
+  std::vector<MeshSlots> mesh_slots;
   std::vector<double> wall_offset;       // servo displacement of each wall along its normal (m)
   std::vector<double> wall_offset_rate;  // its rate (m/s)
   double time = 0.0;

@@ -6,6 +6,7 @@
 
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/model/model.hpp"
+#include "sandglass/neighbor/mesh_grid.hpp"
 
 namespace sg {
 
@@ -20,6 +21,11 @@ struct Workspace {
   std::vector<WallFrame> walls_now;  // wall poses at the current time
   std::vector<WallFrame> walls_mid;  // at the middle of the last step (moves springs)
   std::vector<WallFrame> walls_build;  // at the last rebuild
+  // mesh walls (indexed by wall; empty for planes): world vertices and normals now, triangle grid
+  std::vector<std::vector<Vec3>> mesh_vertices, mesh_normals;
+  std::vector<MeshGrid> mesh_grids;
+  // candidate triangles of mesh set s: tri_ids[tri_start[s] .. tri_start[s+1])
+  std::vector<int> tri_start, tri_ids;
   bool has_list = false;
   int64_t n_rebuilds = 0;
 

@@ -1,0 +1,17 @@
+# expect: 15: key 'fill[0].spaceing': unknown key
+time: {end: 1.0e-3, step: auto}
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - materials: [glass, glass]
+    restitution: 1.0
+    static_friction: 0.3
+fill:
+  - material: glass
+    radius: 1.0e-3
+    min: [-5.0e-3, -5.0e-3, 0]
+    max: [5.0e-3, 5.0e-3, 5.0e-3]
+    spaceing: 3.0e-3
+walls:
+  - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}

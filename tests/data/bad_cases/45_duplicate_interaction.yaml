@@ -1,0 +1,15 @@
+# expect: 10: key 'interactions[2].materials': pair already defined by interactions[0]
+time: {end: 1.0e-3, step: auto}
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+  steel: {density: 7800, youngs_modulus: 2.0e8, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, steel], restitution: 1.0}
+  - {materials: [glass, glass], restitution: 1.0}
+  - materials: [steel, glass]
+    restitution: 0.9
+particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 2.0e-3]}
+walls:
+  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}

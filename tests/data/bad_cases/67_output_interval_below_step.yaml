@@ -1,0 +1,18 @@
+# expect: 18: key 'output.interval': must not be below the time step
+time:
+  end: 1.0e-3
+  step: 1.0e-6
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - materials: [glass, glass]
+    restitution: 1.0
+    static_friction: 0.3
+particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 2.0e-3]}
+walls:
+  - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}
+output:
+  directory: res
+  interval: 0.5 us

@@ -1,0 +1,267 @@
+// Run guards, end to end through sg::run_case: particles placed overlapping, a particle leaving
+// the domain and a speed above guards.max_speed each stop the run with a RunError that names the
+// particles and the cause, summary.json says "failed" with the same message, the CSV files get
+// their final names, and the last checkpoint (when one was written before the failure) is named.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/io/case_file.hpp"
+#include "sandglass/io/checkpoint.hpp"
+#include "sandglass/run/runner.hpp"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace sg {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& tag) {
+    path = fs::temp_directory_path() / ("sg_guard_" + tag + "_" + std::to_string(getpid()));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+// JSON string escaping as summary.json writes it
+std::string json_escape(const std::string& in) {
+  std::string o;
+  for (char ch : in) {
+    if (ch == '\n') {
+      o += "\\n";
+      continue;
+    }
+    if (ch == '"' || ch == '\\') o += '\\';
+    o += ch;
+  }
+  return o;
+}
+
+struct Failure {
+  bool threw = false;
+  std::string message;
+  fs::path out;
+};
+
+// Runs text with its outputs in dir/res; expects a RunError.
+Failure run_expecting_failure(const std::string& text, const fs::path& dir) {
+#ifdef _OPENMP
+  omp_set_num_threads(1);
+#endif
+  Failure f;
+  f.out = dir / "res";
+  Case c = load_case_text(text, "guards.yaml", dir.string());
+  RunOptions o;
+  o.out_dir = f.out.string();
+  o.threads = 1;
+  o.progress = false;
+  try {
+    const RunSummary s = run_case(c, o);
+    ADD_FAILURE() << "the run was not stopped: status " << s.status << ", " << s.steps
+                  << " steps, t = " << s.simulated_time << " s";
+  } catch (const RunError& e) {
+    f.threw = true;
+    f.message = e.what();
+  }
+  return f;
+}
+
+// summary.json of a failed run: status failed, the RunError's message
+void expect_failed_summary(const Failure& f) {
+  const fs::path summary = f.out / "summary.json";
+  ASSERT_TRUE(fs::exists(summary)) << "no summary.json after a failed run";
+  const std::string json = slurp(summary);
+  EXPECT_TRUE(contains(json, "\"status\": \"failed\"")) << json;
+  EXPECT_TRUE(contains(json, "\"message\": \"" + json_escape(f.message) + "\""))
+      << json << "\nexpected the message: " << f.message;
+  // a run stopped by a guard closes its CSV files under their final names
+  EXPECT_TRUE(fs::exists(f.out / "particles.csv"));
+  EXPECT_FALSE(fs::exists(f.out / "particles.csv.part"));
+  EXPECT_FALSE(fs::exists(f.out / "contacts.csv.part"));
+}
+
+const std::string kHead = R"(gravity: [0, 0, 0]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, glass], restitution: 1.0, static_friction: 0.3}
+)";
+
+TEST(RunGuards, OverlappingParticlesAtStart) {
+  TempDir tmp("overlap");
+  // particles 2 and 3 overlap by 60 % of the radius (0.6 mm of 1 mm); 0 and 1 are apart
+  const std::string text = "time: {end: 1.0e-3, step: 1.0e-5}\n" + kHead + R"(particles:
+  - {material: glass, radius: 1.0e-3, position: [-10.0e-3, 0, 0]}
+  - {material: glass, radius: 1.0e-3, position: [-5.0e-3, 0, 0]}
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 0]}
+  - {material: glass, radius: 1.0e-3, position: [1.4e-3, 0, 0]}
+output: {interval: 1.0e-4, vtk: false}
+)";
+  const Failure f = run_expecting_failure(text, tmp.path);
+  ASSERT_TRUE(f.threw);
+  EXPECT_TRUE(contains(f.message, "overlap")) << f.message;
+  EXPECT_TRUE(contains(f.message, "particles 2 and 3")) << f.message;
+  EXPECT_TRUE(contains(f.message, "60")) << f.message;  // the overlap in % of the radius
+  EXPECT_TRUE(contains(f.message, "step 0")) << f.message;
+  EXPECT_TRUE(contains(f.message, "Likely cause")) << f.message;
+  // stopped before any checkpoint: none exists and none is named
+  EXPECT_FALSE(fs::exists(f.out / kCheckpointFile));
+  EXPECT_FALSE(contains(f.message, kCheckpointFile)) << f.message;
+  expect_failed_summary(f);
+}
+
+TEST(RunGuards, ParticleOverlappingAWallAtStart) {
+  TempDir tmp("overlap_wall");
+  const std::string text = "time: {end: 1.0e-3, step: 1.0e-5}\n" + kHead + R"(particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 5.0e-3]}
+  - {material: glass, radius: 1.0e-3, position: [0, 3.0e-3, 0.4e-3]}
+walls:
+  - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}
+output: {interval: 1.0e-4, vtk: false}
+)";
+  const Failure f = run_expecting_failure(text, tmp.path);
+  ASSERT_TRUE(f.threw);
+  EXPECT_TRUE(contains(f.message, "overlap")) << f.message;
+  EXPECT_TRUE(contains(f.message, "particle 1 and wall 0")) << f.message;
+  expect_failed_summary(f);
+}
+
+TEST(RunGuards, ParticleLeavingTheDomain) {
+  TempDir tmp("domain");
+  // particle 1 moves at 1 m/s in +x from x = 2.05 mm and leaves the box at x = 5 mm,
+  // t = 2.95 ms (step 295); checkpoints every 1 ms come before
+  const std::string text = "time: {end: 10.0e-3, step: 1.0e-5}\n" + kHead + R"(particles:
+  - {material: glass, radius: 1.0e-3, position: [-2.0e-3, 0, 0]}
+  - {material: glass, radius: 1.0e-3, position: [2.05e-3, 0, 0], velocity: [1, 0, 0]}
+domain: {min: [-5.0e-3, -5.0e-3, -5.0e-3], max: [5.0e-3, 5.0e-3, 5.0e-3]}
+output: {interval: 1.0e-3, vtk: false}
+checkpoint: {interval: 1.0e-3}
+)";
+  const Failure f = run_expecting_failure(text, tmp.path);
+  ASSERT_TRUE(f.threw);
+  EXPECT_TRUE(contains(f.message, "particle 1 left the domain")) << f.message;
+  EXPECT_FALSE(contains(f.message, "particle 0")) << f.message;
+  EXPECT_TRUE(contains(f.message, "run stopped at step 29")) << f.message;  // 295 or 296
+  const fs::path ckpt = f.out / kCheckpointFile;
+  ASSERT_TRUE(fs::exists(ckpt));
+  EXPECT_TRUE(contains(f.message, ckpt.string())) << "the last checkpoint is not named: "
+                                                  << f.message;
+  // the checkpoint is the last good state: 2 ms, before the particle left
+  const Checkpoint k = read_checkpoint(ckpt.string());
+  EXPECT_NEAR(k.state.time, 2.0e-3, 1e-9);
+  ASSERT_EQ(k.state.particles.size(), 2u);
+  EXPECT_LT(k.state.particles.x[1].x, 5.0e-3);
+  expect_failed_summary(f);
+}
+
+TEST(RunGuards, SpeedAboveMaxSpeedInFreeFall) {
+  TempDir tmp("speed");
+  // free fall from rest: |v| = g t passes 0.05 m/s at t = 5.1 ms (step ~510 of 1000)
+  const std::string text = R"(time: {end: 10.0e-3, step: 1.0e-5}
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, glass], restitution: 1.0}
+particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 0]}
+  - {material: glass, radius: 1.0e-3, position: [0, 10.0e-3, 0]}
+guards: {max_speed: 0.05 m/s}
+output: {interval: 1.0e-3, vtk: false}
+checkpoint: {interval: 2.0e-3}
+)";
+  const Failure f = run_expecting_failure(text, tmp.path);
+  ASSERT_TRUE(f.threw);
+  EXPECT_TRUE(contains(f.message, "reached")) << f.message;
+  EXPECT_TRUE(contains(f.message, "max_speed")) << f.message;
+  EXPECT_TRUE(contains(f.message, "particle 0 reached")) << f.message;  // the first of the two
+  EXPECT_TRUE(contains(f.message, "run stopped at step 51")) << f.message;
+  const fs::path ckpt = f.out / kCheckpointFile;
+  ASSERT_TRUE(fs::exists(ckpt));
+  EXPECT_TRUE(contains(f.message, ckpt.string())) << "the last checkpoint is not named: "
+                                                  << f.message;
+  const Checkpoint k = read_checkpoint(ckpt.string());
+  EXPECT_NEAR(k.state.time, 4.0e-3, 1e-9);
+  expect_failed_summary(f);
+}
+
+TEST(RunGuards, NoCheckpointNamedWhenDisabled) {
+  TempDir tmp("speed_nockpt");
+  const std::string text = R"(time: {end: 10.0e-3, step: 1.0e-5}
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, glass], restitution: 1.0}
+particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 0]}
+guards: {max_speed: 0.05 m/s}
+output: {interval: 1.0e-3, vtk: false}
+checkpoint: {enabled: false}
+)";
+  const Failure f = run_expecting_failure(text, tmp.path);
+  ASSERT_TRUE(f.threw);
+  EXPECT_TRUE(contains(f.message, "max_speed")) << f.message;
+  EXPECT_FALSE(fs::exists(f.out / kCheckpointFile));
+  EXPECT_FALSE(contains(f.message, kCheckpointFile)) << f.message;
+  expect_failed_summary(f);
+}
+
+TEST(RunGuards, CliExitsWith3AndPrintsTheDiagnosis) {
+  TempDir tmp("cli");
+  const fs::path case_path = tmp.path / "fall.yaml";
+  {
+    std::ofstream out(case_path);
+    out << R"(time: {end: 10.0e-3, step: 1.0e-5}
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, glass], restitution: 1.0}
+particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 0]}
+guards: {max_speed: 0.05 m/s}
+output: {directory: res, interval: 1.0e-3, vtk: false}
+)";
+  }
+  const fs::path err = tmp.path / "stderr.txt";
+  const std::string cmd = std::string("\"") + SANDGLASS_CLI + "\" run \"" + case_path.string() +
+                          "\" --threads 1 --quiet > /dev/null 2> \"" + err.string() + "\"";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 3);
+  const std::string text = slurp(err);
+  EXPECT_TRUE(contains(text, "error: run stopped at step")) << text;
+  EXPECT_TRUE(contains(text, "max_speed")) << text;
+  EXPECT_TRUE(contains(slurp(tmp.path / "res" / "summary.json"), "\"status\": \"failed\""));
+}
+
+}  // namespace
+}  // namespace sg
