@@ -41,7 +41,10 @@ Geometry wall_contact_geometry(const Model& model, const State& state, const Wor
   c.v = ws.v_eval[i] - motion::velocity_of(tw_now, x_c) - g.r_i * cross(ws.w_eval[i], n);
   c.w = ws.w_eval[i] - tw_now.omega;
   if (springs_move) {
-    c.v_step = p.v[i] - motion::velocity_of(tw_mid, x_c) - g.r_i * cross(p.w[i], n);
+    // over the step the contact point moved with the particle: take the wall's velocity where
+    // it was at mid-step, or a rotating wall shows a spurious slip of omega^2 r dt / 2
+    const Vec3 x_mid = x_c - (0.5 * model.dt) * p.v[i];
+    c.v_step = p.v[i] - motion::velocity_of(tw_mid, x_mid) - g.r_i * cross(p.w[i], n);
     c.w_step = p.w[i] - tw_mid.omega;
   }
   return g;
@@ -84,11 +87,29 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
   return g;
 }
 
+// Lab gravity in the simulation's coordinates: in a centrifuge it turns with the frame (constant
+// only when it is parallel to the axis).
+Vec3 lab_gravity(const Model& model, double t) {
+  return model.has_frame ? motion::gravity_in_frame(model.frame, t, model.gravity) : model.gravity;
+}
+
 double adhesion_g(const Model& model, const State& state, const contact::PairParams& pp,
                   const Geometry& g, Vec3 x_i) {
-  return pp.g_adh_local ? motion::artificial_gravity_magnitude(model.frame, state.time,
-                                                               x_i - g.r_i * g.in.n, model.gravity)
-                        : pp.g_adh;
+  return pp.g_adh_local
+             ? motion::artificial_gravity_magnitude(model.frame, state.time, x_i - g.r_i * g.in.n,
+                                                    lab_gravity(model, state.time))
+             : pp.g_adh;
+}
+
+// Fictitious acceleration of the rotating frame at time t; the Euler term uses the rate of
+// omega averaged over the step around t, so a spin-up ramp with kinks stays second order.
+Vec3 frame_acceleration(const Model& model, double t, Vec3 x, Vec3 v) {
+  const motion::RotatingFrame& f = model.frame;
+  const Vec3 w = motion::omega_vector_at(f, t);
+  const double t0 = std::max(0.0, t - 0.5 * model.dt), t1 = t + 0.5 * model.dt;
+  const Vec3 dw = ((motion::omega_at(f, t1) - motion::omega_at(f, t0)) / (t1 - t0)) * f.axis;
+  const Vec3 r = x - f.centre;
+  return -cross(w, cross(w, r)) - 2.0 * cross(w, v) - cross(dw, r);
 }
 
 // Contact entry k of particle i with a mesh wall: select the distinct contacts among its
@@ -217,11 +238,11 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
   if (worst > model.max_overlap_fraction) fail_overlap(model, state, worst_k, worst);
 
   // pass 2: per particle, contacts in a fixed order
+  const Vec3 g_lab = lab_gravity(model, state.time);
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
-    Vec3 f = p.mass[q] * model.gravity;
-    if (model.has_frame)
-      f += p.mass[q] * motion::fictitious_acceleration(model.frame, state.time, p.x[q], ws.v_eval[q]);
+    Vec3 f = p.mass[q] * g_lab;
+    if (model.has_frame) f += p.mass[q] * frame_acceleration(model, state.time, p.x[q], ws.v_eval[q]);
     Vec3 t{};
     for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) {
       f += ws.force[k];

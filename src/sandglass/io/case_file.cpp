@@ -11,6 +11,9 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/default_case.hpp"
+#include "sandglass/geometry/hourglass.hpp"
+#include "sandglass/geometry/primitives.hpp"
+#include "sandglass/geometry/stl_reader.hpp"
 #include "sandglass/io/units.hpp"
 
 namespace sg {
@@ -495,20 +498,115 @@ motion::Segment read_segment(const Reader& rd, const YAML::Node& e, const std::s
   return g;
 }
 
+// The triangle mesh of a mesh or primitive wall, in its t = 0 coordinates (after `transform`).
+geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e, const std::string& path,
+                                      const std::string& type, const std::string& base_dir) {
+  geometry::TriangleMesh m;
+  const auto len = [&](const char* key) { return rd.number(e, path, key, Dim::length); };
+  const auto len_or = [&](const char* key, double d) {
+    return rd.number_or(e, path, key, Dim::length, d);
+  };
+  const auto segments = [&](int d) {
+    const int64_t n = rd.integer_or(e, path, "segments", d);
+    require(rd, n >= 3 && n <= 100000, e["segments"], path + ".segments", "must be in [3, 100000]");
+    return static_cast<int>(n);
+  };
+  if (type == "mesh") {
+    rd.check_keys(e, path, {"type", "material", "file", "scale", "transform", "motion"});
+    const std::filesystem::path f(rd.text(e, path, "file"));
+    const std::string file = f.is_absolute() ? f.string() : (std::filesystem::path(base_dir) / f).string();
+    const double scale = rd.number_or(e, path, "scale", Dim::none, 1.0);
+    require(rd, scale > 0.0, e["scale"], path + ".scale", "must be > 0");
+    if (!std::filesystem::exists(file)) rd.fail(e["file"], path + ".file", "no such file: " + file);
+    m = geometry::read_stl(file, scale);  // throws InputError naming the STL file and facet
+  } else if (type == "box") {
+    rd.check_keys(e, path, {"type", "material", "min", "max", "open_top", "transform", "motion"});
+    if (!e["min"].IsDefined()) rd.fail(e, path + ".min", "missing required key");
+    if (!e["max"].IsDefined()) rd.fail(e, path + ".max", "missing required key");
+    const Vec3 lo = rd.vec3(e["min"], path + ".min", Dim::length);
+    const Vec3 hi = rd.vec3(e["max"], path + ".max", Dim::length);
+    require(rd, hi.x > lo.x && hi.y > lo.y && hi.z > lo.z, e["max"], path + ".max",
+            "must exceed min in x, y and z");
+    m = geometry::make_box(lo, hi, rd.flag_or(e, path, "open_top", false));
+  } else if (type == "cylinder" || type == "cone") {
+    if (type == "cylinder")
+      rd.check_keys(e, path, {"type", "material", "radius", "bottom", "top", "segments", "capped",
+                              "transform", "motion"});
+    else
+      rd.check_keys(e, path, {"type", "material", "radius_bottom", "radius_top", "bottom", "top",
+                              "segments", "capped", "transform", "motion"});
+    const double r0 = type == "cylinder" ? len("radius") : len("radius_bottom");
+    const double r1 = type == "cylinder" ? r0 : len("radius_top");
+    const double z0 = len_or("bottom", 0.0), z1 = len("top");
+    require(rd, r0 >= 0.0 && r1 >= 0.0 && r0 + r1 > 0.0, e[type == "cylinder" ? "radius" : "radius_bottom"],
+            path + (type == "cylinder" ? ".radius" : ".radius_bottom"), "radii must be >= 0, not both 0");
+    require(rd, z1 > z0, e["top"], path + ".top", "must exceed bottom");
+    m = geometry::make_frustum(r0, z0, r1, z1, segments(48), rd.flag_or(e, path, "capped", false));
+  } else if (type == "hourglass") {
+    rd.check_keys(e, path, {"type", "material", "chamber_width", "thickness", "total_length",
+                            "hopper_half_angle", "throat_width", "throat_length", "axisymmetric",
+                            "segments", "transform", "motion"});
+    geometry::HourglassDef d;
+    d.chamber_width = len_or("chamber_width", d.chamber_width);
+    d.thickness = len_or("thickness", d.thickness);
+    d.total_length = len_or("total_length", d.total_length);
+    d.hopper_half_angle_deg =
+        rd.number_or(e, path, "hopper_half_angle", Dim::angle, d.hopper_half_angle_deg * M_PI / 180.0) *
+        180.0 / M_PI;
+    d.throat_width = len_or("throat_width", d.throat_width);
+    d.throat_length = len_or("throat_length", d.throat_length);
+    d.axisymmetric = rd.flag_or(e, path, "axisymmetric", d.axisymmetric);
+    d.segments = segments(d.segments);
+    if (const auto bad = geometry::check_hourglass(d)) {
+      const std::string key = bad->key == "hopper_half_angle_deg" ? "hopper_half_angle" : bad->key;
+      rd.fail(e[key].IsDefined() ? e[key] : e, path + "." + key, bad->reason);
+    }
+    m = geometry::make_hourglass(d);
+  }
+  if (const YAML::Node t = e["transform"]; t.IsDefined()) {
+    const std::string tp = path + ".transform";
+    rd.check_keys(t, tp, {"rotate", "translate"});
+    Vec3 axis{0, 0, 1};
+    double angle = 0.0;
+    if (const YAML::Node r = t["rotate"]; r.IsDefined()) {
+      rd.check_keys(r, tp + ".rotate", {"axis", "angle"});
+      if (!r["axis"].IsDefined()) rd.fail(r, tp + ".rotate.axis", "missing required key");
+      axis = rd.vec3(r["axis"], tp + ".rotate.axis", Dim::none);
+      require(rd, norm(axis) > 0.0, r["axis"], tp + ".rotate.axis", "must not be the zero vector");
+      angle = rd.number(r, tp + ".rotate", "angle", Dim::angle);
+    }
+    m.transform(1.0, axis, angle, rd.vec3_or(t, tp, "translate", Dim::length, {}));
+  }
+  return m;
+}
+
 void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
-                std::vector<YAML::Node>& nodes) {
+                std::vector<YAML::Node>& nodes, const std::string& base_dir) {
   const YAML::Node list = root["walls"];
   if (!list.IsDefined()) return;
   rd.expect_seq(list, "walls");
   for (size_t k = 0; k < list.size(); ++k) {
     const YAML::Node e = list[k];
     const std::string path = "walls[" + std::to_string(k) + "]";
-    rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity", "motion", "servo"});
+    if (!is_map(e)) rd.fail(e, path, "expected a mapping of keys");
     const std::string type = rd.text(e, path, "type");
-    if (type != "plane") rd.fail(e["type"], path + ".type", "unknown wall type '" + type + "' (plane)");
     PlaneWall w;
+    if (type == "mesh" || type == "box" || type == "cylinder" || type == "cone" ||
+        type == "hourglass") {
+      w.mesh = static_cast<int>(model.meshes.size());
+      model.meshes.push_back(read_wall_mesh(rd, e, path, type, base_dir));
+    } else if (type == "plane") {
+      rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity", "motion", "servo"});
+    } else {
+      rd.fail(e["type"], path + ".type",
+              "unknown wall type '" + type + "' (plane, mesh, box, cylinder, cone, hourglass)");
+    }
     w.material = material_index(rd, model, e["material"], path + ".material",
                                 rd.text(e, path, "material"));
+    if (w.mesh >= 0) {
+      // meshes: the normal only orients a servo, which meshes do not have
+      w.normal = {0, 0, 1};
+    } else {
     if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
     if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
     w.point = rd.vec3(e["point"], path + ".point", Dim::length);
@@ -517,6 +615,7 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
     require(rd, big > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
     n = n / big;  // scale first so the norm cannot overflow
     w.normal = n / norm(n);
+    }
     std::vector<motion::Segment> segments;
     if (e["velocity"].IsDefined()) {
       if (e["motion"].IsDefined())
@@ -625,7 +724,7 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   read_particles(rd, root, c, max_particles);
   const Particles& p = c.state.particles;
   read_time(rd, root, model, p);
-  read_walls(rd, root, model, wall_nodes);
+  read_walls(rd, root, model, wall_nodes, base_dir);
 
   // every material pair that can touch needs an interaction
   std::set<int> used_p(p.material.begin(), p.material.end());

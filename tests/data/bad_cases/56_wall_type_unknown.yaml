@@ -1,4 +1,4 @@
-# expect: 13: key 'walls[0].type': unknown wall type 'sphere' (plane)
+# expect: 13: key 'walls[0].type': unknown wall type 'sphere' (plane, mesh, box, cylinder, cone, hourglass)
 time: {end: 1.0e-3, step: auto}
 gravity: [0, 0, -9.80665]
 materials:
