@@ -36,12 +36,11 @@ size_t bytes_in_use(const State& s, const Workspace& ws) {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   const Particles& p = s.particles;
   const Contacts& c = s.contacts;
-  return b(p.x) + b(p.v) + b(p.w) + b(p.f) + b(p.torque) + b(p.radius) + b(p.mass) +
-         b(p.inertia) + b(p.material) + b(c.i) + b(c.j) + b(c.history) + b(c.delta) +
-         b(c.F_normal) + b(c.F_t) + b(c.is_active) + b(ws.cell) + b(ws.bucket_start) +
-         b(ws.bucket_particle) + b(ws.count) + b(ws.x_at_build) + b(ws.i_start) + b(ws.j_start) +
-         b(ws.j_index) + b(ws.force) + b(ws.torque_i) + b(ws.torque_j) + b(ws.v_eval) +
-         b(ws.w_eval);
+  return b(p.x) + b(p.v) + b(p.w) + b(p.f) + b(p.torque) + b(p.radius) + b(p.mass) + b(p.inertia) +
+         b(p.material) + b(c.i) + b(c.j) + b(c.history) + b(c.delta) + b(c.F_normal) + b(c.F_t) +
+         b(c.is_active) + b(ws.cell) + b(ws.bucket_start) + b(ws.bucket_particle) + b(ws.count) +
+         b(ws.x_at_build) + b(ws.i_start) + b(ws.j_start) + b(ws.j_index) + b(ws.force) +
+         b(ws.torque_i) + b(ws.torque_j) + b(ws.v_eval) + b(ws.w_eval);
 }
 
 void run_bench(benchmark::State& bs, test::Sim& sim) {
@@ -52,8 +51,7 @@ void run_bench(benchmark::State& bs, test::Sim& sim) {
   const double n = static_cast<double>(sim.state.particles.size());
   bs.counters["particle_steps_per_s"] =
       benchmark::Counter(n * static_cast<double>(bs.iterations()), benchmark::Counter::kIsRate);
-  bs.counters["bytes_per_particle"] =
-      static_cast<double>(bytes_in_use(sim.state, sim.ws)) / n;
+  bs.counters["bytes_per_particle"] = static_cast<double>(bytes_in_use(sim.state, sim.ws)) / n;
   size_t active = 0;
   for (char c : sim.state.contacts.is_active) active += c != 0;
   bs.counters["contacts_per_particle"] = static_cast<double>(active) / n;
@@ -79,12 +77,18 @@ void SettledLattice(benchmark::State& bs) {
   sim.add_plane(a, {0, w - R, 0}, {0, -1, 0});
   run_bench(bs, sim);
 }
-BENCHMARK(SettledLattice)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(SettledLattice)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 void PeerPacking(benchmark::State& bs) {
   const int n = static_cast<int>(bs.range(0));
-  const std::string path = std::string(SANDGLASS_SHARED_DIR) + "/peers/data/packing_" +
-                           std::to_string(n) + ".data";
+  const std::string path =
+      std::string(SANDGLASS_SHARED_DIR) + "/peers/data/packing_" + std::to_string(n) + ".data";
   std::ifstream in(path);
   if (!in) {
     bs.SkipWithError(("no " + path).c_str());
@@ -106,7 +110,12 @@ void PeerPacking(benchmark::State& bs) {
   sim.add_plane(0, {0, half, 0}, {0, -1, 0});
   run_bench(bs, sim);
 }
-BENCHMARK(PeerPacking)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(PeerPacking)
+    ->Arg(5000)
+    ->Arg(50000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace sg

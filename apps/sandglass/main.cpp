@@ -12,7 +12,9 @@
 namespace {
 // The only global: a signal handler can reach nothing else.
 volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int sig) { g_stop = sig; }
+extern "C" void on_signal(int sig) {
+  g_stop = sig;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,8 +54,8 @@ int main(int argc, char** argv) {
                        : sg::load_case_file(case_path);
       if (case_path.empty() && options.out_dir.empty()) options.out_dir = "out/default";
       if (check->parsed()) {
-        std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n",
-                    c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
+        std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n", c.file.c_str(),
+                    c.state.particles.size(), c.model.walls.size(), c.model.dt,
                     static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
         return 0;
       }

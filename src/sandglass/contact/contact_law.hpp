@@ -22,10 +22,10 @@ struct PairParams {
   double mu_r = 0.0;   // rolling resistance coefficient (-)
   double eta_r = 0.3;  // Type C viscous damping ratio (-)
   AdhesionModel adhesion = AdhesionModel::none;
-  double f_adh = 0.0;      // adhesion force over weight (-)
-  double delta_adh = 0.0;  // largest gap with adhesion (m)
-  double g_adh = 0.0;      // g of Eq. (1) (m/s^2)
-  int g_adh_local = 0;     // 1: g is the local artificial gravity at the contact (centrifuge)
+  double f_adh = 0.0;        // adhesion force over weight (-)
+  double delta_adh = 0.0;    // largest gap with adhesion (m)
+  double g_adh = 0.0;        // g of Eq. (1) (m/s^2)
+  int g_adh_local = 0;       // 1: g is the local artificial gravity at the contact (centrifuge)
   double restitution = 1.0;  // input e, kept for reports
 };
 
@@ -47,16 +47,16 @@ struct ContactInput {
 
 // Per-contact history, carried across neighbour-list rebuilds.
 struct ContactHistory {
-  Vec3 xi;          // tangential spring elongation (m)
-  Vec3 m_roll;      // Type C rolling spring torque (N m)
+  Vec3 xi;      // tangential spring elongation (m)
+  Vec3 m_roll;  // Type C rolling spring torque (N m)
   int is_sliding = 0;
 };
 
 struct ContactResult {
-  Vec3 force;              // total force on i (N); j gets -force
-  Vec3 F_t;                // tangential part of force (N)
-  Vec3 torque_roll;        // rolling torque on i (N m); j gets -torque_roll
-  double F_normal = 0.0;   // net signed normal force, + repulsive, adhesion included (N)
+  Vec3 force;             // total force on i (N); j gets -force
+  Vec3 F_t;               // tangential part of force (N)
+  Vec3 torque_roll;       // rolling torque on i (N m); j gets -torque_roll
+  double F_normal = 0.0;  // net signed normal force, + repulsive, adhesion included (N)
 };
 
 SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactInput& c,
@@ -87,9 +87,9 @@ SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactIn
       r.torque_roll = rolling_type_a(p.mu_r, c.R_star, hz.F_c, c.I_s, tangential(c.w, c.n), c.dt);
       break;
     case RollingModel::type_c:
-      r.torque_roll = rolling_type_c(p.mu_r, p.eta_r, c.R_star, hz.F_c, hz.S_n, c.I_r, c.n,
-                                     tangential(c.w_step, c.n), tangential(c.w, c.n), c.dt,
-                                     h.m_roll);
+      r.torque_roll =
+          rolling_type_c(p.mu_r, p.eta_r, c.R_star, hz.F_c, hz.S_n, c.I_r, c.n,
+                         tangential(c.w_step, c.n), tangential(c.w, c.n), c.dt, h.m_roll);
       break;
   }
   return r;

@@ -18,6 +18,8 @@ SG_HD inline double effective_shear(double E_i, double nu_i, double E_j, double 
 }
 
 // Harmonic combination a b/(a + b); pass b <= 0 for an infinite partner (a wall).
-SG_HD inline double harmonic(double a, double b) { return b > 0.0 ? a * b / (a + b) : a; }
+SG_HD inline double harmonic(double a, double b) {
+  return b > 0.0 ? a * b / (a + b) : a;
+}
 
 }  // namespace sg::contact

@@ -2,7 +2,8 @@
 // Normal contact: Hertzian spring with a Tsuji-type dashpot.
 //   F_e = (4/3) E* sqrt(R*) delta^(3/2)                 (Hertz 1882; Johnson 1985 eq. 4.22)
 //   S_n = dF_e/d(delta) = 2 E* a,   a = sqrt(R* delta)   (tangent stiffness, N/m)
-//   F_d = -gamma_n sqrt(m* S_n) v_n                        (Tsuji et al., Powder Technol. 71 (1992) 239)
+//   F_d = -gamma_n sqrt(m* S_n) v_n                        (Tsuji et al., Powder Technol. 71 (1992)
+//   239)
 // with v_n the normal relative velocity (m/s, positive when the contact opens). Because
 // sqrt(S_n) ~ delta^(1/4), the restitution depends on gamma_n only, not on the impact speed.
 // End-of-contact rule: the repulsive contact force F_c = max(0, F_e + F_d) is clamped at zero,

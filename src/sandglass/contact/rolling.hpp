@@ -9,7 +9,8 @@
 //           the step instead of reversing it (the chatter at rest the paper reports).
 //   Type C: M_k <- rot(M_k) - k_r w_r dt,  k_r = 2.25 S_n mu_r^2 R_r^2   (eqs. 13-14)
 //           |M_k| <= mu_r R_r F_c                                       (eq. 15)
-//           M_d = -eta_r 2 sqrt(I_r k_r) w_r, only while |M_k| is below its cap  (eqs. 16-18, f = 0)
+//           M_d = -eta_r 2 sqrt(I_r k_r) w_r, only while |M_k| is below its cap  (eqs. 16-18, f =
+//           0)
 //   I_r = 1/sum over the pair of 1/(I + m R^2)  (kg m^2).
 // F_c is the repulsive normal force (N); S_n the Hertz tangent stiffness (N/m).
 #include <cmath>

@@ -10,12 +10,24 @@ struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
 };
 
-SG_HD inline Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-SG_HD inline Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-SG_HD inline Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
-SG_HD inline Vec3 operator*(double s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
-SG_HD inline Vec3 operator*(Vec3 a, double s) { return {s * a.x, s * a.y, s * a.z}; }
-SG_HD inline Vec3 operator/(Vec3 a, double s) { return {a.x / s, a.y / s, a.z / s}; }
+SG_HD inline Vec3 operator+(Vec3 a, Vec3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+SG_HD inline Vec3 operator-(Vec3 a, Vec3 b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+SG_HD inline Vec3 operator-(Vec3 a) {
+  return {-a.x, -a.y, -a.z};
+}
+SG_HD inline Vec3 operator*(double s, Vec3 a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+SG_HD inline Vec3 operator*(Vec3 a, double s) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+SG_HD inline Vec3 operator/(Vec3 a, double s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
 SG_HD inline Vec3& operator+=(Vec3& a, Vec3 b) {
   a.x += b.x;
   a.y += b.y;
@@ -28,13 +40,21 @@ SG_HD inline Vec3& operator-=(Vec3& a, Vec3 b) {
   a.z -= b.z;
   return a;
 }
-SG_HD inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+SG_HD inline double dot(Vec3 a, Vec3 b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 SG_HD inline Vec3 cross(Vec3 a, Vec3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-SG_HD inline double norm2(Vec3 a) { return dot(a, a); }
-SG_HD inline double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
+SG_HD inline double norm2(Vec3 a) {
+  return dot(a, a);
+}
+SG_HD inline double norm(Vec3 a) {
+  return std::sqrt(dot(a, a));
+}
 // The part of a perpendicular to the unit vector n.
-SG_HD inline Vec3 tangential(Vec3 a, Vec3 n) { return a - dot(a, n) * n; }
+SG_HD inline Vec3 tangential(Vec3 a, Vec3 n) {
+  return a - dot(a, n) * n;
+}
 
 }  // namespace sg

@@ -71,8 +71,8 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
   c.R_star = Ri * Rj / (Ri + Rj);
   c.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
   c.m_min = std::min(p.mass[i], p.mass[j]);
-  c.I_r = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * Ri * Ri) +
-                 1.0 / (p.inertia[j] + p.mass[j] * Rj * Rj));
+  c.I_r = 1.0 /
+          (1.0 / (p.inertia[i] + p.mass[i] * Ri * Ri) + 1.0 / (p.inertia[j] + p.mass[j] * Rj * Rj));
   c.I_s = 1.0 / (1.0 / p.inertia[i] + 1.0 / p.inertia[j]);
   g.r_i = Ri - 0.5 * c.delta;
   g.r_j = Rj - 0.5 * c.delta;
@@ -242,7 +242,8 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     Vec3 f = p.mass[q] * g_lab;
-    if (model.has_frame) f += p.mass[q] * frame_acceleration(model, state.time, p.x[q], ws.v_eval[q]);
+    if (model.has_frame)
+      f += p.mass[q] * frame_acceleration(model, state.time, p.x[q], ws.v_eval[q]);
     Vec3 t{};
     for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) {
       f += ws.force[k];
@@ -275,9 +276,9 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
          << "time step too large for the stiffness, or particles placed overlapping.";
       throw RunError(os.str());
     }
-    if (model.has_domain && (x.x < model.domain_min.x || x.y < model.domain_min.y ||
-                             x.z < model.domain_min.z || x.x > model.domain_max.x ||
-                             x.y > model.domain_max.y || x.z > model.domain_max.z)) {
+    if (model.has_domain &&
+        (x.x < model.domain_min.x || x.y < model.domain_min.y || x.z < model.domain_min.z ||
+         x.x > model.domain_max.x || x.y > model.domain_max.y || x.z > model.domain_max.z)) {
       os << "particle " << q << " left the domain at (" << x.x << ", " << x.y << ", " << x.z
          << ") m with velocity (" << v.x << ", " << v.y << ", " << v.z
          << ") m/s. Likely cause: a missing or leaky wall, or an unstable contact.";
@@ -354,8 +355,8 @@ void step(const Model& model, State& state, Workspace& ws) {
     ws.w_eval[q] = p.w[q] + h * alpha;
     const Vec3 x = p.x[q];
     if (!std::isfinite(x.x + x.y + x.z)) ++n_bad;
-    if (check_domain && (x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y ||
-                         x.z > hi.z))
+    if (check_domain &&
+        (x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z))
       ++n_bad;
   }
   state.time += dt;

@@ -30,9 +30,9 @@ struct WallLoad {
 std::vector<WallLoad> wall_loads(const Model& model, const State& state, const Workspace& ws);
 
 struct Energies {
-  double kinetic = 0.0;      // translational + rotational (J)
-  double potential = 0.0;    // -m g.x (J)
-  double elastic = 0.0;      // Hertz energy of the contacts (J)
+  double kinetic = 0.0;    // translational + rotational (J)
+  double potential = 0.0;  // -m g.x (J)
+  double elastic = 0.0;    // Hertz energy of the contacts (J)
 };
 Energies energies(const Model& model, const State& state);
 

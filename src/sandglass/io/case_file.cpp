@@ -10,19 +10,25 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/default_case.hpp"
 #include "sandglass/geometry/hourglass.hpp"
 #include "sandglass/geometry/primitives.hpp"
 #include "sandglass/geometry/stl_reader.hpp"
+#include "sandglass/io/default_case.hpp"
 #include "sandglass/io/units.hpp"
 
 namespace sg {
 namespace {
 
 // yaml-cpp throws on Type() of a missing key's node; these are safe on any node.
-bool is_seq(const YAML::Node& n) { return n.IsDefined() && n.IsSequence(); }
-bool is_map(const YAML::Node& n) { return n.IsDefined() && n.IsMap(); }
-bool is_scalar(const YAML::Node& n) { return n.IsDefined() && n.IsScalar(); }
+bool is_seq(const YAML::Node& n) {
+  return n.IsDefined() && n.IsSequence();
+}
+bool is_map(const YAML::Node& n) {
+  return n.IsDefined() && n.IsMap();
+}
+bool is_scalar(const YAML::Node& n) {
+  return n.IsDefined() && n.IsScalar();
+}
 
 // Reads one YAML document with file/line/key context for every error.
 class Reader {
@@ -47,7 +53,8 @@ class Reader {
     expect_map(n, path.empty() ? "(top level)" : path);
     std::set<std::string> seen;
     for (const auto& kv : n) {
-      if (!is_scalar(kv.first)) fail(kv.first, path.empty() ? "(key)" : path, "a key must be a plain name");
+      if (!is_scalar(kv.first))
+        fail(kv.first, path.empty() ? "(key)" : path, "a key must be a plain name");
       const std::string k = kv.first.Scalar();
       if (!seen.insert(k).second) fail(kv.first, join(path, k), "key given twice");
     }
@@ -194,8 +201,7 @@ void read_materials(const Reader& rd, const YAML::Node& root, Model& model) {
 }
 
 std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node& root,
-                                              const Model& model,
-                                              std::vector<YAML::Node>& nodes) {
+                                              const Model& model, std::vector<YAML::Node>& nodes) {
   std::vector<InteractionDef> out;
   const YAML::Node list = root["interactions"];
   if (!list.IsDefined()) rd.fail(root, "interactions", "missing required key");
@@ -203,9 +209,9 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
   for (size_t k = 0; k < list.size(); ++k) {
     const YAML::Node it = list[k];
     const std::string path = "interactions[" + std::to_string(k) + "]";
-    rd.check_keys(it, path,
-                  {"materials", "restitution", "static_friction", "dynamic_friction", "rolling",
-                   "adhesion"});
+    rd.check_keys(
+        it, path,
+        {"materials", "restitution", "static_friction", "dynamic_friction", "rolling", "adhesion"});
     InteractionDef d;
     const YAML::Node pair = it["materials"];
     if (!is_seq(pair) || pair.size() != 2 || !is_scalar(pair[0]) || !is_scalar(pair[1]))
@@ -358,12 +364,13 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
       const double spacing = rd.number_or(e, path, "spacing", Dim::length, 2.2 * r_max);
       const double jitter = rd.number_or(e, path, "jitter", Dim::length, 0.0);
       require(rd, jitter >= 0.0, e["jitter"], path + ".jitter", "must be >= 0");
-      require(rd, spacing >= 2.0 * r_max + 2.0 * jitter, e["spacing"].IsDefined() ? e["spacing"] : e,
-              path + ".spacing",
+      require(rd, spacing >= 2.0 * r_max + 2.0 * jitter,
+              e["spacing"].IsDefined() ? e["spacing"] : e, path + ".spacing",
               "must be at least 2 max radius + 2 jitter = " + fmt_num(2.0 * r_max + 2.0 * jitter) +
                   " m so particles start apart");
       const int64_t count = rd.integer_or(e, path, "count", -1);
-      if (e["count"].IsDefined()) require(rd, count >= 1, e["count"], path + ".count", "must be >= 1");
+      if (e["count"].IsDefined())
+        require(rd, count >= 1, e["count"], path + ".count", "must be >= 1");
       Rng rng{static_cast<uint64_t>(rd.integer_or(e, path, "seed", 1))};
       const Vec3 v = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
       // number fractions from mass fractions: n_k ~ w_k / r_k^3
@@ -397,8 +404,9 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
       for (int64_t iz = 0; iz < nz && made != count; ++iz)
         for (int64_t iy = 0; iy < ny && made != count; ++iy)
           for (int64_t ix = 0; ix < nx && made != count; ++ix) {
-            Vec3 x = start + Vec3{spacing * static_cast<double>(ix), spacing * static_cast<double>(iy),
-                                  spacing * static_cast<double>(iz)};
+            Vec3 x =
+                start + Vec3{spacing * static_cast<double>(ix), spacing * static_cast<double>(iy),
+                             spacing * static_cast<double>(iz)};
             x += Vec3{jitter * (2.0 * rng.uniform() - 1.0), jitter * (2.0 * rng.uniform() - 1.0),
                       jitter * (2.0 * rng.uniform() - 1.0)};
             const double u = rng.uniform() * total;
@@ -438,13 +446,12 @@ void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Par
   }
   require(rd, model.dt <= model.t_end, st.IsDefined() ? st : t, "time.step",
           "step is longer than time.end");
-
 }
 
 motion::Segment read_segment(const Reader& rd, const YAML::Node& e, const std::string& path) {
   rd.check_keys(e, path,
-                {"type", "start", "end", "velocity", "from", "to", "axis", "pivot", "angle",
-                 "rate", "profile", "frame"});
+                {"type", "start", "end", "velocity", "from", "to", "axis", "pivot", "angle", "rate",
+                 "profile", "frame"});
   motion::Segment g;
   const std::string type = rd.text(e, path, "type");
   g.t_start = rd.number(e, path, "start", Dim::time);
@@ -499,8 +506,9 @@ motion::Segment read_segment(const Reader& rd, const YAML::Node& e, const std::s
 }
 
 // The triangle mesh of a mesh or primitive wall, in its t = 0 coordinates (after `transform`).
-geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e, const std::string& path,
-                                      const std::string& type, const std::string& base_dir) {
+geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e,
+                                      const std::string& path, const std::string& type,
+                                      const std::string& base_dir) {
   geometry::TriangleMesh m;
   const auto len = [&](const char* key) { return rd.number(e, path, key, Dim::length); };
   const auto len_or = [&](const char* key, double d) {
@@ -514,7 +522,8 @@ geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e, con
   if (type == "mesh") {
     rd.check_keys(e, path, {"type", "material", "file", "scale", "transform", "motion"});
     const std::filesystem::path f(rd.text(e, path, "file"));
-    const std::string file = f.is_absolute() ? f.string() : (std::filesystem::path(base_dir) / f).string();
+    const std::string file =
+        f.is_absolute() ? f.string() : (std::filesystem::path(base_dir) / f).string();
     const double scale = rd.number_or(e, path, "scale", Dim::none, 1.0);
     require(rd, scale > 0.0, e["scale"], path + ".scale", "must be > 0");
     if (!std::filesystem::exists(file)) rd.fail(e["file"], path + ".file", "no such file: " + file);
@@ -530,29 +539,34 @@ geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e, con
     m = geometry::make_box(lo, hi, rd.flag_or(e, path, "open_top", false));
   } else if (type == "cylinder" || type == "cone") {
     if (type == "cylinder")
-      rd.check_keys(e, path, {"type", "material", "radius", "bottom", "top", "segments", "capped",
-                              "transform", "motion"});
+      rd.check_keys(e, path,
+                    {"type", "material", "radius", "bottom", "top", "segments", "capped",
+                     "transform", "motion"});
     else
-      rd.check_keys(e, path, {"type", "material", "radius_bottom", "radius_top", "bottom", "top",
-                              "segments", "capped", "transform", "motion"});
+      rd.check_keys(e, path,
+                    {"type", "material", "radius_bottom", "radius_top", "bottom", "top", "segments",
+                     "capped", "transform", "motion"});
     const double r0 = type == "cylinder" ? len("radius") : len("radius_bottom");
     const double r1 = type == "cylinder" ? r0 : len("radius_top");
     const double z0 = len_or("bottom", 0.0), z1 = len("top");
-    require(rd, r0 >= 0.0 && r1 >= 0.0 && r0 + r1 > 0.0, e[type == "cylinder" ? "radius" : "radius_bottom"],
-            path + (type == "cylinder" ? ".radius" : ".radius_bottom"), "radii must be >= 0, not both 0");
+    require(rd, r0 >= 0.0 && r1 >= 0.0 && r0 + r1 > 0.0,
+            e[type == "cylinder" ? "radius" : "radius_bottom"],
+            path + (type == "cylinder" ? ".radius" : ".radius_bottom"),
+            "radii must be >= 0, not both 0");
     require(rd, z1 > z0, e["top"], path + ".top", "must exceed bottom");
     m = geometry::make_frustum(r0, z0, r1, z1, segments(48), rd.flag_or(e, path, "capped", false));
   } else if (type == "hourglass") {
-    rd.check_keys(e, path, {"type", "material", "chamber_width", "thickness", "total_length",
-                            "hopper_half_angle", "throat_width", "throat_length", "axisymmetric",
-                            "segments", "transform", "motion"});
+    rd.check_keys(
+        e, path,
+        {"type", "material", "chamber_width", "thickness", "total_length", "hopper_half_angle",
+         "throat_width", "throat_length", "axisymmetric", "segments", "transform", "motion"});
     geometry::HourglassDef d;
     d.chamber_width = len_or("chamber_width", d.chamber_width);
     d.thickness = len_or("thickness", d.thickness);
     d.total_length = len_or("total_length", d.total_length);
-    d.hopper_half_angle_deg =
-        rd.number_or(e, path, "hopper_half_angle", Dim::angle, d.hopper_half_angle_deg * M_PI / 180.0) *
-        180.0 / M_PI;
+    d.hopper_half_angle_deg = rd.number_or(e, path, "hopper_half_angle", Dim::angle,
+                                           d.hopper_half_angle_deg * M_PI / 180.0) *
+                              180.0 / M_PI;
     d.throat_width = len_or("throat_width", d.throat_width);
     d.throat_length = len_or("throat_length", d.throat_length);
     d.axisymmetric = rd.flag_or(e, path, "axisymmetric", d.axisymmetric);
@@ -596,25 +610,26 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
       w.mesh = static_cast<int>(model.meshes.size());
       model.meshes.push_back(read_wall_mesh(rd, e, path, type, base_dir));
     } else if (type == "plane") {
-      rd.check_keys(e, path, {"type", "material", "point", "normal", "velocity", "motion", "servo"});
+      rd.check_keys(e, path,
+                    {"type", "material", "point", "normal", "velocity", "motion", "servo"});
     } else {
       rd.fail(e["type"], path + ".type",
               "unknown wall type '" + type + "' (plane, mesh, box, cylinder, cone, hourglass)");
     }
-    w.material = material_index(rd, model, e["material"], path + ".material",
-                                rd.text(e, path, "material"));
+    w.material =
+        material_index(rd, model, e["material"], path + ".material", rd.text(e, path, "material"));
     if (w.mesh >= 0) {
       // meshes: the normal only orients a servo, which meshes do not have
       w.normal = {0, 0, 1};
     } else {
-    if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
-    if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
-    w.point = rd.vec3(e["point"], path + ".point", Dim::length);
-    Vec3 n = rd.vec3(e["normal"], path + ".normal", Dim::none);
-    const double big = std::max({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)});
-    require(rd, big > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
-    n = n / big;  // scale first so the norm cannot overflow
-    w.normal = n / norm(n);
+      if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
+      if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
+      w.point = rd.vec3(e["point"], path + ".point", Dim::length);
+      Vec3 n = rd.vec3(e["normal"], path + ".normal", Dim::none);
+      const double big = std::max({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)});
+      require(rd, big > 0.0, e["normal"], path + ".normal", "must not be the zero vector");
+      n = n / big;  // scale first so the norm cannot overflow
+      w.normal = n / norm(n);
     }
     std::vector<motion::Segment> segments;
     if (e["velocity"].IsDefined()) {
@@ -820,8 +835,8 @@ YAML::Node load_yaml(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-Case load_case_text(const std::string& text, const std::string& name,
-                    const std::string& base_dir, int64_t max_particles) {
+Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
+                    int64_t max_particles) {
   Case c = parse(load_yaml(text, name), name, base_dir, max_particles);
   c.text = text;
   return c;

@@ -226,7 +226,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   }
   const size_t np = p.x.size();
   if (p.v.size() != np || p.w.size() != np || p.radius.size() != np || p.material.size() != np ||
-      k.j.size() != k.i.size() || k.mesh_set.size() != k.i.size() || k.history.size() != k.i.size() || c.x_at_build.size() != np)
+      k.j.size() != k.i.size() || k.mesh_set.size() != k.i.size() ||
+      k.history.size() != k.i.size() || c.x_at_build.size() != np)
     throw RunError(path + ": checkpoint is inconsistent (array sizes differ)");
   return c;
 }

@@ -1,13 +1,12 @@
 #include "sandglass/io/output.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <unistd.h>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
@@ -57,9 +56,9 @@ OutputWriter::OutputWriter(std::string directory, const OutputDef& def,
     particles_ = open_csv(dir_ + "/particles.csv.part", "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius\n",
                           resume ? &resume->particles_csv_bytes : nullptr);
   if (def_.contacts_csv)
-    contacts_ = open_csv(dir_ + "/contacts.csv.part",
-                         "time,i,j,overlap,normal_force,tangential_force\n",
-                         resume ? &resume->contacts_csv_bytes : nullptr);
+    contacts_ =
+        open_csv(dir_ + "/contacts.csv.part", "time,i,j,overlap,normal_force,tangential_force\n",
+                 resume ? &resume->contacts_csv_bytes : nullptr);
   if (def_.walls_csv)
     walls_ = open_csv(dir_ + "/walls.csv.part", "time,wall,fx,fy,fz,tx,ty,tz,x,y,z\n",
                       resume ? &resume->walls_csv_bytes : nullptr);
@@ -89,7 +88,8 @@ OutputPosition OutputWriter::position() const {
 }
 
 void OutputWriter::finish() {
-  for (auto [file, name] : {std::pair{&particles_, "particles.csv"}, {&contacts_, "contacts.csv"},
+  for (auto [file, name] : {std::pair{&particles_, "particles.csv"},
+                            {&contacts_, "contacts.csv"},
                             {&walls_, "walls.csv"}}) {
     if (!*file) continue;
     std::fflush(*file);
@@ -139,7 +139,9 @@ void OutputWriter::record(const Model& model, const State& state,
     fmt::memory_buffer b;
     for (size_t w = 0; w < loads.size(); ++w) {
       const Vec3 f = loads[w].force, tq = loads[w].torque;
-      const Vec3 o = wall_frame(model.walls[w], t, state.wall_offset.size() > w ? state.wall_offset[w] : 0.0).point;
+      const Vec3 o =
+          wall_frame(model.walls[w], t, state.wall_offset.size() > w ? state.wall_offset[w] : 0.0)
+              .point;
       fmt::format_to(std::back_inserter(b),
                      "{:.14g},{},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},"
                      "{:.14g}\n",
@@ -171,14 +173,17 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
                  n, n);
   for (size_t q = 0; q < n; ++q)
     fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", p.x[q].x, p.x[q].y, p.x[q].z);
-  fmt::format_to(out, "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" "
-                      "Name=\"connectivity\" format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" "
+                 "Name=\"connectivity\" format=\"ascii\">\n");
   for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{}\n", q);
-  fmt::format_to(out, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
   for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{}\n", q + 1);
   fmt::format_to(out, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
   for (size_t q = 0; q < n; ++q) fmt::format_to(out, "1\n");
-  fmt::format_to(out, "</DataArray>\n</Cells>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n</Cells>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
   auto scalar = [&](const char* name, const char* type, auto get) {
     fmt::format_to(out, "<DataArray type=\"{}\" Name=\"{}\" format=\"ascii\">\n", type, name);
     for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{:.10g}\n", get(q));
@@ -189,7 +194,8 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
                    "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" "
                    "format=\"ascii\">\n",
                    name);
-    for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", v[q].x, v[q].y, v[q].z);
+    for (size_t q = 0; q < n; ++q)
+      fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", v[q].x, v[q].y, v[q].z);
     fmt::format_to(out, "</DataArray>\n");
   };
   scalar("id", "Int64", [&](size_t q) { return static_cast<double>(q); });
@@ -242,7 +248,8 @@ void OutputWriter::write_walls(const Model& model, const State& state, bool seri
     if (wall.mesh >= 0) {
       const geometry::TriangleMesh& m = model.meshes[wall.mesh];
       for (const auto& tri : m.triangles) {
-        for (int k = 0; k < 3; ++k) points.push_back(motion::apply(f.pose, m.vertices[tri[k]]) + s * f.normal);
+        for (int k = 0; k < 3; ++k)
+          points.push_back(motion::apply(f.pose, m.vertices[tri[k]]) + s * f.normal);
         offsets.push_back(points.size());
         owner.push_back(w);
       }
@@ -262,19 +269,23 @@ void OutputWriter::write_walls(const Model& model, const State& state, bool seri
   }
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
-  fmt::format_to(out,
-                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
-                 "<Piece NumberOfPoints=\"{}\" NumberOfPolys=\"{}\">\n<Points>\n<DataArray "
-                 "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
-                 points.size(), offsets.size());
+  fmt::format_to(
+      out,
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\">\n<PolyData>\n"
+      "<Piece NumberOfPoints=\"{}\" NumberOfPolys=\"{}\">\n<Points>\n<DataArray "
+      "type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+      points.size(), offsets.size());
   for (const Vec3& q : points) fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", q.x, q.y, q.z);
-  fmt::format_to(out, "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" "
-                      "Name=\"connectivity\" format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" "
+                 "Name=\"connectivity\" format=\"ascii\">\n");
   for (size_t q = 0; q < points.size(); ++q) fmt::format_to(out, "{}\n", q);
-  fmt::format_to(out, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
   for (size_t o : offsets) fmt::format_to(out, "{}\n", o);
-  fmt::format_to(out, "</DataArray>\n</Polys>\n<CellData>\n<DataArray type=\"Int32\" Name=\"wall\" "
-                      "format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n</Polys>\n<CellData>\n<DataArray type=\"Int32\" Name=\"wall\" "
+                 "format=\"ascii\">\n");
   for (size_t w : owner) fmt::format_to(out, "{}\n", w);
   fmt::format_to(out, "</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n");
   if (!series) {

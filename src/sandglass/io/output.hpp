@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/integrate/step.hpp"
+#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/checkpoint.hpp"
 
 namespace sg {

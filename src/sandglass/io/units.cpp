@@ -15,45 +15,76 @@ struct Unit {
 };
 
 constexpr Unit kUnits[] = {
-    {"m", 1.0, Dim::length},          {"cm", 1e-2, Dim::length},
-    {"mm", 1e-3, Dim::length},        {"um", 1e-6, Dim::length},
-    {"µm", 1e-6, Dim::length},        {"nm", 1e-9, Dim::length},
-    {"s", 1.0, Dim::time},            {"ms", 1e-3, Dim::time},
-    {"us", 1e-6, Dim::time},          {"µs", 1e-6, Dim::time},
-    {"min", 60.0, Dim::time},         {"kg", 1.0, Dim::mass},
-    {"g", 1e-3, Dim::mass},           {"mg", 1e-6, Dim::mass},
-    {"kg/m^3", 1.0, Dim::density},    {"kg/m3", 1.0, Dim::density},
-    {"g/cm^3", 1e3, Dim::density},    {"g/cm3", 1e3, Dim::density},
-    {"Pa", 1.0, Dim::pressure},       {"kPa", 1e3, Dim::pressure},
-    {"MPa", 1e6, Dim::pressure},      {"GPa", 1e9, Dim::pressure},
-    {"m/s", 1.0, Dim::velocity},      {"mm/s", 1e-3, Dim::velocity},
-    {"cm/s", 1e-2, Dim::velocity},    {"m/s^2", 1.0, Dim::acceleration},
-    {"m/s2", 1.0, Dim::acceleration}, {"G", 9.80665, Dim::acceleration},
+    {"m", 1.0, Dim::length},
+    {"cm", 1e-2, Dim::length},
+    {"mm", 1e-3, Dim::length},
+    {"um", 1e-6, Dim::length},
+    {"µm", 1e-6, Dim::length},
+    {"nm", 1e-9, Dim::length},
+    {"s", 1.0, Dim::time},
+    {"ms", 1e-3, Dim::time},
+    {"us", 1e-6, Dim::time},
+    {"µs", 1e-6, Dim::time},
+    {"min", 60.0, Dim::time},
+    {"kg", 1.0, Dim::mass},
+    {"g", 1e-3, Dim::mass},
+    {"mg", 1e-6, Dim::mass},
+    {"kg/m^3", 1.0, Dim::density},
+    {"kg/m3", 1.0, Dim::density},
+    {"g/cm^3", 1e3, Dim::density},
+    {"g/cm3", 1e3, Dim::density},
+    {"Pa", 1.0, Dim::pressure},
+    {"kPa", 1e3, Dim::pressure},
+    {"MPa", 1e6, Dim::pressure},
+    {"GPa", 1e9, Dim::pressure},
+    {"m/s", 1.0, Dim::velocity},
+    {"mm/s", 1e-3, Dim::velocity},
+    {"cm/s", 1e-2, Dim::velocity},
+    {"m/s^2", 1.0, Dim::acceleration},
+    {"m/s2", 1.0, Dim::acceleration},
+    {"G", 9.80665, Dim::acceleration},
     {"rad/s", 1.0, Dim::angular_velocity},
     {"rpm", 2.0 * std::numbers::pi / 60.0, Dim::angular_velocity},
-    {"N", 1.0, Dim::force},           {"mN", 1e-3, Dim::force},
-    {"uN", 1e-6, Dim::force},         {"µN", 1e-6, Dim::force},
-    {"m^2", 1.0, Dim::area},          {"mm^2", 1e-6, Dim::area},
-    {"cm^2", 1e-4, Dim::area},        {"m2", 1.0, Dim::area},
-    {"rad", 1.0, Dim::angle},         {"deg", std::numbers::pi / 180.0, Dim::angle},
+    {"N", 1.0, Dim::force},
+    {"mN", 1e-3, Dim::force},
+    {"uN", 1e-6, Dim::force},
+    {"µN", 1e-6, Dim::force},
+    {"m^2", 1.0, Dim::area},
+    {"mm^2", 1e-6, Dim::area},
+    {"cm^2", 1e-4, Dim::area},
+    {"m2", 1.0, Dim::area},
+    {"rad", 1.0, Dim::angle},
+    {"deg", std::numbers::pi / 180.0, Dim::angle},
 };
 
 }  // namespace
 
 const char* dim_name(Dim d) {
   switch (d) {
-    case Dim::none: return "dimensionless";
-    case Dim::length: return "length";
-    case Dim::time: return "time";
-    case Dim::mass: return "mass";
-    case Dim::density: return "density";
-    case Dim::pressure: return "pressure";
-    case Dim::velocity: return "velocity";
-    case Dim::acceleration: return "acceleration";
-    case Dim::angular_velocity: return "angular velocity";
-    case Dim::force: return "force";
-    case Dim::angle: return "angle";
-    case Dim::area: return "area";
+    case Dim::none:
+      return "dimensionless";
+    case Dim::length:
+      return "length";
+    case Dim::time:
+      return "time";
+    case Dim::mass:
+      return "mass";
+    case Dim::density:
+      return "density";
+    case Dim::pressure:
+      return "pressure";
+    case Dim::velocity:
+      return "velocity";
+    case Dim::acceleration:
+      return "acceleration";
+    case Dim::angular_velocity:
+      return "angular velocity";
+    case Dim::force:
+      return "force";
+    case Dim::angle:
+      return "angle";
+    case Dim::area:
+      return "area";
   }
   return "?";
 }

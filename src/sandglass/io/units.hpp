@@ -7,8 +7,20 @@
 
 namespace sg {
 
-enum class Dim { none, length, time, mass, density, pressure, velocity, acceleration,
-                 angular_velocity, force, angle, area };
+enum class Dim {
+  none,
+  length,
+  time,
+  mass,
+  density,
+  pressure,
+  velocity,
+  acceleration,
+  angular_velocity,
+  force,
+  angle,
+  area
+};
 
 const char* dim_name(Dim d);
 

@@ -58,8 +58,7 @@ WallFrame wall_frame(const PlaneWall& w, double t, double offset, double rate) {
 
 double rayleigh_time(const Material& m, double radius) {
   const double G = m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio));
-  return std::numbers::pi * radius * std::sqrt(m.density / G) /
-         (0.1631 * m.poisson_ratio + 0.8766);
+  return std::numbers::pi * radius * std::sqrt(m.density / G) / (0.1631 * m.poisson_ratio + 0.8766);
 }
 
 }  // namespace sg

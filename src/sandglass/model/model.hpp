@@ -14,9 +14,9 @@ namespace sg {
 
 struct Material {
   std::string name;
-  double density = 0.0;        // kg/m^3
-  double youngs_modulus = 0.0; // Pa
-  double poisson_ratio = 0.0;  // -
+  double density = 0.0;         // kg/m^3
+  double youngs_modulus = 0.0;  // Pa
+  double poisson_ratio = 0.0;   // -
 };
 
 // Input of one interaction, before the pair parameters are resolved.
@@ -40,7 +40,7 @@ struct InteractionDef {
 struct PlaneWall {
   int material = -1;
   Vec3 point;
-  Vec3 normal;  // unit
+  Vec3 normal;              // unit
   motion::Schedule motion;  // no pieces: the wall stays put
   // servo: on top of its motion the wall moves along its normal to hold a target normal force,
   //   velocity = clamp(gain (F_target - F), +-max_speed),  F = the particles' push on the wall,
@@ -75,9 +75,9 @@ struct Model {
   std::vector<PlaneWall> walls;
   std::vector<geometry::TriangleMesh> meshes;  // of the mesh walls, t = 0 coordinates
   Vec3 gravity;
-  double dt = 0.0;     // s
-  double t_end = 0.0;  // s
-  double skin = 0.0;   // Verlet skin (m)
+  double dt = 0.0;                     // s
+  double t_end = 0.0;                  // s
+  double skin = 0.0;                   // Verlet skin (m)
   double max_adhesion_distance = 0.0;  // largest delta_adh of any pair (m)
   double max_overlap_fraction = 0.1;   // guard: overlap / smaller radius
   double max_speed = 100.0;            // guard: m/s; beyond it energy grew without a source

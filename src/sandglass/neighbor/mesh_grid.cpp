@@ -49,7 +49,8 @@ void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
       r.lo[a] = coord(lo - grow, g.inv_h);
       r.hi[a] = coord(hi + grow, g.inv_h);
     }
-    const int64_t cells = (r.hi[0] - r.lo[0] + 1) * (r.hi[1] - r.lo[1] + 1) * (r.hi[2] - r.lo[2] + 1);
+    const int64_t cells =
+        (r.hi[0] - r.lo[0] + 1) * (r.hi[1] - r.lo[1] + 1) * (r.hi[2] - r.lo[2] + 1);
     if (cells > kMaxCellsPerTriangle)
       throw RunError("mesh triangle " + std::to_string(t) + " spans " + std::to_string(cells) +
                      " neighbour cells; split large triangles or use analytic walls");

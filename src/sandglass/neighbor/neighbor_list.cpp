@@ -50,8 +50,8 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
     double approach = 0.0;
 #pragma omp parallel for reduction(max : approach) schedule(static) if (n > kMinParallel)
     for (int k = 0; k < n; ++k)
-      approach = std::max(approach, dot(ws.x_at_build[k] - b.point, b.normal) -
-                                        dot(p.x[k] - c.point, c.normal));
+      approach = std::max(
+          approach, dot(ws.x_at_build[k] - b.point, b.normal) - dot(p.x[k] - c.point, c.normal));
     if (approach > 0.5 * model.skin) return true;
   }
   return false;
@@ -78,7 +78,8 @@ void update_wall_frames(const Model& model, const State& state, Workspace& ws) {
     const double s = offset_of(state, w);
     const double r = w < state.wall_offset_rate.size() ? state.wall_offset_rate[w] : 0.0;
     ws.walls_now[w] = wall_frame(model.walls[w], state.time, s, r);
-    ws.walls_mid[w] = wall_frame(model.walls[w], state.time - 0.5 * model.dt, s - 0.5 * model.dt * r, r);
+    ws.walls_mid[w] =
+        wall_frame(model.walls[w], state.time - 0.5 * model.dt, s - 0.5 * model.dt * r, r);
     if (model.walls[w].mesh >= 0 && (model.walls[w].is_moving() || ws.mesh_vertices[w].empty()))
       place_mesh(model, w, ws.walls_now[w], ws);
   }
@@ -87,7 +88,9 @@ void update_wall_frames(const Model& model, const State& state, Workspace& ws) {
 namespace {
 
 // Largest search distance from a particle centre to a wall or particle surface (m).
-double search_reach(const Model& model) { return model.max_adhesion_distance + model.skin; }
+double search_reach(const Model& model) {
+  return model.max_adhesion_distance + model.skin;
+}
 
 // Bin the mesh walls' triangles (at their current ws.mesh_vertices) with cell edge h.
 void bin_meshes(const Model& model, Workspace& ws, double h, double r_max) {
@@ -156,7 +159,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   const Particles& p = state.particles;
   const int n = static_cast<int>(p.size());
   const double reach = model.max_adhesion_distance + model.skin;  // extra gap searched (m)
-  const double h = 2.0 * max_radius(p) + reach;                    // cell edge (m)
+  const double h = 2.0 * max_radius(p) + reach;                   // cell edge (m)
   const double inv_h = h > 0.0 ? 1.0 / h : 0.0;
 
   // bucket count: a power of two >= 2N
@@ -255,7 +258,8 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
       fresh.mesh_set[k] = static_cast<int>(slots.size());
       slots.emplace_back();
     }
-    while (o < old.size() && (old.i[o] < fresh.i[k] || (old.i[o] == fresh.i[k] && old.j[o] < fresh.j[k])))
+    while (o < old.size() &&
+           (old.i[o] < fresh.i[k] || (old.i[o] == fresh.i[k] && old.j[o] < fresh.j[k])))
       ++o;
     if (o < old.size() && old.i[o] == fresh.i[k] && old.j[o] == fresh.j[k]) {
       fresh.history[k] = old.history[o];

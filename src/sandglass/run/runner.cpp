@@ -123,9 +123,9 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
         if (std::chrono::duration<double>(now - last_print).count() > 0.5) {
           last_print = now;
           const double el = std::chrono::duration<double>(now - t0).count();
-          const double frac =
-              static_cast<double>(s - step0) / static_cast<double>(n_steps - step0);
-          std::fprintf(stderr, "\r[%5.1f%%] step %lld/%lld  t = %.4g s  elapsed %.0f s  ETA %.0f s ",
+          const double frac = static_cast<double>(s - step0) / static_cast<double>(n_steps - step0);
+          std::fprintf(stderr,
+                       "\r[%5.1f%%] step %lld/%lld  t = %.4g s  elapsed %.0f s  ETA %.0f s ",
                        100.0 * static_cast<double>(s) / static_cast<double>(n_steps),
                        static_cast<long long>(s), static_cast<long long>(n_steps), state.time, el,
                        el * (1.0 - frac) / frac);
@@ -184,8 +184,8 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
     std::stringstream ss;
     ss << in.rdbuf();
     if (ss.str() != k.case_text)
-      throw RunError(path + ": checkpoint belongs to another case (" + k.case_name +
-                     "), not to " + case_file);
+      throw RunError(path + ": checkpoint belongs to another case (" + k.case_name + "), not to " +
+                     case_file);
   }
   if (k.state.particles.size() != c.state.particles.size())
     throw RunError(path + ": checkpoint holds " + std::to_string(k.state.particles.size()) +

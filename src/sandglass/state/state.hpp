@@ -11,11 +11,11 @@ namespace sg {
 
 // Hot per-particle data, one vector per field: 5 Vec3 + 3 doubles + 1 int = 148 bytes each.
 struct Particles {
-  std::vector<Vec3> x;       // centre (m)
-  std::vector<Vec3> v;       // velocity (m/s)
-  std::vector<Vec3> w;       // angular velocity (rad/s, right-handed)
-  std::vector<Vec3> f;       // total force of the last evaluation, gravity included (N)
-  std::vector<Vec3> torque;  // total torque of the last evaluation (N m)
+  std::vector<Vec3> x;          // centre (m)
+  std::vector<Vec3> v;          // velocity (m/s)
+  std::vector<Vec3> w;          // angular velocity (rad/s, right-handed)
+  std::vector<Vec3> f;          // total force of the last evaluation, gravity included (N)
+  std::vector<Vec3> torque;     // total torque of the last evaluation (N m)
   std::vector<double> radius;   // m
   std::vector<double> mass;     // kg
   std::vector<double> inertia;  // (2/5) m R^2 (kg m^2)
@@ -43,10 +43,10 @@ struct Contacts {
   std::vector<int> i, j;
   std::vector<int> mesh_set;  // index into State::mesh_slots for a mesh-wall entry, else -1
   std::vector<contact::ContactHistory> history;
-  std::vector<double> delta;      // overlap of the last evaluation (m), negative = gap
-  std::vector<double> F_normal;   // net signed normal force (N)
-  std::vector<double> F_t;        // |tangential force| (N)
-  std::vector<char> is_active;    // touching or held by adhesion
+  std::vector<double> delta;     // overlap of the last evaluation (m), negative = gap
+  std::vector<double> F_normal;  // net signed normal force (N)
+  std::vector<double> F_t;       // |tangential force| (N)
+  std::vector<char> is_active;   // touching or held by adhesion
 
   size_t size() const { return i.size(); }
   void resize(size_t n);

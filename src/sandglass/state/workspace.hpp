@@ -12,14 +12,14 @@ namespace sg {
 
 struct Workspace {
   // neighbour grid (hashed cells, counting sort)
-  std::vector<int64_t> cell;         // 3 per particle: integer cell coordinates
-  std::vector<int> bucket_start;     // n_buckets + 1
-  std::vector<int> bucket_particle;  // particles ordered by bucket
-  std::vector<int> count;            // per-particle candidate counts
-  std::vector<Vec3> x_at_build;      // positions at the last rebuild
-  double build_time = 0.0;           // time of the last rebuild
-  std::vector<WallFrame> walls_now;  // wall poses at the current time
-  std::vector<WallFrame> walls_mid;  // at the middle of the last step (moves springs)
+  std::vector<int64_t> cell;           // 3 per particle: integer cell coordinates
+  std::vector<int> bucket_start;       // n_buckets + 1
+  std::vector<int> bucket_particle;    // particles ordered by bucket
+  std::vector<int> count;              // per-particle candidate counts
+  std::vector<Vec3> x_at_build;        // positions at the last rebuild
+  double build_time = 0.0;             // time of the last rebuild
+  std::vector<WallFrame> walls_now;    // wall poses at the current time
+  std::vector<WallFrame> walls_mid;    // at the middle of the last step (moves springs)
   std::vector<WallFrame> walls_build;  // at the last rebuild
   // mesh walls (indexed by wall; empty for planes): world vertices and normals now, triangle grid
   std::vector<std::vector<Vec3>> mesh_vertices, mesh_normals;
