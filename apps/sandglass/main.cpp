@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   CLI::App* check = app.add_subcommand("check", "Read and validate a case file, run nothing");
   check->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  std::string stl_dir = "walls_stl";
+  CLI::App* walls = app.add_subcommand("export-walls", "Write each wall of a case as STL (t = 0)");
+  walls->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  walls->add_option("--out", stl_dir, "Directory for wall_K.stl (default walls_stl)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -53,6 +57,11 @@ int main(int argc, char** argv) {
                        ? sg::load_case_text(sg::default_case_text(), "<built-in default case>", ".")
                        : sg::load_case_file(case_path);
       if (case_path.empty() && options.out_dir.empty()) options.out_dir = "out/default";
+      if (walls->parsed()) {
+        sg::write_walls_stl(c.model, c.state, stl_dir);
+        std::printf("%zu walls written to %s/wall_K.stl\n", c.model.walls.size(), stl_dir.c_str());
+        return 0;
+      }
       if (check->parsed()) {
         std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n", c.file.c_str(),
                     c.state.particles.size(), c.model.walls.size(), c.model.dt,

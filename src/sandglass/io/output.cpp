@@ -224,7 +224,11 @@ void OutputWriter::write_pvd(const std::string& path,
 
 // Each plane as a square patch around the particles' extent, for viewing: walls.vtp once, or a
 // vtk/walls_NNNNNN.vtp per record with a walls.pvd series when walls move.
-void OutputWriter::write_walls(const Model& model, const State& state, bool series) {
+WallPolygons wall_polygons(const Model& model, const State& state) {
+  WallPolygons out;
+  std::vector<Vec3>& points = out.points;
+  std::vector<size_t>& offsets = out.offsets;
+  std::vector<size_t>& owner = out.owner;
   const Particles& p = state.particles;
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (size_t q = 0; q < p.size(); ++q) {
@@ -237,10 +241,6 @@ void OutputWriter::write_walls(const Model& model, const State& state, bool seri
   }
   const double half = p.size() ? 0.6 * norm(hi - lo) + 1e-3 : 1.0;
   const Vec3 centre = p.size() ? 0.5 * (lo + hi) : Vec3{};
-  // polygons (3 or 4 corners) and the wall each belongs to
-  std::vector<Vec3> points;
-  std::vector<size_t> offsets;
-  std::vector<size_t> owner;
   for (size_t w = 0; w < model.walls.size(); ++w) {
     const PlaneWall& wall = model.walls[w];
     const double s = w < state.wall_offset.size() ? state.wall_offset[w] : 0.0;
@@ -267,6 +267,14 @@ void OutputWriter::write_walls(const Model& model, const State& state, bool seri
     offsets.push_back(points.size());
     owner.push_back(w);
   }
+  return out;
+}
+
+void OutputWriter::write_walls(const Model& model, const State& state, bool series) {
+  const WallPolygons poly = wall_polygons(model, state);
+  const std::vector<Vec3>& points = poly.points;
+  const std::vector<size_t>& offsets = poly.offsets;
+  const std::vector<size_t>& owner = poly.owner;
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
   fmt::format_to(
@@ -326,6 +334,36 @@ void OutputWriter::write_summary(const RunSummary& s) const {
         return w;
       }());
   write_file_atomic(dir_ + "/summary.json", json);
+}
+
+}  // namespace sg
+
+namespace sg {
+
+void write_walls_stl(const Model& model, const State& state, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw RunError("cannot create " + dir + ": " + ec.message());
+  const WallPolygons poly = wall_polygons(model, state);
+  std::vector<std::string> text(model.walls.size());
+  for (size_t w = 0; w < text.size(); ++w) text[w] = fmt::format("solid wall_{}\n", w);
+  size_t begin = 0;
+  for (size_t q = 0; q < poly.offsets.size(); ++q) {
+    const size_t end = poly.offsets[q];
+    std::string& t = text[poly.owner[q]];
+    for (size_t k = begin + 1; k + 1 < end; ++k) {  // fan of the polygon
+      const Vec3 a = poly.points[begin], b = poly.points[k], c = poly.points[k + 1];
+      Vec3 n = cross(b - a, c - a);
+      n = norm(n) > 0.0 ? n / norm(n) : Vec3{};
+      t += fmt::format(
+          "facet normal {:.17g} {:.17g} {:.17g}\nouter loop\nvertex {:.17g} {:.17g} {:.17g}\n"
+          "vertex {:.17g} {:.17g} {:.17g}\nvertex {:.17g} {:.17g} {:.17g}\nendloop\nendfacet\n",
+          n.x, n.y, n.z, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
+    }
+    begin = end;
+  }
+  for (size_t w = 0; w < text.size(); ++w)
+    write_file_atomic(fmt::format("{}/wall_{}.stl", dir, w), text[w] + fmt::format("endsolid wall_{}\n", w));
 }
 
 }  // namespace sg

@@ -63,6 +63,18 @@ class OutputWriter {
   size_t n_records_ = 0;
 };
 
+// The walls as polygons (planes: a square patch around the particles or the domain; meshes: their
+// triangles), at state.time: corners of polygon q are points[offsets[q-1] .. offsets[q]).
+struct WallPolygons {
+  std::vector<Vec3> points;
+  std::vector<size_t> offsets;
+  std::vector<size_t> owner;  // wall of each polygon
+};
+WallPolygons wall_polygons(const Model& model, const State& state);
+
+// Each wall as an ASCII STL file dir/wall_K.stl (K in case-file order), for inspection.
+void write_walls_stl(const Model& model, const State& state, const std::string& dir);
+
 // Write text to path atomically: temp file, flush, rename.
 void write_file_atomic(const std::string& path, const std::string& text);
 
