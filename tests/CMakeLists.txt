@@ -51,3 +51,5 @@ sandglass_test(physics_motion_tests physics physics/moving_walls_test.cpp physic
 sandglass_test(physics_servo_tests physics physics/servo_test.cpp)
 sandglass_test(hardening_tests unit unit/io/bad_cases_test.cpp unit/run/guards_test.cpp unit/run/checkpoint_test.cpp)
 add_dependencies(hardening_tests sandglass-cli)
+sandglass_test(physics_mesh_tests physics physics/mesh_wall_test.cpp)
+sandglass_test(physics_frustum_tests physics physics/frustum_wall_test.cpp)

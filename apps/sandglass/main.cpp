@@ -48,6 +48,11 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     sg::RunSummary s;
     std::string dir;
+    if (!resume_dir.empty() && !options.out_dir.empty()) {
+      std::fprintf(stderr, "error: --out cannot be combined with --resume (the run continues in "
+                           "its own directory)\n");
+      return 2;
+    }
     if (!resume_dir.empty()) {
       dir = resume_dir;
       std::fprintf(stderr, "sandglass: resuming the run in %s\n", dir.c_str());

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/geometry/frustum.hpp"
 #include "sandglass/geometry/mesh_contact.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 
@@ -55,6 +56,14 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
   const Particles& p = state.particles;
   const int i = state.contacts.i[k];
   const int j = state.contacts.j[k];
+  if (j < 0 && model.walls[-(j + 1)].is_frustum) {
+    const PlaneWall& fw = model.walls[-(j + 1)];
+    const WallFrame& wall = ws.walls_now[-(j + 1)];
+    const geometry::FrustumClosest q =
+        geometry::frustum_closest(p.x[i], wall.point, wall.normal, fw.r0, fw.z0, fw.r1, fw.z1);
+    return wall_contact_geometry(model, state, ws, i, -(j + 1), q.n, p.radius[i] - q.dist,
+                                 springs_move);
+  }
   if (j < 0) {
     const WallFrame& wall = ws.walls_now[-(j + 1)];
     return wall_contact_geometry(model, state, ws, i, -(j + 1), wall.normal,

@@ -541,11 +541,11 @@ geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e,
     if (type == "cylinder")
       rd.check_keys(e, path,
                     {"type", "material", "radius", "bottom", "top", "segments", "capped",
-                     "transform", "motion"});
+                     "transform", "motion", "triangulate"});
     else
       rd.check_keys(e, path,
                     {"type", "material", "radius_bottom", "radius_top", "bottom", "top", "segments",
-                     "capped", "transform", "motion"});
+                     "capped", "transform", "motion", "triangulate"});
     const double r0 = type == "cylinder" ? len("radius") : len("radius_bottom");
     const double r1 = type == "cylinder" ? r0 : len("radius_top");
     const double z0 = len_or("bottom", 0.0), z1 = len("top");
@@ -605,8 +605,29 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
     if (!is_map(e)) rd.fail(e, path, "expected a mapping of keys");
     const std::string type = rd.text(e, path, "type");
     PlaneWall w;
-    if (type == "mesh" || type == "box" || type == "cylinder" || type == "cone" ||
-        type == "hourglass") {
+    const bool is_round = type == "cylinder" || type == "cone";
+    if (is_round && !rd.flag_or(e, path, "triangulate", false)) {
+      // analytic surface of revolution (exact, no facets), open ends, both sides
+      if (type == "cylinder")
+        rd.check_keys(e, path, {"type", "material", "radius", "bottom", "top", "axis", "centre",
+                                "motion", "triangulate"});
+      else
+        rd.check_keys(e, path, {"type", "material", "radius_bottom", "radius_top", "bottom", "top",
+                                "axis", "centre", "motion", "triangulate"});
+      w.is_frustum = true;
+      const char* rk = type == "cylinder" ? "radius" : "radius_bottom";
+      w.r0 = rd.number(e, path, rk, Dim::length);
+      w.r1 = type == "cylinder" ? w.r0 : rd.number(e, path, "radius_top", Dim::length);
+      w.z0 = rd.number_or(e, path, "bottom", Dim::length, 0.0);
+      w.z1 = rd.number(e, path, "top", Dim::length);
+      require(rd, w.r0 >= 0.0 && w.r1 >= 0.0 && w.r0 + w.r1 > 0.0, e[rk], path + "." + rk,
+              "radii must be >= 0, not both 0");
+      require(rd, w.z1 > w.z0, e["top"], path + ".top", "must exceed bottom");
+      w.point = rd.vec3_or(e, path, "centre", Dim::length, {});
+      const Vec3 axis = rd.vec3_or(e, path, "axis", Dim::none, {0, 0, 1});
+      require(rd, norm(axis) > 0.0, e["axis"], path + ".axis", "must not be the zero vector");
+      w.normal = axis / norm(axis);
+    } else if (type == "mesh" || type == "box" || is_round || type == "hourglass") {
       w.mesh = static_cast<int>(model.meshes.size());
       model.meshes.push_back(read_wall_mesh(rd, e, path, type, base_dir));
     } else if (type == "plane") {
@@ -621,7 +642,7 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
     if (w.mesh >= 0) {
       // meshes: the normal only orients a servo, which meshes do not have
       w.normal = {0, 0, 1};
-    } else {
+    } else if (!w.is_frustum) {
       if (!e["point"].IsDefined()) rd.fail(e, path + ".point", "missing required key");
       if (!e["normal"].IsDefined()) rd.fail(e, path + ".normal", "missing required key");
       w.point = rd.vec3(e["point"], path + ".point", Dim::length);
@@ -655,6 +676,8 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
       if (sv["force"].IsDefined() == sv["stress"].IsDefined())
         rd.fail(sv, sp + ".force", "give exactly one of force or stress (with area)");
       if (sv["force"].IsDefined()) {
+        if (sv["area"].IsDefined())
+          rd.fail(sv["area"], sp + ".area", "area goes with stress, not with force");
         w.servo_force = rd.number(sv, sp, "force", Dim::force);
       } else {
         const double area = rd.number(sv, sp, "area", Dim::area);

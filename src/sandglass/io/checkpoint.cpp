@@ -109,6 +109,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.vec(s.wall_offset_rate);
   o.vec(c.x_at_build);
   o.vec(c.walls_build);
+  o.pod(c.geometry_hash);
   o.pod(c.build_time);
   o.pod(c.n_rebuilds);
   o.pod(c.output.n_records);
@@ -208,6 +209,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   in.vec(s.wall_offset_rate);
   in.vec(c.x_at_build);
   in.vec(c.walls_build);
+  c.geometry_hash = in.pod<uint64_t>();
   c.build_time = in.pod<double>();
   c.n_rebuilds = in.pod<int64_t>();
   c.output.n_records = in.pod<uint64_t>();

@@ -33,6 +33,7 @@ struct Checkpoint {
   State state;
   std::vector<Vec3> x_at_build;
   std::vector<WallFrame> walls_build;
+  uint64_t geometry_hash = 0;  // of the walls, so a changed STL is refused on resume
   double build_time = 0.0;
   int64_t n_rebuilds = 0;
   OutputPosition output;

@@ -245,6 +245,25 @@ WallPolygons wall_polygons(const Model& model, const State& state) {
     const PlaneWall& wall = model.walls[w];
     const double s = w < state.wall_offset.size() ? state.wall_offset[w] : 0.0;
     const WallFrame f = wall_frame(wall, state.time, s);
+    if (wall.is_frustum) {  // drawn as a band of 96 quads
+      const Vec3 ax = f.normal;
+      const Vec3 ref = std::fabs(ax.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+      const Vec3 u = cross(ax, ref) / norm(cross(ax, ref));
+      const Vec3 v = cross(ax, u);
+      constexpr int kSeg = 96;
+      auto at = [&](int k, double r, double z) {
+        const double phi = 2.0 * M_PI * k / kSeg;
+        return f.point + z * ax + r * (std::cos(phi) * u + std::sin(phi) * v);
+      };
+      for (int k = 0; k < kSeg; ++k) {
+        for (const Vec3 q : {at(k, wall.r0, wall.z0), at(k + 1, wall.r0, wall.z0),
+                             at(k + 1, wall.r1, wall.z1), at(k, wall.r1, wall.z1)})
+          points.push_back(q);
+        offsets.push_back(points.size());
+        owner.push_back(w);
+      }
+      continue;
+    }
     if (wall.mesh >= 0) {
       const geometry::TriangleMesh& m = model.meshes[wall.mesh];
       for (const auto& tri : m.triangles) {

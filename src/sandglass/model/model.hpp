@@ -53,6 +53,9 @@ struct PlaneWall {
   double servo_relaxation = 0.02;  // fraction of the force error corrected per step
   double servo_max_speed = 0.0;    // m/s
   int mesh = -1;                   // >= 0: a mesh wall
+  // analytic frustum (geometry/frustum.hpp): point is the axis base, normal the axis direction
+  bool is_frustum = false;
+  double r0 = 0.0, z0 = 0.0, r1 = 0.0, z1 = 0.0;  // m
   bool is_moving() const { return !motion.pieces.empty() || has_servo; }
 };
 

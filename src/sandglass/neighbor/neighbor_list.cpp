@@ -1,5 +1,7 @@
 #include "sandglass/neighbor/neighbor_list.hpp"
 
+#include "sandglass/geometry/frustum.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -41,18 +43,34 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   double max_d2 = 0.0;
 #pragma omp parallel for reduction(max : max_d2) schedule(static) if (n > kMinParallel)
   for (int k = 0; k < n; ++k) max_d2 = std::max(max_d2, norm2(p.x[k] - ws.x_at_build[k]));
-  if (std::sqrt(max_d2) > 0.5 * model.skin) return true;
-  // a moving plane may sweep towards particles that were far from it at the last build
+  const double moved = std::sqrt(max_d2);
+  if (moved > 0.5 * model.skin) return true;
   for (size_t w = 0; w < model.walls.size(); ++w) {
-    if (!model.walls[w].is_moving()) continue;
+    const PlaneWall& wall = model.walls[w];
+    if (!wall.is_moving()) continue;
     const WallFrame& b = ws.walls_build[w];
-    const WallFrame c = wall_frame(model.walls[w], state.time, offset_of(state, w));
-    double approach = 0.0;
+    const WallFrame c = wall_frame(wall, state.time, offset_of(state, w));
+    if (wall.mesh >= 0) {
+      // a mesh: the largest displacement of its material since the build, at its vertices
+      double d2 = 0.0;
+      for (const Vec3& v : model.meshes[wall.mesh].vertices)
+        d2 = std::max(d2, norm2(motion::apply(c.pose, v) - motion::apply(b.pose, v)));
+      if (moved + std::sqrt(d2) > 0.5 * model.skin) return true;
+    } else if (wall.is_frustum) {
+      // a surface of revolution: the shift of its base plus the tilt of its axis over its extent
+      // (a turn about its own axis leaves the surface in place)
+      const double tilt = std::acos(std::clamp(dot(b.normal, c.normal), -1.0, 1.0));
+      const double extent = std::max(std::fabs(wall.z0), std::fabs(wall.z1)) + std::max(wall.r0, wall.r1);
+      if (moved + norm(c.point - b.point) + tilt * extent > 0.5 * model.skin) return true;
+    } else {
+      // a plane may sweep towards particles that were far from it at the last build
+      double approach = 0.0;
 #pragma omp parallel for reduction(max : approach) schedule(static) if (n > kMinParallel)
-    for (int k = 0; k < n; ++k)
-      approach = std::max(
-          approach, dot(ws.x_at_build[k] - b.point, b.normal) - dot(p.x[k] - c.point, c.normal));
-    if (approach > 0.5 * model.skin) return true;
+      for (int k = 0; k < n; ++k)
+        approach = std::max(
+            approach, dot(ws.x_at_build[k] - b.point, b.normal) - dot(p.x[k] - c.point, c.normal));
+      if (approach > 0.5 * model.skin) return true;
+    }
   }
   return false;
 }
@@ -204,7 +222,12 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
         if (!near.empty()) emit(-(w + 1));
         continue;
       }
-      const double d = dot(p.x[i] - ws.walls_now[w].point, ws.walls_now[w].normal);
+      const PlaneWall& pw = model.walls[w];
+      const double d = pw.is_frustum ? geometry::frustum_closest(p.x[i], ws.walls_now[w].point,
+                                                                 ws.walls_now[w].normal, pw.r0,
+                                                                 pw.z0, pw.r1, pw.z1)
+                                           .dist
+                                     : dot(p.x[i] - ws.walls_now[w].point, ws.walls_now[w].normal);
       if (d < p.radius[i] + reach) emit(-(w + 1));
     }
     const int64_t cx = ws.cell[3 * i], cy = ws.cell[3 * i + 1], cz = ws.cell[3 * i + 2];

@@ -28,6 +28,25 @@ std::string output_directory(const Case& c, const RunOptions& options) {
 
 namespace {
 
+// FNV-1a over the mesh walls' vertices and triangles, and the analytic walls' parameters.
+uint64_t geometry_hash(const Model& m) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  for (const geometry::TriangleMesh& mesh : m.meshes) {
+    mix(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3));
+    mix(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+  }
+  for (const PlaneWall& w : m.walls) {
+    const double q[] = {w.point.x, w.point.y, w.point.z, w.normal.x, w.normal.y, w.normal.z,
+                        w.r0,      w.z0,      w.r1,      w.z1};
+    mix(q, sizeof q);
+  }
+  return h;
+}
+
 void fill_summary(RunSummary& s, const Model& model, const State& state, double seconds,
                   int64_t steps) {
   s.n_particles = state.particles.size();
@@ -87,6 +106,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
     k.state = state;
     k.x_at_build = ws.x_at_build;
     k.walls_build = ws.walls_build;
+    k.geometry_hash = geometry_hash(model);
     k.build_time = ws.build_time;
     k.n_rebuilds = ws.n_rebuilds;
     k.output = writer.position();
@@ -114,8 +134,11 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
       if (options.stop && *options.stop && s < n_steps) {
         checkpoint();
         if (show) std::fputc('\n', stderr);
-        finish("interrupted", "stopped by a signal at step " + std::to_string(state.step) +
-                                  "; continue with: sandglass run --resume " + writer.directory());
+        finish("interrupted",
+               "stopped by a signal at step " + std::to_string(state.step) +
+                   (c.output.checkpoint
+                        ? "; continue with: sandglass run --resume " + writer.directory()
+                        : "; no checkpoint was written (checkpoint.enabled is false)"));
         return summary;
       }
       if (show && (s & 63) == 0) {
@@ -161,7 +184,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
     }
   }
   writer.finish();
-  checkpoint();  // the final state, so a finished run can be extended or inspected
+  checkpoint();  // the final state, for inspection (resuming a finished run is refused)
   finish("completed", "");
   return summary;
 }
@@ -169,6 +192,9 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
 }  // namespace
 
 RunSummary run_case(Case& c, const RunOptions& options) {
+  // a fresh run: a checkpoint left in the directory by an earlier run must not be resumed later
+  std::error_code ec;
+  std::filesystem::remove(output_directory(c, options) + "/" + kCheckpointFile, ec);
   OutputWriter writer(output_directory(c, options), c.output, nullptr);
   Workspace ws;
   return drive(c, ws, writer, options, true);
@@ -187,6 +213,9 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
       throw RunError(path + ": checkpoint belongs to another case (" + k.case_name + "), not to " +
                      case_file);
   }
+  if (k.geometry_hash != geometry_hash(c.model))
+    throw RunError(path + ": the wall geometry (an STL file or a primitive) changed since the "
+                          "checkpoint was written; the run cannot continue bit-identically");
   if (k.state.particles.size() != c.state.particles.size())
     throw RunError(path + ": checkpoint holds " + std::to_string(k.state.particles.size()) +
                    " particles, the case " + std::to_string(c.state.particles.size()));
