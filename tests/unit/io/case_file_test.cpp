@@ -855,7 +855,8 @@ TEST(CaseFileErrors, FuzzRegressionEntryWithoutRequiredKey) {
 }
 
 TEST(CaseFile, HugeNormalIsNormalised) {
-  const Case c = load(with(kBase, "normal: [0, 0, 1]", "normal: [1e200, 1e200, 0]"));
+  const Case c = load(with(with(kBase, "normal: [0, 0, 1]", "normal: [1e200, 1e200, 0]"),
+                           "point: [0, 0, 0]", "point: [-1, -1, 0]"));
   EXPECT_NEAR(c.model.walls[0].normal.x, std::sqrt(0.5), 1e-15);
   EXPECT_NEAR(c.model.walls[0].normal.y, std::sqrt(0.5), 1e-15);
 }

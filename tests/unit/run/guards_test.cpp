@@ -115,8 +115,19 @@ interactions:
   - {materials: [glass, glass], restitution: 1.0, static_friction: 0.3}
 )";
 
-TEST(RunGuards, OverlappingParticlesAtStart) {
-  TempDir tmp("overlap");
+// Particles placed overlapping beyond the guard are refused when the case is read (an InputError
+// naming the pair, before anything is written), not at the first step.
+std::string load_error(const std::string& text, std::string& key) {
+  try {
+    (void)load_case_text(text, "guards.yaml", ".");
+  } catch (const InputError& e) {
+    key = e.key();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunGuards, OverlappingParticlesAtStartAreRefused) {
   // particles 2 and 3 overlap by 60 % of the radius (0.6 mm of 1 mm); 0 and 1 are apart
   const std::string text = "time: {end: 1.0e-3, step: 1.0e-5}\n" + kHead + R"(particles:
   - {material: glass, radius: 1.0e-3, position: [-10.0e-3, 0, 0]}
@@ -125,21 +136,15 @@ TEST(RunGuards, OverlappingParticlesAtStart) {
   - {material: glass, radius: 1.0e-3, position: [1.4e-3, 0, 0]}
 output: {interval: 1.0e-4, vtk: false}
 )";
-  const Failure f = run_expecting_failure(text, tmp.path);
-  ASSERT_TRUE(f.threw);
-  EXPECT_TRUE(contains(f.message, "overlap")) << f.message;
-  EXPECT_TRUE(contains(f.message, "particles 2 and 3")) << f.message;
-  EXPECT_TRUE(contains(f.message, "60")) << f.message;  // the overlap in % of the radius
-  EXPECT_TRUE(contains(f.message, "step 0")) << f.message;
-  EXPECT_TRUE(contains(f.message, "Likely cause")) << f.message;
-  // stopped before any checkpoint: none exists and none is named
-  EXPECT_FALSE(fs::exists(f.out / kCheckpointFile));
-  EXPECT_FALSE(contains(f.message, kCheckpointFile)) << f.message;
-  expect_failed_summary(f);
+  std::string key;
+  const std::string msg = load_error(text, key);
+  EXPECT_EQ(key, "particles") << msg;
+  EXPECT_TRUE(contains(msg, "particles 2 and 3")) << msg;
+  EXPECT_TRUE(contains(msg, "60 %")) << msg;  // the overlap in % of the radius
+  EXPECT_TRUE(contains(msg, "guards.max_overlap_fraction")) << msg;
 }
 
-TEST(RunGuards, ParticleOverlappingAWallAtStart) {
-  TempDir tmp("overlap_wall");
+TEST(RunGuards, ParticleOverlappingAWallAtStartIsRefused) {
   const std::string text = "time: {end: 1.0e-3, step: 1.0e-5}\n" + kHead + R"(particles:
   - {material: glass, radius: 1.0e-3, position: [0, 0, 5.0e-3]}
   - {material: glass, radius: 1.0e-3, position: [0, 3.0e-3, 0.4e-3]}
@@ -147,10 +152,28 @@ walls:
   - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}
 output: {interval: 1.0e-4, vtk: false}
 )";
+  std::string key;
+  const std::string msg = load_error(text, key);
+  EXPECT_EQ(key, "walls") << msg;
+  EXPECT_TRUE(contains(msg, "particle 1 and wall 0")) << msg;
+}
+
+// The overlap guard during a run: an impact too fast for the stiffness (2 m/s into a 20 MPa
+// floor) goes past a 2 % overlap bound and stops with a diagnosis.
+TEST(RunGuards, OverlapBeyondBoundDuringImpact) {
+  TempDir tmp("overlap");
+  const std::string text = "time: {end: 1.0e-3, step: 1.0e-6}\n" + kHead + R"(particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 1.1e-3], velocity: [0, 0, -2]}
+walls:
+  - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}
+guards: {max_overlap_fraction: 0.02}
+output: {interval: 1.0e-4, vtk: false}
+)";
   const Failure f = run_expecting_failure(text, tmp.path);
   ASSERT_TRUE(f.threw);
-  EXPECT_TRUE(contains(f.message, "overlap")) << f.message;
-  EXPECT_TRUE(contains(f.message, "particle 1 and wall 0")) << f.message;
+  EXPECT_TRUE(contains(f.message, "overlap of particle 0 and wall 0")) << f.message;
+  EXPECT_TRUE(contains(f.message, "limit 2 %")) << f.message;
+  EXPECT_TRUE(contains(f.message, "Likely cause")) << f.message;
   expect_failed_summary(f);
 }
 

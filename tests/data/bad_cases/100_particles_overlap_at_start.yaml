@@ -1,0 +1,14 @@
+# expect: 11: key 'particles': particles 0 and 1 start overlapping by 80 %
+time: {end: 1.0e-3, step: auto}
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - materials: [glass, glass]
+    restitution: 1.0
+    static_friction: 0.3
+particles:
+  - {material: glass, radius: 1 mm, position: [0, 0, 5 mm]}
+  - {material: glass, radius: 1 mm, position: [1.2 mm, 0, 5 mm]}
+walls:
+  - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}
