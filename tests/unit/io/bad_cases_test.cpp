@@ -85,7 +85,7 @@ TEST(BadCaseCatalogue, HasAtLeast45WellFormedEntries) {
     SCOPED_TRACE(f.filename().string());
     std::smatch m;
     const std::string name = f.filename().string();
-    EXPECT_TRUE(std::regex_match(name, m, name_form)) << "name must be NN_short_name.yaml";
+    EXPECT_TRUE(std::regex_match(name, m, name_form)) << "name must be NN_short_name.yaml or NNN_short_name.yaml";
     if (!m.empty()) {
       EXPECT_TRUE(numbers.insert(m[1].str()).second) << "number used twice";
     }
