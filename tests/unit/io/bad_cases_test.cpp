@@ -79,7 +79,7 @@ bool contains(const std::string& s, const std::string& part) {
 TEST(BadCaseCatalogue, HasAtLeast45WellFormedEntries) {
   const std::vector<fs::path> files = catalogue_files();
   EXPECT_GE(files.size(), 45u) << "catalogue " << catalogue_dir();
-  static const std::regex name_form(R"(^(\d\d)_[a-z0-9_]+\.yaml$)");
+  static const std::regex name_form(R"(^(\d\d\d?)_[a-z0-9_]+\.yaml$)");
   std::set<std::string> numbers;
   for (const fs::path& f : files) {
     SCOPED_TRACE(f.filename().string());
