@@ -216,6 +216,19 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
       const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
       const contact::PairParams& pp = model.pair(p.material[i], mj);
       double delta;
+      if (j >= 0) {
+        // a candidate pair out of reach: no force, history reset (most candidates are these)
+        const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
+        const double d2 = norm2(p.x[i] - p.x[j]);
+        if (d2 > reach * reach) {
+          cs.history[k] = contact::ContactHistory{};
+          ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
+          cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
+          cs.F_normal[k] = cs.F_t[k] = 0.0;
+          cs.is_active[k] = 0;
+          continue;
+        }
+      }
       if (cs.mesh_set[k] >= 0) {
         delta = mesh_entry(model, state, ws, k, springs_move, pp);
       } else {
