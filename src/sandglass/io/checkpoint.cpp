@@ -35,7 +35,7 @@ struct Out {
   template <class T>
   void vec(const std::vector<T>& v) {
     pod<uint64_t>(v.size());
-    buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void str(const std::string& s) {
     pod<uint64_t>(s.size());
@@ -63,7 +63,7 @@ struct In {
     const uint64_t n = pod<uint64_t>();
     if (n > (buf.size() - at) / sizeof(T)) throw RunError(file + ": checkpoint is corrupt");
     v.resize(n);
-    std::memcpy(v.data(), buf.data() + at, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), buf.data() + at, n * sizeof(T));
     at += n * sizeof(T);
   }
   std::string str() {
