@@ -10,12 +10,12 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/geometry/frustum.hpp"
 #include "sandglass/geometry/hourglass.hpp"
 #include "sandglass/geometry/primitives.hpp"
+#include "sandglass/geometry/sphere_triangle.hpp"
 #include "sandglass/geometry/stl_reader.hpp"
 #include "sandglass/io/default_case.hpp"
-#include "sandglass/geometry/frustum.hpp"
-#include "sandglass/geometry/sphere_triangle.hpp"
 #include "sandglass/io/units.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 
@@ -141,6 +141,20 @@ class Reader {
 
   const std::string& file() const { return file_; }
 
+  // A keyword from a fixed table (a sub-model, a profile): its value, or an error listing them.
+  template <class E>
+  E choice(const YAML::Node& parent, const std::string& path, const char* key, const char* what,
+           std::initializer_list<std::pair<const char*, E>> table) const {
+    const std::string v = text(parent, path, key);
+    std::string list;
+    for (const auto& [name, value] : table) {
+      if (v == name) return value;
+      list += std::string(list.empty() ? "" : ", ") + name;
+    }
+    fail(parent[key], join(path, key),
+         "unknown " + std::string(what) + " '" + v + "' (" + list + ")");
+  }
+
  private:
   std::string file_;
 };
@@ -237,16 +251,10 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
     if (const YAML::Node r = it["rolling"]; r.IsDefined()) {
       const std::string rp = path + ".rolling";
       rd.check_keys(r, rp, {"model", "coefficient", "damping"});
-      const std::string model_name = rd.text(r, rp, "model");
-      if (model_name == "none")
-        d.rolling = contact::RollingModel::none;
-      else if (model_name == "type_a")
-        d.rolling = contact::RollingModel::type_a;
-      else if (model_name == "type_c")
-        d.rolling = contact::RollingModel::type_c;
-      else
-        rd.fail(r["model"], rp + ".model",
-                "unknown rolling model '" + model_name + "' (none, type_a, type_c)");
+      d.rolling = rd.choice<contact::RollingModel>(r, rp, "model", "rolling model",
+                                                   {{"none", contact::RollingModel::none},
+                                                    {"type_a", contact::RollingModel::type_a},
+                                                    {"type_c", contact::RollingModel::type_c}});
       if (d.rolling == contact::RollingModel::none && r.size() > 1)
         rd.fail(r, rp, "model none takes no other keys");
       if (d.rolling != contact::RollingModel::none) {
@@ -261,14 +269,9 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
     if (const YAML::Node a = it["adhesion"]; a.IsDefined()) {
       const std::string ap = path + ".adhesion";
       rd.check_keys(a, ap, {"model", "fraction", "distance", "gravity"});
-      const std::string model_name = rd.text(a, ap, "model");
-      if (model_name == "none")
-        d.adhesion = contact::AdhesionModel::none;
-      else if (model_name == "constant")
-        d.adhesion = contact::AdhesionModel::constant;
-      else
-        rd.fail(a["model"], ap + ".model",
-                "unknown adhesion model '" + model_name + "' (none, constant)");
+      d.adhesion = rd.choice<contact::AdhesionModel>(
+          a, ap, "model", "adhesion model",
+          {{"none", contact::AdhesionModel::none}, {"constant", contact::AdhesionModel::constant}});
       if (d.adhesion == contact::AdhesionModel::none && a.size() > 1)
         rd.fail(a, ap, "model none takes no other keys");
       if (d.adhesion == contact::AdhesionModel::constant) {
@@ -486,18 +489,11 @@ motion::Segment read_segment(const Reader& rd, const YAML::Node& e, const std::s
     rd.fail(e["type"], path + ".type",
             "unknown motion '" + type + "' (hold, translate, ramp, rotate, spin)");
   }
-  if (e["profile"].IsDefined()) {
-    const std::string pr = rd.text(e, path, "profile");
-    if (pr == "smootherstep")
-      g.profile = motion::Profile::smootherstep;
-    else if (pr == "cycloidal")
-      g.profile = motion::Profile::cycloidal;
-    else if (pr == "smoothstep")
-      g.profile = motion::Profile::smoothstep;
-    else
-      rd.fail(e["profile"], path + ".profile",
-              "unknown profile '" + pr + "' (smootherstep, cycloidal, smoothstep)");
-  }
+  if (e["profile"].IsDefined())
+    g.profile = rd.choice<motion::Profile>(e, path, "profile", "profile",
+                                           {{"smootherstep", motion::Profile::smootherstep},
+                                            {"cycloidal", motion::Profile::cycloidal},
+                                            {"smoothstep", motion::Profile::smoothstep}});
   if (e["frame"].IsDefined()) {
     const std::string fr = rd.text(e, path, "frame");
     if (fr == "world")
@@ -612,11 +608,13 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
     if (is_round && !rd.flag_or(e, path, "triangulate", false)) {
       // analytic surface of revolution (exact, no facets), open ends, both sides
       if (type == "cylinder")
-        rd.check_keys(e, path, {"type", "material", "radius", "bottom", "top", "axis", "centre",
-                                "motion", "triangulate"});
+        rd.check_keys(e, path,
+                      {"type", "material", "radius", "bottom", "top", "axis", "centre", "motion",
+                       "triangulate"});
       else
-        rd.check_keys(e, path, {"type", "material", "radius_bottom", "radius_top", "bottom", "top",
-                                "axis", "centre", "motion", "triangulate"});
+        rd.check_keys(e, path,
+                      {"type", "material", "radius_bottom", "radius_top", "bottom", "top", "axis",
+                       "centre", "motion", "triangulate"});
       w.is_frustum = true;
       const char* rk = type == "cylinder" ? "radius" : "radius_bottom";
       w.r0 = rd.number(e, path, rk, Dim::length);
@@ -767,12 +765,14 @@ void check_start_overlaps(const Reader& rd, const YAML::Node& root, const Case& 
       if (wall.mesh >= 0) {
         dist = 1e300;
         const geometry::TriangleMesh& m = c.model.meshes[wall.mesh];
-        for (int t = ws.tri_start[s.contacts.mesh_set[k]]; t < ws.tri_start[s.contacts.mesh_set[k] + 1]; ++t) {
+        for (int t = ws.tri_start[s.contacts.mesh_set[k]];
+             t < ws.tri_start[s.contacts.mesh_set[k] + 1]; ++t) {
           const auto& tri = m.triangles[ws.tri_ids[t]];
-          dist = std::min(dist, std::sqrt(geometry::closest_point_on_triangle(
-                                              p.x[i], ws.mesh_vertices[w][tri[0]],
-                                              ws.mesh_vertices[w][tri[1]], ws.mesh_vertices[w][tri[2]])
-                                              .dist2));
+          dist =
+              std::min(dist, std::sqrt(geometry::closest_point_on_triangle(
+                                           p.x[i], ws.mesh_vertices[w][tri[0]],
+                                           ws.mesh_vertices[w][tri[1]], ws.mesh_vertices[w][tri[2]])
+                                           .dist2));
         }
       } else if (wall.is_frustum) {
         dist = geometry::frustum_closest(p.x[i], wall.point, wall.normal, wall.r0, wall.z0, wall.r1,

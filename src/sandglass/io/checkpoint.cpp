@@ -10,18 +10,16 @@
 #include <type_traits>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/hash.hpp"
 
 namespace sg {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'G', 'C', 'K', 'P', 'T', '0', '1'};
 
-uint64_t fnv1a(const char* p, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t k = 0; k < n; ++k) {
-    h ^= static_cast<unsigned char>(p[k]);
-    h *= 1099511628211ull;
-  }
+uint64_t checksum(const std::string& s) {
+  uint64_t h = kFnvOffset;
+  fnv1a(h, s.data(), s.size());
   return h;
 }
 
@@ -133,7 +131,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   const uint64_t n = o.buf.size();
   file.append(reinterpret_cast<const char*>(&n), sizeof(n));
   file += o.buf;
-  const uint64_t sum = fnv1a(o.buf.data(), o.buf.size());
+  const uint64_t sum = checksum(o.buf);
   file.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
 
   const std::string tmp = path + ".tmp";
@@ -174,7 +172,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   const std::string payload = data.substr(head, n);
   uint64_t sum;
   std::memcpy(&sum, data.data() + head + n, sizeof(sum));
-  if (sum != fnv1a(payload.data(), payload.size()))
+  if (sum != checksum(payload))
     throw RunError(path + ": checkpoint is corrupt (checksum mismatch)");
 
   Checkpoint c;

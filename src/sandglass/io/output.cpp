@@ -382,7 +382,8 @@ void write_walls_stl(const Model& model, const State& state, const std::string& 
     begin = end;
   }
   for (size_t w = 0; w < text.size(); ++w)
-    write_file_atomic(fmt::format("{}/wall_{}.stl", dir, w), text[w] + fmt::format("endsolid wall_{}\n", w));
+    write_file_atomic(fmt::format("{}/wall_{}.stl", dir, w),
+                      text[w] + fmt::format("endsolid wall_{}\n", w));
 }
 
 }  // namespace sg

@@ -6,22 +6,10 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/geometry/sphere_triangle.hpp"
+#include "sandglass/neighbor/cell_hash.hpp"
 
 namespace sg {
 namespace {
-
-int64_t coord(double x, double inv_h) {
-  const double c = std::floor(x * inv_h);
-  constexpr double lim = 1e12;
-  return static_cast<int64_t>(std::clamp(c, -lim, lim));
-}
-
-uint64_t hash3(int64_t ix, int64_t iy, int64_t iz, uint64_t mask) {
-  uint64_t h = static_cast<uint64_t>(ix) * 0x9E3779B97F4A7C15ull;
-  h ^= static_cast<uint64_t>(iy) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
-  h ^= static_cast<uint64_t>(iz) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
-  return (h ^ (h >> 29)) & mask;
-}
 
 constexpr int64_t kMaxCellsPerTriangle = 4'000'000;
 
@@ -46,15 +34,17 @@ void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
         lo = std::min(lo, c);
         hi = std::max(hi, c);
       }
-      r.lo[a] = coord(lo - grow, g.inv_h);
-      r.hi[a] = coord(hi + grow, g.inv_h);
+      r.lo[a] = cell_coord(lo - grow, g.inv_h);
+      r.hi[a] = cell_coord(hi + grow, g.inv_h);
     }
-    const int64_t cells =
-        (r.hi[0] - r.lo[0] + 1) * (r.hi[1] - r.lo[1] + 1) * (r.hi[2] - r.lo[2] + 1);
-    if (cells > kMaxCellsPerTriangle)
+    // in double: a far-flung triangle must not overflow the count
+    const double cells = static_cast<double>(r.hi[0] - r.lo[0] + 1) *
+                         static_cast<double>(r.hi[1] - r.lo[1] + 1) *
+                         static_cast<double>(r.hi[2] - r.lo[2] + 1);
+    if (cells > static_cast<double>(kMaxCellsPerTriangle))
       throw RunError("mesh triangle " + std::to_string(t) + " spans " + std::to_string(cells) +
                      " neighbour cells; split large triangles or use analytic walls");
-    total += cells;
+    total += static_cast<int64_t>(cells);
   }
   size_t n_buckets = 1;
   while (n_buckets < static_cast<size_t>(std::max<int64_t>(total, 1))) n_buckets <<= 1;
@@ -64,7 +54,7 @@ void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
     const Range& r = ranges[t];
     for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
       for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
-        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) f(hash3(x, y, z, g.mask));
+        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) f(cell_hash(x, y, z, g.mask));
   };
   for (size_t t = 0; t < tris.size(); ++t) for_cells(t, [&](uint64_t b) { ++g.start[b + 1]; });
   for (size_t b = 0; b < n_buckets; ++b) g.start[b + 1] += g.start[b];
@@ -79,7 +69,8 @@ void triangles_near(const MeshGrid& g, const std::vector<Vec3>& v,
                     std::vector<int>& out) {
   out.clear();
   if (g.start.empty()) return;
-  const uint64_t b = hash3(coord(x.x, g.inv_h), coord(x.y, g.inv_h), coord(x.z, g.inv_h), g.mask);
+  const uint64_t b = cell_hash(cell_coord(x.x, g.inv_h), cell_coord(x.y, g.inv_h),
+                               cell_coord(x.z, g.inv_h), g.mask);
   for (int s = g.start[b]; s < g.start[b + 1]; ++s) {
     const int t = g.tri[s];
     const geometry::TriangleClosest c =

@@ -1,28 +1,13 @@
 #include "sandglass/neighbor/neighbor_list.hpp"
 
-#include "sandglass/geometry/frustum.hpp"
-
 #include <algorithm>
 #include <cmath>
 
+#include "sandglass/geometry/frustum.hpp"
+#include "sandglass/neighbor/cell_hash.hpp"
+
 namespace sg {
 namespace {
-
-constexpr int64_t kCellLimit = int64_t{1} << 40;  // far beyond any sane domain
-
-int64_t cell_coord(double x, double inv_h) {
-  const double c = std::floor(x * inv_h);
-  if (!(c > -static_cast<double>(kCellLimit))) return -kCellLimit;  // also catches NaN
-  if (c > static_cast<double>(kCellLimit)) return kCellLimit;
-  return static_cast<int64_t>(c);
-}
-
-uint64_t cell_hash(int64_t ix, int64_t iy, int64_t iz, uint64_t mask) {
-  uint64_t h = static_cast<uint64_t>(ix) * 0x9E3779B97F4A7C15ull;
-  h ^= static_cast<uint64_t>(iy) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
-  h ^= static_cast<uint64_t>(iz) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
-  return (h ^ (h >> 29)) & mask;
-}
 
 double max_radius(const Particles& p) {
   double r = 0.0;
@@ -60,7 +45,8 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
       // a surface of revolution: the shift of its base plus the tilt of its axis over its extent
       // (a turn about its own axis leaves the surface in place)
       const double tilt = std::acos(std::clamp(dot(b.normal, c.normal), -1.0, 1.0));
-      const double extent = std::max(std::fabs(wall.z0), std::fabs(wall.z1)) + std::max(wall.r0, wall.r1);
+      const double extent =
+          std::max(std::fabs(wall.z0), std::fabs(wall.z1)) + std::max(wall.r0, wall.r1);
       if (moved + norm(c.point - b.point) + tilt * extent > 0.5 * model.skin) return true;
     } else {
       // a plane may sweep towards particles that were far from it at the last build

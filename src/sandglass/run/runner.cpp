@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/hash.hpp"
 #include "sandglass/integrate/step.hpp"
 #include "sandglass/io/checkpoint.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
@@ -30,18 +31,15 @@ namespace {
 
 // FNV-1a over the mesh walls' vertices and triangles, and the analytic walls' parameters.
 uint64_t geometry_hash(const Model& m) {
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* p, size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
-  };
+  uint64_t h = kFnvOffset;
+  auto mix = [&h](const void* p, size_t n) { fnv1a(h, p, n); };
   for (const geometry::TriangleMesh& mesh : m.meshes) {
     mix(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3));
     mix(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
   }
   for (const PlaneWall& w : m.walls) {
-    const double q[] = {w.point.x, w.point.y, w.point.z, w.normal.x, w.normal.y, w.normal.z,
-                        w.r0,      w.z0,      w.r1,      w.z1};
+    const double q[] = {w.point.x,  w.point.y, w.point.z, w.normal.x, w.normal.y,
+                        w.normal.z, w.r0,      w.z0,      w.r1,       w.z1};
     mix(q, sizeof q);
   }
   return h;
@@ -214,8 +212,9 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
                      case_file);
   }
   if (k.geometry_hash != geometry_hash(c.model))
-    throw RunError(path + ": the wall geometry (an STL file or a primitive) changed since the "
-                          "checkpoint was written; the run cannot continue bit-identically");
+    throw RunError(path +
+                   ": the wall geometry (an STL file or a primitive) changed since the "
+                   "checkpoint was written; the run cannot continue bit-identically");
   if (k.state.particles.size() != c.state.particles.size())
     throw RunError(path + ": checkpoint holds " + std::to_string(k.state.particles.size()) +
                    " particles, the case " + std::to_string(c.state.particles.size()));

@@ -3,6 +3,8 @@
 #include <cstring>
 #include <numbers>
 
+#include "sandglass/core/hash.hpp"
+
 namespace sg {
 
 void Particles::add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 omega) {
@@ -29,22 +31,12 @@ void Contacts::resize(size_t n) {
   is_active.resize(n);
 }
 
-namespace {
-void fnv(uint64_t& h, const void* data, size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (size_t k = 0; k < n; ++k) {
-    h ^= p[k];
-    h *= 1099511628211ull;
-  }
-}
-}  // namespace
-
 uint64_t state_hash(const State& s) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = kFnvOffset;
   const Particles& p = s.particles;
-  fnv(h, p.x.data(), p.x.size() * sizeof(Vec3));
-  fnv(h, p.v.data(), p.v.size() * sizeof(Vec3));
-  fnv(h, p.w.data(), p.w.size() * sizeof(Vec3));
+  fnv1a(h, p.x.data(), p.x.size() * sizeof(Vec3));
+  fnv1a(h, p.v.data(), p.v.size() * sizeof(Vec3));
+  fnv1a(h, p.w.data(), p.w.size() * sizeof(Vec3));
   return h;
 }
 
