@@ -430,7 +430,13 @@ Energies energies(const Model& model, const State& state) {
     const int i = cs.i[k], j = cs.j[k];
     const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
     const double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
-    e.elastic += contact::hertz_energy(model.pair(p.material[i], mj).E_star, R, cs.delta[k]);
+    const double E_star = model.pair(p.material[i], mj).E_star;
+    if (cs.mesh_set[k] >= 0) {  // each distinct contact with the mesh
+      const MeshSlots& m = state.mesh_slots[cs.mesh_set[k]];
+      for (int q = 0; q < m.n; ++q) e.elastic += contact::hertz_energy(E_star, R, m.delta[q]);
+      continue;
+    }
+    e.elastic += contact::hertz_energy(E_star, R, cs.delta[k]);
   }
   return e;
 }
