@@ -49,8 +49,9 @@ int main(int argc, char** argv) {
     sg::RunSummary s;
     std::string dir;
     if (!resume_dir.empty() && !options.out_dir.empty()) {
-      std::fprintf(stderr, "error: --out cannot be combined with --resume (the run continues in "
-                           "its own directory)\n");
+      std::fprintf(stderr,
+                   "error: --out cannot be combined with --resume (the run continues in "
+                   "its own directory)\n");
       return 2;
     }
     if (!resume_dir.empty()) {
