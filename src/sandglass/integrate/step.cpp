@@ -182,10 +182,12 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
 }
 
 [[noreturn]] void fail_overlap(const Model& model, const State& state, int k, double ratio) {
-  const int i = state.contacts.i[k], j = state.contacts.j[k];
+  const int64_t i = state.particles.id[state.contacts.i[k]];
+  const int j = state.contacts.j[k];
+  const int64_t id_j = j >= 0 ? state.particles.id[j] : -1;
   std::ostringstream os;
   os << "run stopped at step " << state.step << ", t = " << state.time << " s: overlap of "
-     << (j >= 0 ? "particles " + std::to_string(i) + " and " + std::to_string(j)
+     << (j >= 0 ? "particles " + std::to_string(i) + " and " + std::to_string(id_j)
                 : "particle " + std::to_string(i) + " and wall " + std::to_string(-(j + 1)))
      << " is " << ratio * 100.0 << " % of the smaller radius (limit "
      << model.max_overlap_fraction * 100.0
@@ -288,20 +290,20 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
   for (size_t q = 0; q < p.size(); ++q) {
     const Vec3 x = p.x[q], v = p.v[q];
     if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z)) {
-      os << "particle " << q << " has a non-finite position or velocity. Likely cause: a time "
+      os << "particle " << p.id[q] << " has a non-finite position or velocity. Likely cause: a time "
          << "step too large for the stiffness.";
       throw RunError(os.str());
     }
     if (norm(v) > model.max_speed) {
-      os << "particle " << q << " reached " << norm(v) << " m/s (guards.max_speed "
+      os << "particle " << p.id[q] << " reached " << norm(v) << " m/s (guards.max_speed "
          << model.max_speed << " m/s): kinetic energy grew without a source. Likely cause: a "
          << "time step too large for the stiffness, or particles placed overlapping.";
       throw RunError(os.str());
     }
-    if (model.has_domain &&
+    if (model.has_domain && !model.remove_outside_domain &&
         (x.x < model.domain_min.x || x.y < model.domain_min.y || x.z < model.domain_min.z ||
          x.x > model.domain_max.x || x.y > model.domain_max.y || x.z > model.domain_max.z)) {
-      os << "particle " << q << " left the domain at (" << x.x << ", " << x.y << ", " << x.z
+      os << "particle " << p.id[q] << " left the domain at (" << x.x << ", " << x.y << ", " << x.z
          << ") m with velocity (" << v.x << ", " << v.y << ", " << v.z
          << ") m/s. Likely cause: a missing or leaky wall, or an unstable contact.";
       throw RunError(os.str());
@@ -365,8 +367,8 @@ void step(const Model& model, State& state, Workspace& ws) {
   ws.w_eval.resize(n);
   const bool check_domain = model.has_domain;
   const Vec3 lo = model.domain_min, hi = model.domain_max;
-  int n_bad = 0;
-#pragma omp parallel for reduction(+ : n_bad) schedule(static) if (n > kMinParallel)
+  int n_bad = 0, n_out = 0;
+#pragma omp parallel for reduction(+ : n_bad, n_out) schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     const Vec3 a = p.f[q] / p.mass[q];
     const Vec3 alpha = p.torque[q] / p.inertia[q];
@@ -379,20 +381,39 @@ void step(const Model& model, State& state, Workspace& ws) {
     if (!std::isfinite(x.x + x.y + x.z)) ++n_bad;
     if (check_domain &&
         (x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z))
-      ++n_bad;
+      ++n_out;
   }
   state.time += dt;
   ++state.step;
-  if (n_bad > 0) fail_state(model, state);
+  if (n_bad > 0 || (n_out > 0 && !model.remove_outside_domain)) fail_state(model, state);
+  if (n_out > 0) {
+    // a sink: particles that left the domain are gone, and the neighbour list is rebuilt
+    std::vector<char> keep(n);
+    for (int q = 0; q < n; ++q) {
+      const Vec3 x = p.x[q];
+      keep[q] = !(x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z);
+    }
+    remove_particles(state, keep);
+    ws.has_list = false;
+    // the predicted velocities follow the compacted arrays (f is still the last step's force)
+    const size_t m = p.size();
+    ws.v_eval.resize(m);
+    ws.w_eval.resize(m);
+    for (size_t q = 0; q < m; ++q) {
+      ws.v_eval[q] = p.v[q] + (h / p.mass[q]) * p.f[q];
+      ws.w_eval[q] = p.w[q] + (h / p.inertia[q]) * p.torque[q];
+    }
+  }
   update_wall_frames(model, state, ws);
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
   compute_forces(model, state, ws, true);
   update_servos(model, state, ws);
+  const int n_now = static_cast<int>(p.size());  // after removals
   int n_nan = 0;
   double v2_max = 0.0;
 #pragma omp parallel for reduction(+ : n_nan) reduction(max : v2_max) schedule(static) \
-    if (n > kMinParallel)
-  for (int q = 0; q < n; ++q) {
+    if (n_now > kMinParallel)
+  for (int q = 0; q < n_now; ++q) {
     p.v[q] += (h / p.mass[q]) * p.f[q];
     p.w[q] += (h / p.inertia[q]) * p.torque[q];
     const Vec3 v = p.v[q];

@@ -855,7 +855,10 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
               "particle " + std::to_string(q) + " starts at " + fmt_num(norm(p.v[q])) +
                   " m/s, above the speed guard " + fmt_num(model.max_speed) + " m/s");
   if (const YAML::Node d = root["domain"]; d.IsDefined()) {
-    rd.check_keys(d, "domain", {"min", "max"});
+    rd.check_keys(d, "domain", {"min", "max", "outside"});
+    if (d["outside"].IsDefined())
+      model.remove_outside_domain =
+          rd.choice<bool>(d, "domain", "outside", "outside rule", {{"stop", false}, {"remove", true}});
     if (!d["min"].IsDefined()) rd.fail(d, "domain.min", "missing required key");
     if (!d["max"].IsDefined()) rd.fail(d, "domain.max", "missing required key");
     model.domain_min = rd.vec3(d["min"], "domain.min", Dim::length);

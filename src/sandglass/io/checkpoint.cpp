@@ -93,6 +93,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.vec(p.mass);
   o.vec(p.inertia);
   o.vec(p.material);
+  o.vec(p.id);
+  o.pod(s.n_removed);
   const Contacts& k = s.contacts;
   o.vec(k.i);
   o.vec(k.j);
@@ -193,6 +195,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   in.vec(p.mass);
   in.vec(p.inertia);
   in.vec(p.material);
+  in.vec(p.id);
+  s.n_removed = in.pod<int64_t>();
   Contacts& k = s.contacts;
   in.vec(k.i);
   in.vec(k.j);
@@ -225,7 +229,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.output.vtu_files.emplace_back(t, in.str());
   }
   const size_t np = p.x.size();
-  if (p.v.size() != np || p.w.size() != np || p.radius.size() != np || p.material.size() != np ||
+  if (p.v.size() != np || p.id.size() != np || p.w.size() != np || p.radius.size() != np || p.material.size() != np ||
       k.j.size() != k.i.size() || k.mesh_set.size() != k.i.size() ||
       k.history.size() != k.i.size() || c.x_at_build.size() != np)
     throw RunError(path + ": checkpoint is inconsistent (array sizes differ)");

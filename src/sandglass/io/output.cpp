@@ -111,7 +111,7 @@ void OutputWriter::record(const Model& model, const State& state,
       fmt::format_to(std::back_inserter(b),
                      "{:.14g},{},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},"
                      "{:.14g},{:.14g}\n",
-                     t, q, x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z, p.radius[q]);
+                     t, p.id[q], x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z, p.radius[q]);
     }
     std::fwrite(b.data(), 1, b.size(), particles_);
     std::fflush(particles_);
@@ -121,16 +121,18 @@ void OutputWriter::record(const Model& model, const State& state,
     fmt::memory_buffer b;
     for (size_t k = 0; k < c.size(); ++k) {
       if (!c.is_active[k]) continue;
+      // stable particle ids; a wall stays -(wall + 1)
+      const int64_t i = p.id[c.i[k]], j = c.j[k] >= 0 ? p.id[c.j[k]] : c.j[k];
       if (c.mesh_set[k] >= 0) {  // one row per distinct contact with the mesh
         const MeshSlots& m = state.mesh_slots[c.mesh_set[k]];
         for (int q = 0; q < m.n; ++q)
           if (m.delta[q] > 0.0 || m.F_normal[q] != 0.0)
-            fmt::format_to(std::back_inserter(b), "{:.14g},{},{},{:.14g},{:.14g},{:.14g}\n", t,
-                           c.i[k], c.j[k], m.delta[q], m.F_normal[q], m.F_t[q]);
+            fmt::format_to(std::back_inserter(b), "{:.14g},{},{},{:.14g},{:.14g},{:.14g}\n", t, i,
+                           j, m.delta[q], m.F_normal[q], m.F_t[q]);
         continue;
       }
-      fmt::format_to(std::back_inserter(b), "{:.14g},{},{},{:.14g},{:.14g},{:.14g}\n", t, c.i[k],
-                     c.j[k], c.delta[k], c.F_normal[k], c.F_t[k]);
+      fmt::format_to(std::back_inserter(b), "{:.14g},{},{},{:.14g},{:.14g},{:.14g}\n", t, i, j,
+                     c.delta[k], c.F_normal[k], c.F_t[k]);
     }
     std::fwrite(b.data(), 1, b.size(), contacts_);
     std::fflush(contacts_);
@@ -198,7 +200,7 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
       fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", v[q].x, v[q].y, v[q].z);
     fmt::format_to(out, "</DataArray>\n");
   };
-  scalar("id", "Int64", [&](size_t q) { return static_cast<double>(q); });
+  scalar("id", "Int64", [&](size_t q) { return static_cast<double>(p.id[q]); });
   scalar("radius", "Float64", [&](size_t q) { return p.radius[q]; });
   scalar("material", "Int32", [&](size_t q) { return static_cast<double>(p.material[q]); });
   scalar("speed", "Float64", [&](size_t q) { return norm(p.v[q]); });
@@ -344,10 +346,10 @@ void OutputWriter::write_summary(const RunSummary& s) const {
       "  \"wall_seconds\": {:.6g},\n  \"particle_steps_per_second\": {:.6g},\n"
       "  \"threads\": {},\n  \"neighbor_rebuilds\": {},\n  \"records\": {},\n"
       "  \"kinetic_energy\": {:.14g},\n  \"max_overlap_fraction\": {:.6g},\n"
-      "  \"active_contacts\": {},\n  \"warnings\": [{}]\n}}\n",
+      "  \"active_contacts\": {},\n  \"removed\": {},\n  \"warnings\": [{}]\n}}\n",
       s.status, esc(s.message), s.n_particles, s.steps, s.time_step, s.simulated_time,
       s.wall_seconds, s.particle_steps_per_second, s.threads, s.n_rebuilds, s.n_records,
-      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, [&] {
+      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed, [&] {
         std::string w;
         for (const std::string& x : s.warnings) w += (w.empty() ? "\"" : ", \"") + esc(x) + "\"";
         return w;

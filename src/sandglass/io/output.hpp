@@ -24,6 +24,7 @@ struct RunSummary {
   double kinetic_energy = 0.0;
   double max_overlap_fraction = 0.0;
   size_t n_active_contacts = 0;
+  int64_t n_removed = 0;
   std::vector<std::string> warnings;
   std::string status = "completed";
   std::string message;

@@ -85,6 +85,7 @@ struct Model {
   double max_overlap_fraction = 0.1;   // guard: overlap / smaller radius
   double max_speed = 100.0;            // guard: m/s; beyond it energy grew without a source
   bool has_domain = false;
+  bool remove_outside_domain = false;  // false: leaving the domain stops the run
   Vec3 domain_min, domain_max;
   // centrifuge: the simulation runs in a frame rotating about an axis (motion/rotating_frame.hpp)
   bool has_frame = false;

@@ -48,6 +48,7 @@ uint64_t geometry_hash(const Model& m) {
 void fill_summary(RunSummary& s, const Model& model, const State& state, double seconds,
                   int64_t steps) {
   s.n_particles = state.particles.size();
+  s.n_removed = state.n_removed;
   s.steps = state.step;
   s.time_step = model.dt;
   s.simulated_time = state.time;

@@ -18,6 +18,60 @@ void Particles::add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 
   mass.push_back(m);
   inertia.push_back(0.4 * m * r * r);
   material.push_back(mat);
+  id.push_back(static_cast<int64_t>(id.size()));
+}
+
+namespace {
+template <class T>
+void compact(std::vector<T>& v, const std::vector<char>& keep) {
+  size_t out = 0;
+  for (size_t q = 0; q < v.size(); ++q)
+    if (keep[q]) v[out++] = v[q];
+  v.resize(out);
+}
+}  // namespace
+
+void remove_particles(State& s, const std::vector<char>& keep) {
+  Particles& p = s.particles;
+  std::vector<int> new_index(p.size(), -1);
+  int next = 0;
+  for (size_t q = 0; q < p.size(); ++q)
+    if (keep[q]) new_index[q] = next++;
+  s.n_removed += static_cast<int64_t>(p.size()) - next;
+  compact(p.x, keep);
+  compact(p.v, keep);
+  compact(p.w, keep);
+  compact(p.f, keep);
+  compact(p.torque, keep);
+  compact(p.radius, keep);
+  compact(p.mass, keep);
+  compact(p.inertia, keep);
+  compact(p.material, keep);
+  compact(p.id, keep);
+  // contacts: drop those of removed particles; the renumbering is monotone, so the list stays
+  // sorted by (i, j)
+  Contacts& c = s.contacts;
+  std::vector<char> keep_c(c.size());
+  std::vector<MeshSlots> slots;
+  for (size_t k = 0; k < c.size(); ++k) {
+    keep_c[k] = new_index[c.i[k]] >= 0 && (c.j[k] < 0 || new_index[c.j[k]] >= 0);
+    if (!keep_c[k]) continue;
+    c.i[k] = new_index[c.i[k]];
+    if (c.j[k] >= 0) c.j[k] = new_index[c.j[k]];
+    if (c.mesh_set[k] >= 0) {
+      slots.push_back(s.mesh_slots[c.mesh_set[k]]);
+      c.mesh_set[k] = static_cast<int>(slots.size()) - 1;
+    }
+  }
+  compact(c.i, keep_c);
+  compact(c.j, keep_c);
+  compact(c.mesh_set, keep_c);
+  compact(c.history, keep_c);
+  compact(c.delta, keep_c);
+  compact(c.F_normal, keep_c);
+  compact(c.F_t, keep_c);
+  compact(c.is_active, keep_c);
+  s.mesh_slots = std::move(slots);
 }
 
 void Contacts::resize(size_t n) {

@@ -20,6 +20,7 @@ struct Particles {
   std::vector<double> mass;     // kg
   std::vector<double> inertia;  // (2/5) m R^2 (kg m^2)
   std::vector<int> material;
+  std::vector<int64_t> id;  // stable: case-file order, kept when particles are removed
 
   size_t size() const { return x.size(); }
   void add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 omega);
@@ -58,9 +59,14 @@ struct State {
   std::vector<MeshSlots> mesh_slots;
   std::vector<double> wall_offset;       // servo displacement of each wall along its normal (m)
   std::vector<double> wall_offset_rate;  // its rate (m/s)
+  int64_t n_removed = 0;                  // particles removed at the domain boundary
   double time = 0.0;
   int64_t step = 0;
 };
+
+// Remove the particles with keep[q] == 0: the arrays are compacted in order, and contacts with a
+// removed particle are dropped (the others keep their history, renumbered).
+void remove_particles(State& s, const std::vector<char>& keep);
 
 // FNV-1a hash of positions, velocities and angular velocities: equal hashes, equal states.
 uint64_t state_hash(const State& s);
