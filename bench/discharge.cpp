@@ -97,6 +97,6 @@ int main(int argc, char** argv) {
   for (const Vec3& p : sim.state.particles.x) above += p.z > 0.0;
   std::printf("| sandglass | %d | %d threads | %lld | %.1f | %.2f | %.2f g | %.2f g (t_open+%.2f s) |\n",
               n, threads, static_cast<long long>(n_steps), loop, particle_steps / loop / 1e6,
-              discharged_40ms, m_p * (n - above) * 1e3, n_open * dt);
+              discharged_40ms, m_p * (n - above) * 1e3, static_cast<double>(n_open) * dt);
   return 0;
 }
