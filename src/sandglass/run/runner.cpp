@@ -216,9 +216,11 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
     throw RunError(path +
                    ": the wall geometry (an STL file or a primitive) changed since the "
                    "checkpoint was written; the run cannot continue bit-identically");
-  if (k.state.particles.size() != c.state.particles.size())
+  // removed particles (a domain sink) are gone from the checkpoint but counted
+  if (k.state.particles.size() + static_cast<size_t>(k.state.n_removed) != c.state.particles.size())
     throw RunError(path + ": checkpoint holds " + std::to_string(k.state.particles.size()) +
-                   " particles, the case " + std::to_string(c.state.particles.size()));
+                   " particles (+" + std::to_string(k.state.n_removed) + " removed), the case " +
+                   std::to_string(c.state.particles.size()));
   const int64_t n_steps = static_cast<int64_t>(std::ceil(c.model.t_end / c.model.dt - 1e-9));
   if (k.state.step >= n_steps)
     throw RunError(path + ": the run already reached its end time; nothing to resume");

@@ -316,6 +316,33 @@ TEST_F(Checkpoints, MovingAndServoWallsResumeBitIdentical) {
   EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
 }
 
+// The fall case over a slotted floor (two mesh boxes with a 3 mm gap) above a domain sink:
+// particles fall through and are removed, so the checkpoint holds a compacted state with its ids.
+TEST_F(Checkpoints, SinkRemovalsResumeBitIdentical) {
+  std::string t = kFall;
+  const std::string floor = "  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}\n";
+  t.replace(t.find(floor), floor.size(),
+            "  - {type: box, material: steel, min: [-7.5 mm, -7.5 mm, -1 mm], max: [-1.5 mm, 7.5 mm, 0]}\n"
+            "  - {type: box, material: steel, min: [1.5 mm, -7.5 mm, -1 mm], max: [7.5 mm, 7.5 mm, 0]}\n");
+  const std::string dom = "domain: {min: [-8 mm, -8 mm, -1 mm], max: [8 mm, 8 mm, 30 mm]}";
+  t.replace(t.find(dom), dom.size(),
+            "domain: {min: [-8 mm, -8 mm, -5 mm], max: [8 mm, 8 mm, 30 mm], outside: remove}");
+  const fs::path sink_case = root / "sink.yaml";
+  spit(sink_case, t);
+  const fs::path ref = root / "sink_reference";
+  const fs::path log = root / "sink_reference.log";
+  ASSERT_EQ(run_cli({"run", sink_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
+                    log),
+            0)
+      << slurp(log);
+  const std::string summary = slurp(ref / "summary.json");
+  EXPECT_FALSE(contains(summary, "\"removed\": 0,")) << summary;  // some fell through
+  const fs::path out = root / "sink_sigint";
+  interrupt_and_resume(sink_case, out, SIGINT);
+  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
+  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+}
+
 // The time of the last complete record of a .part CSV (first column of the last full line).
 double last_record_time(const fs::path& part) {
   const std::string text = slurp(part);
