@@ -39,6 +39,13 @@ struct Out {
     pod<uint64_t>(s.size());
     buf.append(s);
   }
+  void files(const std::vector<std::pair<double, std::string>>& list) {
+    pod<uint64_t>(list.size());
+    for (const auto& [t, name] : list) {
+      pod(t);
+      str(name);
+    }
+  }
 };
 
 struct In {
@@ -71,6 +78,15 @@ struct In {
     at += n;
     return s;
   }
+  std::vector<std::pair<double, std::string>> files() {
+    std::vector<std::pair<double, std::string>> list;
+    const uint64_t n = pod<uint64_t>();
+    for (uint64_t q = 0; q < n; ++q) {  // a count past the data ends in need()'s error
+      const double t = pod<double>();
+      list.emplace_back(t, str());
+    }
+    return list;
+  }
 };
 
 }  // namespace
@@ -83,28 +99,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   const State& s = c.state;
   o.pod(s.time);
   o.pod(s.step);
-  const Particles& p = s.particles;
-  o.vec(p.x);
-  o.vec(p.v);
-  o.vec(p.w);
-  o.vec(p.f);
-  o.vec(p.torque);
-  o.vec(p.radius);
-  o.vec(p.mass);
-  o.vec(p.inertia);
-  o.vec(p.material);
-  o.vec(p.id);
+  Particles::each_array(s.particles, [&](const auto& v) { o.vec(v); });
   o.pod(s.n_removed);
-  const Contacts& k = s.contacts;
-  o.vec(k.i);
-  o.vec(k.j);
-  o.vec(k.mesh_set);
+  Contacts::each_array(s.contacts, [&](const auto& v) { o.vec(v); });
   o.vec(s.mesh_slots);
-  o.vec(k.history);
-  o.vec(k.delta);
-  o.vec(k.F_normal);
-  o.vec(k.F_t);
-  o.vec(k.is_active);
   o.vec(s.wall_offset);
   o.vec(s.wall_offset_rate);
   o.vec(c.x_at_build);
@@ -116,16 +114,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.pod(c.output.particles_csv_bytes);
   o.pod(c.output.contacts_csv_bytes);
   o.pod(c.output.walls_csv_bytes);
-  o.pod<uint64_t>(c.output.wall_files.size());
-  for (const auto& [t, name] : c.output.wall_files) {
-    o.pod(t);
-    o.str(name);
-  }
-  o.pod<uint64_t>(c.output.vtu_files.size());
-  for (const auto& [t, name] : c.output.vtu_files) {
-    o.pod(t);
-    o.str(name);
-  }
+  o.files(c.output.wall_files);
+  o.files(c.output.vtu_files);
 
   std::string file(kMagic, sizeof(kMagic));
   const uint32_t version = kCheckpointVersion;
@@ -186,27 +176,11 @@ Checkpoint read_checkpoint(const std::string& path) {
   s.time = in.pod<double>();
   s.step = in.pod<int64_t>();
   Particles& p = s.particles;
-  in.vec(p.x);
-  in.vec(p.v);
-  in.vec(p.w);
-  in.vec(p.f);
-  in.vec(p.torque);
-  in.vec(p.radius);
-  in.vec(p.mass);
-  in.vec(p.inertia);
-  in.vec(p.material);
-  in.vec(p.id);
+  Particles::each_array(p, [&](auto& v) { in.vec(v); });
   s.n_removed = in.pod<int64_t>();
   Contacts& k = s.contacts;
-  in.vec(k.i);
-  in.vec(k.j);
-  in.vec(k.mesh_set);
+  Contacts::each_array(k, [&](auto& v) { in.vec(v); });
   in.vec(s.mesh_slots);
-  in.vec(k.history);
-  in.vec(k.delta);
-  in.vec(k.F_normal);
-  in.vec(k.F_t);
-  in.vec(k.is_active);
   in.vec(s.wall_offset);
   in.vec(s.wall_offset_rate);
   in.vec(c.x_at_build);
@@ -218,21 +192,13 @@ Checkpoint read_checkpoint(const std::string& path) {
   c.output.particles_csv_bytes = in.pod<uint64_t>();
   c.output.contacts_csv_bytes = in.pod<uint64_t>();
   c.output.walls_csv_bytes = in.pod<uint64_t>();
-  const uint64_t n_wall_files = in.pod<uint64_t>();
-  for (uint64_t q = 0; q < n_wall_files; ++q) {
-    const double t = in.pod<double>();
-    c.output.wall_files.emplace_back(t, in.str());
-  }
-  const uint64_t n_vtu = in.pod<uint64_t>();
-  for (uint64_t q = 0; q < n_vtu; ++q) {
-    const double t = in.pod<double>();
-    c.output.vtu_files.emplace_back(t, in.str());
-  }
-  const size_t np = p.x.size();
-  if (p.v.size() != np || p.id.size() != np || p.w.size() != np || p.radius.size() != np || p.material.size() != np ||
-      k.j.size() != k.i.size() || k.mesh_set.size() != k.i.size() ||
-      k.history.size() != k.i.size() || c.x_at_build.size() != np)
-    throw RunError(path + ": checkpoint is inconsistent (array sizes differ)");
+  c.output.wall_files = in.files();
+  c.output.vtu_files = in.files();
+  const size_t np = p.x.size(), nc = k.i.size();
+  bool same = c.x_at_build.size() == np;
+  Particles::each_array(p, [&](const auto& v) { same = same && v.size() == np; });
+  Contacts::each_array(k, [&](const auto& v) { same = same && v.size() == nc; });
+  if (!same) throw RunError(path + ": checkpoint is inconsistent (array sizes differ)");
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "sandglass/state/state.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <numbers>
 
@@ -38,16 +39,7 @@ void remove_particles(State& s, const std::vector<char>& keep) {
   for (size_t q = 0; q < p.size(); ++q)
     if (keep[q]) new_index[q] = next++;
   s.n_removed += static_cast<int64_t>(p.size()) - next;
-  compact(p.x, keep);
-  compact(p.v, keep);
-  compact(p.w, keep);
-  compact(p.f, keep);
-  compact(p.torque, keep);
-  compact(p.radius, keep);
-  compact(p.mass, keep);
-  compact(p.inertia, keep);
-  compact(p.material, keep);
-  compact(p.id, keep);
+  Particles::each_array(p, [&](auto& a) { compact(a, keep); });
   // contacts: drop those of removed particles; the renumbering is monotone, so the list stays
   // sorted by (i, j)
   Contacts& c = s.contacts;
@@ -63,26 +55,13 @@ void remove_particles(State& s, const std::vector<char>& keep) {
       c.mesh_set[k] = static_cast<int>(slots.size()) - 1;
     }
   }
-  compact(c.i, keep_c);
-  compact(c.j, keep_c);
-  compact(c.mesh_set, keep_c);
-  compact(c.history, keep_c);
-  compact(c.delta, keep_c);
-  compact(c.F_normal, keep_c);
-  compact(c.F_t, keep_c);
-  compact(c.is_active, keep_c);
+  Contacts::each_array(c, [&](auto& a) { compact(a, keep_c); });
   s.mesh_slots = std::move(slots);
 }
 
 void Contacts::resize(size_t n) {
-  i.resize(n);
-  j.resize(n);
-  mesh_set.resize(n, -1);
-  history.resize(n);
-  delta.resize(n);
-  F_normal.resize(n);
-  F_t.resize(n);
-  is_active.resize(n);
+  each_array(*this, [n](auto& a) { a.resize(n); });
+  std::fill(mesh_set.begin(), mesh_set.end(), -1);  // not a mesh entry until one is made
 }
 
 uint64_t state_hash(const State& s) {

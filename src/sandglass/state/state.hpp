@@ -24,6 +24,14 @@ struct Particles {
 
   size_t size() const { return x.size(); }
   void add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 omega);
+
+  // The field table: f(array) for every per-particle array, so that checkpoints and compaction
+  // cannot miss one. Self is Particles or const Particles.
+  template <class Self, class F>
+  static void each_array(Self& p, F&& f) {
+    f(p.x), f(p.v), f(p.w), f(p.f), f(p.torque), f(p.radius), f(p.mass), f(p.inertia);
+    f(p.material), f(p.id);
+  }
 };
 
 // Candidate contacts from the neighbour list, sorted by (i, j). j >= 0 is a particle with j > i;
@@ -51,6 +59,13 @@ struct Contacts {
 
   size_t size() const { return i.size(); }
   void resize(size_t n);
+
+  // The field table of the per-contact arrays (see Particles::each_array).
+  template <class Self, class F>
+  static void each_array(Self& c, F&& f) {
+    f(c.i), f(c.j), f(c.mesh_set), f(c.history), f(c.delta), f(c.F_normal), f(c.F_t);
+    f(c.is_active);
+  }
 };
 
 struct State {
@@ -59,7 +74,7 @@ struct State {
   std::vector<MeshSlots> mesh_slots;
   std::vector<double> wall_offset;       // servo displacement of each wall along its normal (m)
   std::vector<double> wall_offset_rate;  // its rate (m/s)
-  int64_t n_removed = 0;                  // particles removed at the domain boundary
+  int64_t n_removed = 0;                 // particles removed at the domain boundary
   double time = 0.0;
   int64_t step = 0;
 };
