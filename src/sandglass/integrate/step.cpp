@@ -181,22 +181,36 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   return cs.delta[k];
 }
 
-[[noreturn]] void fail_overlap(const Model& model, const State& state, int k, double ratio) {
-  const int64_t i = state.particles.id[state.contacts.i[k]];
-  const int j = state.contacts.j[k];
-  const int64_t id_j = j >= 0 ? state.particles.id[j] : -1;
+// The worst overlap of a force pass: overlap / smaller radius, and its contact.
+struct Worst {
+  double ratio = 0.0;
+  int k = -1;
+};
+
+OverlapReport report(const State& state, Worst w) {
+  OverlapReport r;
+  r.ratio = w.ratio;
+  if (w.k < 0) return r;
+  const int64_t i = state.particles.id[state.contacts.i[w.k]];
+  const int j = state.contacts.j[w.k];
+  r.is_wall = j < 0;
+  r.pair = j >= 0
+               ? "particles " + std::to_string(i) + " and " + std::to_string(state.particles.id[j])
+               : "particle " + std::to_string(i) + " and wall " + std::to_string(-(j + 1));
+  return r;
+}
+
+[[noreturn]] void fail_overlap(const Model& model, const State& state, Worst w) {
   std::ostringstream os;
   os << "run stopped at step " << state.step << ", t = " << state.time << " s: overlap of "
-     << (j >= 0 ? "particles " + std::to_string(i) + " and " + std::to_string(id_j)
-                : "particle " + std::to_string(i) + " and wall " + std::to_string(-(j + 1)))
-     << " is " << ratio * 100.0 << " % of the smaller radius (limit "
+     << report(state, w).pair << " is " << w.ratio * 100.0 << " % of the smaller radius (limit "
      << model.max_overlap_fraction * 100.0
      << " %). Likely cause: a time step too large for the stiffness, an impact too fast for the "
         "Young's modulus, or particles placed overlapping.";
   throw RunError(os.str());
 }
 
-void compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
+Worst compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
   Particles& p = state.particles;
   Contacts& cs = state.contacts;
   const int n = static_cast<int>(p.size());
@@ -259,7 +273,6 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
       worst_k = t_k;
     }
   }
-  if (worst > model.max_overlap_fraction) fail_overlap(model, state, worst_k, worst);
 
   // pass 2: per particle, contacts in a fixed order
   const Vec3 g_lab = lab_gravity(model, state.time);
@@ -281,6 +294,7 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
     p.f[q] = f;
     p.torque[q] = t;
   }
+  return {worst, worst_k};
 }
 
 [[noreturn]] void fail_state(const Model& model, const State& state) {
@@ -290,7 +304,8 @@ void compute_forces(const Model& model, State& state, Workspace& ws, bool spring
   for (size_t q = 0; q < p.size(); ++q) {
     const Vec3 x = p.x[q], v = p.v[q];
     if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z)) {
-      os << "particle " << p.id[q] << " has a non-finite position or velocity. Likely cause: a time "
+      os << "particle " << p.id[q]
+         << " has a non-finite position or velocity. Likely cause: a time "
          << "step too large for the stiffness.";
       throw RunError(os.str());
     }
@@ -345,8 +360,8 @@ void update_servos(const Model& model, State& state, const Workspace& ws) {
   }
 }
 
-void initialize(const Model& model, State& state, Workspace& ws) {
-  const size_t n = state.particles.size();
+namespace {
+Worst prepare(const Model& model, State& state, Workspace& ws) {
   state.wall_offset.resize(model.walls.size(), 0.0);
   state.wall_offset_rate.resize(model.walls.size(), 0.0);
   ws.v_eval = state.particles.v;
@@ -354,8 +369,17 @@ void initialize(const Model& model, State& state, Workspace& ws) {
   ws.has_list = false;
   update_wall_frames(model, state, ws);
   rebuild_neighbors(model, state, ws);
-  (void)n;
-  compute_forces(model, state, ws, false);
+  return compute_forces(model, state, ws, false);
+}
+}  // namespace
+
+void initialize(const Model& model, State& state, Workspace& ws) {
+  const Worst w = prepare(model, state, ws);
+  if (w.ratio > model.max_overlap_fraction) fail_overlap(model, state, w);
+}
+
+OverlapReport start_overlap(const Model& model, State& state, Workspace& ws) {
+  return report(state, prepare(model, state, ws));
 }
 
 void step(const Model& model, State& state, Workspace& ws) {
@@ -406,7 +430,8 @@ void step(const Model& model, State& state, Workspace& ws) {
   }
   update_wall_frames(model, state, ws);
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
-  compute_forces(model, state, ws, true);
+  const Worst worst = compute_forces(model, state, ws, true);
+  if (worst.ratio > model.max_overlap_fraction) fail_overlap(model, state, worst);
   update_servos(model, state, ws);
   const int n_now = static_cast<int>(p.size());  // after removals
   int n_nan = 0;

@@ -9,6 +9,8 @@
 //   v(n+1) = v(n+1/2) + dt/2 a(n+1)
 // Two force passes: per contact into contact arrays, then per particle in a fixed order, so the
 // result does not depend on the thread count.
+#include <string>
+
 #include "sandglass/model/model.hpp"
 #include "sandglass/state/state.hpp"
 #include "sandglass/state/workspace.hpp"
@@ -17,6 +19,15 @@ namespace sg {
 
 // Build the neighbour list and the forces of the initial state (springs do not move).
 void initialize(const Model& model, State& state, Workspace& ws);
+
+// The largest overlap of the initial state (overlap / smaller radius) and the pair it is in;
+// initializes the forces like initialize() but does not throw.
+struct OverlapReport {
+  double ratio = 0.0;
+  bool is_wall = false;
+  std::string pair;  // "particles 2 and 3" or "particle 1 and wall 0" (case-file ids)
+};
+OverlapReport start_overlap(const Model& model, State& state, Workspace& ws);
 
 // Advance by model.dt. Throws RunError with a diagnosis when the state goes bad.
 void step(const Model& model, State& state, Workspace& ws);

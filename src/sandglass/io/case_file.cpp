@@ -10,14 +10,12 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/geometry/frustum.hpp"
 #include "sandglass/geometry/hourglass.hpp"
 #include "sandglass/geometry/primitives.hpp"
-#include "sandglass/geometry/sphere_triangle.hpp"
 #include "sandglass/geometry/stl_reader.hpp"
+#include "sandglass/integrate/step.hpp"
 #include "sandglass/io/default_case.hpp"
 #include "sandglass/io/units.hpp"
-#include "sandglass/neighbor/neighbor_list.hpp"
 
 namespace sg {
 namespace {
@@ -748,49 +746,13 @@ void check_start_overlaps(const Reader& rd, const YAML::Node& root, const Case& 
   if (c.state.particles.size() == 0) return;
   State s = c.state;
   Workspace ws;
-  rebuild_neighbors(c.model, s, ws);
-  const Particles& p = s.particles;
-  for (size_t k = 0; k < s.contacts.size(); ++k) {
-    const int i = s.contacts.i[k], j = s.contacts.j[k];
-    double delta = 0.0, r_min = p.radius[i];
-    std::string what;
-    if (j >= 0) {
-      delta = p.radius[i] + p.radius[j] - norm(p.x[i] - p.x[j]);
-      r_min = std::min(p.radius[i], p.radius[j]);
-      what = "particles " + std::to_string(i) + " and " + std::to_string(j);
-    } else {
-      const int w = -(j + 1);
-      const PlaneWall& wall = c.model.walls[w];
-      double dist;
-      if (wall.mesh >= 0) {
-        dist = 1e300;
-        const geometry::TriangleMesh& m = c.model.meshes[wall.mesh];
-        for (int t = ws.tri_start[s.contacts.mesh_set[k]];
-             t < ws.tri_start[s.contacts.mesh_set[k] + 1]; ++t) {
-          const auto& tri = m.triangles[ws.tri_ids[t]];
-          dist =
-              std::min(dist, std::sqrt(geometry::closest_point_on_triangle(
-                                           p.x[i], ws.mesh_vertices[w][tri[0]],
-                                           ws.mesh_vertices[w][tri[1]], ws.mesh_vertices[w][tri[2]])
-                                           .dist2));
-        }
-      } else if (wall.is_frustum) {
-        dist = geometry::frustum_closest(p.x[i], wall.point, wall.normal, wall.r0, wall.z0, wall.r1,
-                                         wall.z1)
-                   .dist;
-      } else {
-        dist = dot(p.x[i] - wall.point, wall.normal);
-      }
-      delta = p.radius[i] - dist;
-      what = "particle " + std::to_string(i) + " and wall " + std::to_string(w);
-    }
-    if (delta > c.model.max_overlap_fraction * r_min)
-      rd.fail(root[j >= 0 ? (root["particles"].IsDefined() ? "particles" : "fill") : "walls"],
-              j >= 0 ? (root["particles"].IsDefined() ? "particles" : "fill") : "walls",
-              what + " start overlapping by " + fmt_num(100.0 * delta / r_min) +
-                  " % of the smaller radius (guards.max_overlap_fraction is " +
-                  fmt_num(100.0 * c.model.max_overlap_fraction) + " %)");
-  }
+  const OverlapReport r = start_overlap(c.model, s, ws);  // the run's own first force pass
+  if (r.ratio <= c.model.max_overlap_fraction) return;
+  const char* key = r.is_wall ? "walls" : root["particles"].IsDefined() ? "particles" : "fill";
+  rd.fail(root[key], key,
+          r.pair + " start overlapping by " + fmt_num(100.0 * r.ratio) +
+              " % of the smaller radius (guards.max_overlap_fraction is " +
+              fmt_num(100.0 * c.model.max_overlap_fraction) + " %)");
 }
 
 Case parse(const YAML::Node& root, const std::string& file, const std::string& base_dir,
@@ -857,8 +819,8 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   if (const YAML::Node d = root["domain"]; d.IsDefined()) {
     rd.check_keys(d, "domain", {"min", "max", "outside"});
     if (d["outside"].IsDefined())
-      model.remove_outside_domain =
-          rd.choice<bool>(d, "domain", "outside", "outside rule", {{"stop", false}, {"remove", true}});
+      model.remove_outside_domain = rd.choice<bool>(d, "domain", "outside", "outside rule",
+                                                    {{"stop", false}, {"remove", true}});
     if (!d["min"].IsDefined()) rd.fail(d, "domain.min", "missing required key");
     if (!d["max"].IsDefined()) rd.fail(d, "domain.max", "missing required key");
     model.domain_min = rd.vec3(d["min"], "domain.min", Dim::length);
