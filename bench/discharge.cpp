@@ -61,11 +61,11 @@ int main(int argc, char** argv) {
       geometry::build_mesh({{-D, -D, 0}, {D, -D, 0}, {D, D, 0}, {-D, D, 0}}, {{0, 1, 2}, {0, 2, 3}}));
   const double dt = 1e-5, t_open = 1000 * dt;
   const int64_t n_open = n == 5000 ? 29000 : 7000;
-  PlaneWall frame;
+  Wall frame;
   frame.material = a;
   frame.mesh = 0;
   sim.model.walls.push_back(frame);
-  PlaneWall plug = frame;
+  Wall plug = frame;
   plug.mesh = 1;
   plug.motion = motion::make_schedule(
       {motion::Segment::translate(t_open, 10.0, {0, 0, -1.0}, motion::Frame::world)});

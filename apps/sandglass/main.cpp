@@ -8,6 +8,7 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/run/runner.hpp"
+#include "sandglass/run/start_check.hpp"
 
 namespace {
 // The only global: a signal handler can reach nothing else.
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (check->parsed()) {
+        sg::check_start_overlaps(c);
         std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n", c.file.c_str(),
                     c.state.particles.size(), c.model.walls.size(), c.model.dt,
                     static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));

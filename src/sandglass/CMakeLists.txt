@@ -12,9 +12,16 @@ add_library(sandglass
   integrate/step.cpp
   io/units.cpp
   io/case_file.cpp
+  io/case_materials.cpp
+  io/case_particles.cpp
+  io/case_walls.cpp
+  io/case_settings.cpp
   io/output.cpp
   io/checkpoint.cpp
   run/runner.cpp
+  run/start_check.cpp
+  wall/wall.cpp
+  wall/servo.cpp
   motion/schedule.cpp
   geometry/triangle_mesh.cpp
   geometry/stl_reader.cpp

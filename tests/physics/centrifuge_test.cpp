@@ -61,9 +61,9 @@ double equilibrium_overlap(double E_star, Load load) {
   return d;
 }
 
-// A fixed plane wall (fields set by name: PlaneWall grows members).
+// A fixed plane wall (fields set by name: Wall grows members).
 void add_plane(Sim& sim, int mat, Vec3 point, Vec3 normal) {
-  PlaneWall w;
+  Wall w;
   w.material = mat;
   w.point = point;
   w.normal = normal / norm(normal);

@@ -51,7 +51,7 @@ TEST(Frustum, SphereRestsInsideCylinder) {
   sim.model.gravity = {9.81, 0, 0};
   sim.set_interactions({interaction(a, a, 0.2, 0.5)});
   const double Rc = 10e-3, R = 1e-3;
-  PlaneWall w;
+  Wall w;
   w.material = a;
   w.is_frustum = true;
   w.point = {0, 0, 0};

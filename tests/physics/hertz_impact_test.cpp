@@ -170,7 +170,7 @@ TEST(HertzImpact, UnequalSpheresRadiusRatio2) {
 }
 
 // A sphere hits a fixed plane wall of another material: E* mixes both materials, R* = R, m* = m.
-TEST(HertzImpact, SphereOnPlaneWall) {
+TEST(HertzImpact, SphereOnWall) {
   const Material ball = alumina();
   const Material wall{"stiffer wall", 7800.0, 1.0e8, 0.25};
   const double R = 1.29e-4, v = 0.1;

@@ -1,6 +1,6 @@
 // Triangle-mesh walls against the analytic plane they stand for.
 //
-// A mesh wall (PlaneWall::mesh >= 0) selects the distinct contacts of a sphere among its candidate
+// A mesh wall (Wall::mesh >= 0) selects the distinct contacts of a sphere among its candidate
 // triangles (geometry/mesh_contact.hpp) and evaluates, for each, the same law as a plane through
 // wall_contact_geometry (integrate/step.cpp), with the normal (c - p) / |c - p| and the overlap
 // R - |c - p|. So wherever a mesh is flat, or a sphere touches one convex edge or vertex, or the
@@ -21,7 +21,7 @@
 //
 // One test here fails with the engine as it is (TranslatingMeshFloorSlidesUnderFrictionlessSphere-
 // LikePlane): needs_rebuild (neighbor/neighbor_list.cpp) measures a moving wall's sweep only
-// along PlaneWall::normal, which for a mesh is the nominal (0, 0, 1) (or zero when built in code),
+// along Wall::normal, which for a mesh is the nominal (0, 0, 1) (or zero when built in code),
 // so a mesh moving sideways (translate in x, spin about z) never triggers a rebuild, and the
 // candidate triangles of a particle that does not move stay those found at the last build. A
 // frictionless sphere at rest on a floor sliding under it loses its triangles after ~3 mm of
@@ -188,7 +188,7 @@ Sim make_sim(const SceneDef& d, const std::function<void(Sim&, int)>& add_walls)
 // sets it for meshes).
 int add_mesh_wall(Sim& sim, int mat, TriangleMesh mesh, const motion::Schedule& schedule = {}) {
   sim.model.meshes.push_back(std::move(mesh));
-  PlaneWall w;
+  Wall w;
   w.material = mat;
   w.mesh = static_cast<int>(sim.model.meshes.size()) - 1;
   w.normal = {0.0, 0.0, 1.0};
@@ -199,7 +199,7 @@ int add_mesh_wall(Sim& sim, int mat, TriangleMesh mesh, const motion::Schedule& 
 
 int add_plane_wall(Sim& sim, int mat, Vec3 point, Vec3 normal,
                    const motion::Schedule& schedule = {}) {
-  PlaneWall w;
+  Wall w;
   w.material = mat;
   w.point = point;
   w.normal = normal / norm(normal);

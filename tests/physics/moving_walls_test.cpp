@@ -67,7 +67,7 @@ int find_contact(const State& s, int i, int j) {
 }
 
 int add_wall(Sim& sim, int mat, Vec3 point, Vec3 normal, const motion::Schedule& schedule) {
-  PlaneWall w;
+  Wall w;
   w.material = mat;
   w.point = point;
   w.normal = normal / norm(normal);
@@ -371,7 +371,7 @@ walls:
 )";
   const Case c = load_case_text(text, "flip.yaml", ".");
   ASSERT_EQ(c.model.walls.size(), 1u);
-  const PlaneWall& w = c.model.walls[0];
+  const Wall& w = c.model.walls[0];
   ASSERT_TRUE(w.is_moving());
   const double T = 0.2;
   for (double t : {0.21, 0.25, 0.3, 1.0}) {

@@ -35,7 +35,7 @@ struct Bed {
     sim.add_plane(a, {0, L, 0}, {0, -1, 0});
     lid = sim.add_plane(a, {0, 0, 4 * s + 0.5e-3}, {0, 0, -1});
     for (double m : sim.state.particles.mass) weight += m * 9.81;
-    PlaneWall& w = sim.model.walls[lid];
+    Wall& w = sim.model.walls[lid];
     w.has_servo = true;
     w.servo_force = target_over_weight * weight;
     w.servo_max_speed = max_speed;

@@ -30,7 +30,7 @@ Sim scene(bool with_faller) {
   sim.add_particle(a, 1e-3, {2e-3, 0, 1e-3});
   // a finite floor: a 10 mm square slab under the pair only (a mesh box)
   sim.model.meshes.push_back(geometry::make_box({-5e-3, -5e-3, -1e-3}, {5e-3, 5e-3, 0.0}));
-  PlaneWall floor;
+  Wall floor;
   floor.material = a;
   floor.mesh = 0;
   sim.model.walls.push_back(floor);

@@ -38,7 +38,7 @@ struct Sim {
   }
   // A plane wall; a non-zero velocity makes it translate steadily from t = 0 on.
   int add_plane(int mat, Vec3 point, Vec3 normal, Vec3 velocity = {}) {
-    PlaneWall w{mat, point, normal / norm(normal), {}};
+    Wall w{mat, point, normal / norm(normal), {}};
     if (norm(velocity) > 0.0)
       w.motion = motion::make_schedule(
           {motion::Segment::translate(0.0, 1e9, velocity, motion::Frame::world)});

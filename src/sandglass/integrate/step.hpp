@@ -33,7 +33,7 @@ OverlapReport start_overlap(const Model& model, State& state, Workspace& ws);
 void step(const Model& model, State& state, Workspace& ws);
 
 // Total load of the particles on each wall: force, and torque about the wall's current
-// reference point (PlaneWall::point carried by its motion).
+// reference point (Wall::point carried by its motion).
 struct WallLoad {
   Vec3 force;   // N
   Vec3 torque;  // N m

@@ -20,6 +20,11 @@ struct OutputDef {
   bool checkpoint = true;
 };
 
+// Lines (1-based, 0 = absent) of the case file's sections, for checks made after reading.
+struct CaseLines {
+  int particles = 0, fill = 0, walls = 0;
+};
+
 struct Case {
   Model model;
   State state;
@@ -27,6 +32,7 @@ struct Case {
   std::string text;      // the YAML text, kept for checkpoints
   std::string file;      // as given, for messages
   std::string base_dir;  // folder that relative paths start from
+  CaseLines lines;
 };
 
 // Load a case from a file.

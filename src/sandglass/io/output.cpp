@@ -155,7 +155,7 @@ void OutputWriter::record(const Model& model, const State& state,
   if (def_.vtk) {
     write_vtu(model, state);
     const bool moving = std::any_of(model.walls.begin(), model.walls.end(),
-                                    [](const PlaneWall& w) { return w.is_moving(); });
+                                    [](const Wall& w) { return w.is_moving(); });
     if (moving || vtu_files_.size() == 1) write_walls(model, state, moving);
   }
   ++n_records_;
@@ -244,7 +244,7 @@ WallPolygons wall_polygons(const Model& model, const State& state) {
   const double half = p.size() ? 0.6 * norm(hi - lo) + 1e-3 : 1.0;
   const Vec3 centre = p.size() ? 0.5 * (lo + hi) : Vec3{};
   for (size_t w = 0; w < model.walls.size(); ++w) {
-    const PlaneWall& wall = model.walls[w];
+    const Wall& wall = model.walls[w];
     const double s = w < state.wall_offset.size() ? state.wall_offset[w] : 0.0;
     const WallFrame f = wall_frame(wall, state.time, s);
     if (wall.is_frustum) {  // drawn as a band of 96 quads

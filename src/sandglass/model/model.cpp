@@ -44,18 +44,6 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
   }
 }
 
-WallFrame wall_frame(const PlaneWall& w, double t, double offset, double rate) {
-  WallFrame f{w.point, w.normal, {}, {}};
-  if (!w.motion.pieces.empty()) {
-    const motion::Pose pose = motion::pose_at(w.motion, t);
-    f = {motion::apply(pose, w.point), motion::apply_direction(pose, w.normal),
-         motion::twist_at(w.motion, t), pose};
-  }
-  f.point += offset * f.normal;
-  f.twist.velocity += rate * f.normal;
-  return f;
-}
-
 double rayleigh_time(const Material& m, double radius) {
   const double G = m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio));
   return std::numbers::pi * radius * std::sqrt(m.density / G) / (0.1631 * m.poisson_ratio + 0.8766);

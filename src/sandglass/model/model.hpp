@@ -9,6 +9,7 @@
 #include "sandglass/geometry/triangle_mesh.hpp"
 #include "sandglass/motion/rotating_frame.hpp"
 #include "sandglass/motion/schedule.hpp"
+#include "sandglass/wall/wall.hpp"
 
 namespace sg {
 
@@ -34,48 +35,13 @@ struct InteractionDef {
   bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
 };
 
-// A wall: an infinite plane (the solid is behind the normal; point and normal are its pose at
-// t = 0), or, when mesh >= 0, the triangle mesh Model::meshes[mesh] in its t = 0 coordinates,
-// acting on both sides. A prescribed motion schedule (motion/schedule.hpp) moves it rigidly.
-struct PlaneWall {
-  int material = -1;
-  Vec3 point;
-  Vec3 normal;              // unit
-  motion::Schedule motion;  // no pieces: the wall stays put
-  // servo: on top of its motion the wall moves along its normal to hold a target normal force,
-  //   velocity = clamp(gain (F_target - F), +-max_speed),  F = the particles' push on the wall,
-  // gain = servo_gain if set (m/(s N)), else relaxation / (dt K) with K the summed Hertz
-  // stiffness S_n of the wall's contacts: the wall then corrects that fraction of the force error
-  // a step, which stays stable whatever the stiffness (a fixed gain with gain K dt > 1 chatters).
-  bool has_servo = false;
-  double servo_force = 0.0;        // target (N)
-  double servo_gain = 0.0;         // m/(s N); 0: from relaxation
-  double servo_relaxation = 0.02;  // fraction of the force error corrected per step
-  double servo_max_speed = 0.0;    // m/s
-  int mesh = -1;                   // >= 0: a mesh wall
-  // analytic frustum (geometry/frustum.hpp): point is the axis base, normal the axis direction
-  bool is_frustum = false;
-  double r0 = 0.0, z0 = 0.0, r1 = 0.0, z1 = 0.0;  // m
-  bool is_moving() const { return !motion.pieces.empty() || has_servo; }
-};
-
-// A wall's pose and velocity field at one time.
-struct WallFrame {
-  Vec3 point, normal;
-  motion::Twist twist;  // velocity of the wall's material at x: velocity_of(twist, x)
-  motion::Pose pose;    // t = 0 coordinates -> world (meshes)
-};
-// Pose at time t: the prescribed motion, then `offset` (m) along the normal moving at `rate`
-// (m/s), the servo's part (State::wall_offset).
-WallFrame wall_frame(const PlaneWall& w, double t, double offset = 0.0, double rate = 0.0);
-
 constexpr double kEarthGravity = 9.80665;  // m/s^2
 
 struct Model {
   std::vector<Material> materials;
   std::vector<contact::PairParams> pairs;  // n_materials^2, symmetric
   std::vector<char> has_pair;              // n_materials^2
-  std::vector<PlaneWall> walls;
+  std::vector<Wall> walls;
   std::vector<geometry::TriangleMesh> meshes;  // of the mesh walls, t = 0 coordinates
   Vec3 gravity;
   double dt = 0.0;                     // s

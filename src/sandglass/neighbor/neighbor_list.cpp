@@ -31,7 +31,7 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   const double moved = std::sqrt(max_d2);
   if (moved > 0.5 * model.skin) return true;
   for (size_t w = 0; w < model.walls.size(); ++w) {
-    const PlaneWall& wall = model.walls[w];
+    const Wall& wall = model.walls[w];
     if (!wall.is_moving()) continue;
     const WallFrame& b = ws.walls_build[w];
     const WallFrame c = wall_frame(wall, state.time, offset_of(state, w));
@@ -208,7 +208,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
         if (!near.empty()) emit(-(w + 1));
         continue;
       }
-      const PlaneWall& pw = model.walls[w];
+      const Wall& pw = model.walls[w];
       const double d = pw.is_frustum ? geometry::frustum_closest(p.x[i], ws.walls_now[w].point,
                                                                  ws.walls_now[w].normal, pw.r0,
                                                                  pw.z0, pw.r1, pw.z1)

@@ -14,6 +14,7 @@
 #include "sandglass/integrate/step.hpp"
 #include "sandglass/io/checkpoint.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
+#include "sandglass/run/start_check.hpp"
 #include "sandglass/state/workspace.hpp"
 #ifdef _OPENMP
 #include <omp.h>
@@ -37,7 +38,7 @@ uint64_t geometry_hash(const Model& m) {
     mix(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3));
     mix(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
   }
-  for (const PlaneWall& w : m.walls) {
+  for (const Wall& w : m.walls) {
     const double q[] = {w.point.x,  w.point.y, w.point.z, w.normal.x, w.normal.y,
                         w.normal.z, w.r0,      w.z0,      w.r1,       w.z1};
     mix(q, sizeof q);
@@ -167,7 +168,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
   // a servo wall that ends far from its target says so
   const std::vector<WallLoad> loads = wall_loads(model, state, ws);
   for (size_t w = 0; w < model.walls.size(); ++w) {
-    const PlaneWall& wall = model.walls[w];
+    const Wall& wall = model.walls[w];
     if (!wall.has_servo) continue;
     const double push = -dot(loads[w].force, ws.walls_now[w].normal);
     if (std::fabs(push - wall.servo_force) > 0.05 * wall.servo_force) {
@@ -191,6 +192,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
 }  // namespace
 
 RunSummary run_case(Case& c, const RunOptions& options) {
+  check_start_overlaps(c);  // bad input: refused before anything is written
   // a fresh run: a checkpoint left in the directory by an earlier run must not be resumed later
   std::error_code ec;
   std::filesystem::remove(output_directory(c, options) + "/" + kCheckpointFile, ec);

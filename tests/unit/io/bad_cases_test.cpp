@@ -21,13 +21,16 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_file.hpp"
+#include "sandglass/run/start_check.hpp"
 
 namespace sg {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path catalogue_dir() { return fs::path(SANDGLASS_SOURCE_DIR) / "tests" / "data" / "bad_cases"; }
+fs::path catalogue_dir() {
+  return fs::path(SANDGLASS_SOURCE_DIR) / "tests" / "data" / "bad_cases";
+}
 
 // The .yaml files of the catalogue, sorted by name.
 std::vector<fs::path> catalogue_files() {
@@ -85,7 +88,8 @@ TEST(BadCaseCatalogue, HasAtLeast45WellFormedEntries) {
     SCOPED_TRACE(f.filename().string());
     std::smatch m;
     const std::string name = f.filename().string();
-    EXPECT_TRUE(std::regex_match(name, m, name_form)) << "name must be NN_short_name.yaml or NNN_short_name.yaml";
+    EXPECT_TRUE(std::regex_match(name, m, name_form))
+        << "name must be NN_short_name.yaml or NNN_short_name.yaml";
     if (!m.empty()) {
       EXPECT_TRUE(numbers.insert(m[1].str()).second) << "number used twice";
     }
@@ -108,6 +112,7 @@ TEST_P(BadCase, RefusedWithFileLineKeyAndReason) {
   const std::string path = file.string();
   try {
     const Case c = load_case_file(path);
+    check_start_overlaps(c);  // what `check` and `run` do after reading
     ADD_FAILURE() << path << " was accepted (" << c.state.particles.size()
                   << " particles); expected " << x.header;
   } catch (const InputError& e) {
@@ -116,8 +121,8 @@ TEST_P(BadCase, RefusedWithFileLineKeyAndReason) {
     EXPECT_EQ(e.key(), x.key) << e.what();
     EXPECT_TRUE(contains(e.reason(), x.reason))
         << "reason \"" << e.reason() << "\" lacks \"" << x.reason << "\"";
-    EXPECT_EQ(std::string(e.what()), path + ":" + std::to_string(e.line()) + ": key '" + e.key() +
-                                         "': " + e.reason());
+    EXPECT_EQ(std::string(e.what()),
+              path + ":" + std::to_string(e.line()) + ": key '" + e.key() + "': " + e.reason());
   } catch (const std::exception& e) {
     ADD_FAILURE() << "threw something other than InputError: " << e.what();
   }
@@ -166,10 +171,13 @@ fs::path entry(const std::string& short_name) {
 
 TEST(BadCaseCli, CheckAndRunExitWith2AndNameFileLineKey) {
   // each copied alone into a fresh folder, so an output directory made next to it would show
-  const std::vector<std::string> picks = {
-      "unknown_top_level_key", "wrong_dimension",    "fill_box_inverted",
-      "output_interval_below_step", "yaml_syntax_error", "top_level_not_mapping",
-      "missing_particle_wall_interaction"};
+  const std::vector<std::string> picks = {"unknown_top_level_key",
+                                          "wrong_dimension",
+                                          "fill_box_inverted",
+                                          "output_interval_below_step",
+                                          "yaml_syntax_error",
+                                          "top_level_not_mapping",
+                                          "missing_particle_wall_interaction"};
   int tested = 0;
   for (const std::string& pick : picks) {
     SCOPED_TRACE(pick);
@@ -184,8 +192,8 @@ TEST(BadCaseCli, CheckAndRunExitWith2AndNameFileLineKey) {
     const fs::path case_path = tmp.path / src.filename();
     fs::copy_file(src, case_path);
     const fs::path err = tmp.path / "stderr.txt";
-    const std::string expect = "error: " + case_path.string() + ":" + std::to_string(x.line) +
-                               ": key '" + x.key + "': ";
+    const std::string expect =
+        "error: " + case_path.string() + ":" + std::to_string(x.line) + ": key '" + x.key + "': ";
     for (const char* sub : {"check", "run"}) {
       SCOPED_TRACE(sub);
       const std::string extra = std::string(sub) == "run" ? " --threads 1 --quiet" : "";

@@ -379,7 +379,7 @@ walls:
 TEST(CaseFile, WallVelocityAndNormalisedNormal) {
   const Case c = load(with(kBase, "normal: [0, 0, 1]}",
                            "normal: [3, 0, 4], velocity: [0, 0, 5 mm/s]}"));
-  const PlaneWall& w = c.model.walls[0];
+  const Wall& w = c.model.walls[0];
   EXPECT_DOUBLE_EQ(w.normal.x, 0.6);
   EXPECT_DOUBLE_EQ(w.normal.z, 0.8);
   EXPECT_DOUBLE_EQ(wall_frame(w, 0.5e-3).twist.velocity.z, 5e-3);

@@ -16,6 +16,7 @@
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/checkpoint.hpp"
 #include "sandglass/run/runner.hpp"
+#include "sandglass/run/start_check.hpp"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -119,7 +120,7 @@ interactions:
 // naming the pair, before anything is written), not at the first step.
 std::string load_error(const std::string& text, std::string& key) {
   try {
-    (void)load_case_text(text, "guards.yaml", ".");
+    check_start_overlaps(load_case_text(text, "guards.yaml", "."));  // as check and run do
   } catch (const InputError& e) {
     key = e.key();
     return e.what();

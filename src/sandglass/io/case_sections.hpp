@@ -1,0 +1,30 @@
+#pragma once
+// The case file's sections, one reader per section (internal to io/; case_file.cpp calls them in
+// order). Each throws InputError naming file, line, key and reason.
+#include <string>
+#include <vector>
+
+#include "sandglass/io/case_file.hpp"
+#include "sandglass/io/yaml_reader.hpp"
+
+namespace sg::caseio {
+
+// Index of the material called name, or an error listing the defined ones.
+int material_index(const Reader& rd, const Model& m, const YAML::Node& at, const std::string& key,
+                   const std::string& name);
+
+void read_materials(const Reader& rd, const YAML::Node& root, Model& model);  // materials
+std::vector<InteractionDef> read_interactions(const Reader& rd,
+                                              const YAML::Node& root,  // interactions
+                                              const Model& model, std::vector<YAML::Node>& nodes);
+void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles);
+void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p);
+void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
+                std::vector<YAML::Node>& wall_nodes, const std::string& base_dir);
+void read_frame(const Reader& rd, const YAML::Node& root, Model& model);
+// neighbor, guards, domain (after particles and time)
+void read_limits(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p);
+// output and checkpoint (after time)
+void read_output(const Reader& rd, const YAML::Node& root, Case& c);
+
+}  // namespace sg::caseio
