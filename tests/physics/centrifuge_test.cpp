@@ -11,11 +11,11 @@
 // settling oscillation starts it rolling. The contact scenes therefore have Type C rolling
 // resistance (mu_r = 0.1), which holds the sphere without touching the normal balance.
 //
-// One test fails with the engine as it is (FreeParticleAcrossSpinUpKinksIsSecondOrder): the Euler
-// term is a step function of time evaluated at the step nodes, so each kink of omega(t) costs a
-// velocity error of (dt/2) (domega/dt) r, first order in dt. Evaluating it with the rate averaged
-// over [t - dt/2, t + dt/2] (one-sided at t = 0) makes it second order (checked on a scratch copy
-// of the engine: 1.49e-6 and 3.73e-7 m at dt = 2e-4 and 1e-4 s, ratio 4.00).
+// FreeParticleAcrossSpinUpKinksIsSecondOrder guards the Euler term across the kinks of omega(t):
+// sampled at the step nodes as a step function of time, each kink costs a velocity error of
+// (dt/2) (domega/dt) r, first order in dt; the engine uses the rate averaged over
+// [t - dt/2, t + dt/2] (one-sided at t = 0), which is second order (1.49e-6 and 3.73e-7 m at
+// dt = 2e-4 and 1e-4 s, ratio 4.00).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -249,8 +249,8 @@ TEST(Centrifuge, FreeParticleDuringASpinUp) {
 
 // (5c) A spin-up from 2 to 10 rad/s over [0.1, 0.3] s, then constant, run to 0.6 s: the same
 // second-order bound and ratio must hold across the kinks of omega(t).
-// ENGINE: fails. Measured 1.91e-4 and 9.51e-5 m (14 and 27 x the bound), ratio 2.0: first order.
-// The Euler acceleration jumps at t0 and t1 and is sampled at the step nodes, so the trapezoid of
+// With the rate sampled at the step nodes this measured 1.91e-4 and 9.51e-5 m (14 and 27 x the
+// bound), ratio 2.0, first order: the Euler acceleration jumps at t0 and t1, so the trapezoid of
 // velocity Verlet credits an extra (dt/2) (domega/dt) r from the first node at or after t0 until
 // the node at t1, a position error ~ (dt/2) (domega/dt) r (t1 - t0) that then turns with the
 // frame; its sign depends on whether the accumulated time lands just below or above t0 and t1.

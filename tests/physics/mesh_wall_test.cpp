@@ -19,16 +19,13 @@
 // nu = 0.3), R = 1 mm, dt = 0.2 T_R (Sim default, 15.1 us), gravity 9.81 m/s^2 where needed.
 // Measured values (Release, this engine) are quoted as "measured".
 //
-// One test here fails with the engine as it is (TranslatingMeshFloorSlidesUnderFrictionlessSphere-
-// LikePlane): needs_rebuild (neighbor/neighbor_list.cpp) measures a moving wall's sweep only
-// along Wall::normal, which for a mesh is the nominal (0, 0, 1) (or zero when built in code),
-// so a mesh moving sideways (translate in x, spin about z) never triggers a rebuild, and the
-// candidate triangles of a particle that does not move stay those found at the last build. A
-// frictionless sphere at rest on a floor sliding under it loses its triangles after ~3 mm of
-// floor motion (2.5 mm cells) and sinks through the mesh (overlap guard at 20 % at t = 32.5 ms).
-// Forcing a rebuild every step (Workspace::has_list = false) makes the mesh run equal the plane's
-// exactly. The candidate search needs the mesh's largest material displacement since the build
-// (translation plus rotation angle times the largest vertex distance from the pivot).
+// TranslatingMeshFloorSlidesUnderFrictionlessSphereLikePlane guards the rebuild trigger of a
+// moving mesh: needs_rebuild (neighbor/neighbor_list.cpp) takes the mesh's largest material
+// displacement since the build (translation plus rotation angle times the largest vertex distance
+// from the pivot). Measured only along Wall::normal (the nominal (0, 0, 1) of a mesh), a
+// mesh moving sideways never triggered a rebuild, and a frictionless sphere at rest on a floor
+// sliding under it lost its candidate triangles after ~3 mm of floor motion (2.5 mm cells) and
+// sank through the mesh (overlap guard at 20 % at t = 32.5 ms).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -839,8 +836,7 @@ TEST(MeshWall, CaseFileStlMeshInMillimetresEqualsPlane) {
 //   - belt: a flat floor of 2.5 mm cells translating along x at V = 0.1 m/s from 1 ms to 51 ms
 //     (5 mm, two cells): the sphere slides, then rolls at 2/7 V against the belt;
 //   - frictionless sphere on the same belt: it stays where it is while 5 mm of triangulated
-//     floor slides under it (FAILS with this engine: see the header; the sphere sinks through the
-//     mesh once the floor has moved ~3 mm, as nothing rebuilds its candidate triangles);
+//     floor slides under it (the rebuild trigger of a moving mesh: see the header);
 //   - turntable: a flat floor of 2.5 mm cells spinning at 20 rad/s about z from t = 0, the sphere
 //     5 mm off the axis (2 rad = 10 mm of floor under it over 100 ms).
 void moving_floor(const char* label, double mu, const motion::Schedule& schedule, Vec3 x0,

@@ -10,12 +10,11 @@
 // value; each tolerance is stated beside its assertion with the reason for its size. Measured
 // values (Release, this engine) are quoted as "measured".
 //
-// Two tests here fail with the engine as it is (RotatingBoxCornerContactsStick,
-// TurntableOrbitRadiusStaysConstant): the spring kinematics of a rotating wall take the wall's
-// mid-step velocity at the END-of-step contact point, which differs from the velocity of the
-// material point the sphere touched by (dt/2) omega x v: a spurious slip of Omega^2 r dt / 2,
-// first order in dt. They pass once the wall velocity is taken at the mid-step contact point
-// x_c - (dt/2) v(n+1/2) (checked on a scratch copy of the engine).
+// RotatingBoxCornerContactsStick and TurntableOrbitRadiusStaysConstant guard the spring
+// kinematics of a rotating wall: the wall's mid-step velocity is taken at the mid-step contact
+// point x_c - (dt/2) v(n+1/2). Taken at the end-of-step contact point instead, it differs from
+// the velocity of the material point the sphere touched by (dt/2) omega x v, a spurious slip of
+// Omega^2 r dt / 2, first order in dt, and both tests fail.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -263,9 +262,9 @@ TEST(MovingWalls, TurntableSpheresOrbitAtTwoSevenths) {
 // (2b) Same scene: a rolling sphere's orbit is a fixed circle, so its distance from the axis stays
 // constant once it rolls. Tolerance 1e-8 m (1e-5 R): the compliance of the contact moves the
 // centre by ~3e-9 m once (constant, not growing); velocity Verlet keeps circles to O(dt^2).
-// ENGINE: fails. The orbit shrinks at a constant 8.7e-7 m/s (dt = 15.1 us; 4.4e-7 m/s at half the
-// step): the spring sees the spurious slip (dt/2) Omega x v of a rotating wall, and a rolling
-// sphere follows 2/7 of it, (2/7)(dt/2) Omega (k Omega r_q) = 8.7e-7 m/s at r_q = 3.5 mm.
+// With the wall velocity taken at the end-of-step contact point (see the header) the orbit shrank
+// at a constant 8.7e-7 m/s (dt = 15.1 us; 4.4e-7 m/s at half the step): a rolling sphere follows
+// 2/7 of the spurious slip, (2/7)(dt/2) Omega (k Omega r_q) = 8.7e-7 m/s at r_q = 3.5 mm.
 TEST(MovingWalls, TurntableOrbitRadiusStaysConstant) {
   BoxScene sc(kBoxL, kBoxOmega, {0, 0, -kG}, 0.5, floor_spheres());
   Sim& sim = sc.sim;
@@ -317,10 +316,10 @@ TEST(MovingWalls, RotatingBoxCarriesParticlesAlong) {
 // with the wall's, so the contacts stick (nothing asks for a tangential force) and the spin w_z
 // equals Omega. Tolerances: no contact sliding; |w_z / Omega - 1| <= 1e-6 (the O((Omega dt)^2)
 // of (2c)).
-// ENGINE: fails. Both wall contacts of every sphere slide at F_t = mu F_n for good and
-// w_z / Omega - 1 = -1.9e-6: the spring sees a relative velocity of 1.21e-5 m/s, which is
-// Omega^2 r dt / (2 sqrt 2) (r = 5.66 mm) and halves with dt; the material-point velocity taken at
-// the mid-step contact point gives 3.7e-8 m/s (the sphere's real slip).
+// With the wall velocity taken at the end-of-step contact point both wall contacts of every
+// sphere slid at F_t = mu F_n for good and w_z / Omega - 1 = -1.9e-6 (a relative velocity of
+// Omega^2 r dt / (2 sqrt 2) = 1.21e-5 m/s at r = 5.66 mm); at the mid-step contact point the
+// spring sees 3.7e-8 m/s, the sphere's real slip.
 TEST(MovingWalls, RotatingBoxCornerContactsStick) {
   BoxScene sc(kBoxL, kBoxOmega, {0, 0, 0}, 0.5, corner_spheres());
   Sim& sim = sc.sim;

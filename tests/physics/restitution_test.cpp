@@ -128,13 +128,13 @@ INSTANTIATE_TEST_SUITE_P(Alumina, RestitutionResolved,
 // ---------------------------------------------------------------------------------------------
 // Default step, 0.2 Rayleigh times (T_R = 9.77e-6 s here): the elastic contact then spans only
 // about 12 (pair, 1 m/s) to 35 (wall, 0.01 m/s) steps, fewer than the 50 used above, so the
-// +-0.005 requirement is NOT asserted here; this test measures and reports the error (stdout and
-// the test's XML properties) so the effect of the default step is documented. It asserts only
-// what holds for any stable step: the dashpot dissipates, so 0 < e_measured < 1 for e < 1, and a
-// larger input e (less damping) gives a larger measured e at the same speed and target.
-// Measured when written: |error| <= 3.3e-3 at 0.01 and 0.1 m/s (19 to 35 steps), up to 9.9e-3 at
-// 1 m/s (pair, e = 0.5, 12 steps), so the default step does not meet +-0.005 at 1 m/s.
-TEST(RestitutionDefaultStep, ErrorIsReported) {
+// +-0.005 of the resolved step does not hold. What the docs promise for the default step
+// (ARCHITECTURE.md, integrate/step.hpp, docs/case-format.md) is asserted: |e - e_input| <= 0.01
+// for alumina at 0.01 to 1 m/s, pair and wall, e in [0.1, 0.98]; and what holds for any stable
+// step: the dashpot dissipates, so 0 < e_measured < 1, and a larger input e (less damping) gives
+// a larger measured e at the same speed and target. Measured: |error| <= 3.3e-3 at 0.01 and
+// 0.1 m/s (19 to 35 steps), up to 9.87e-3 at 1 m/s (pair, e = 0.5, 12 steps).
+TEST(RestitutionDefaultStep, ErrorWithinDocumentedBound) {
   const double es[] = {0.1, 0.2, 0.3, 0.38, 0.5, 0.7, 0.9, 0.98};
   double worst = 0.0;
   std::string worst_case;
@@ -154,6 +154,7 @@ TEST(RestitutionDefaultStep, ErrorIsReported) {
           worst = std::fabs(e_meas - e);
           worst_case = std::string(name) + " e=" + std::to_string(e) + " v=" + std::to_string(v);
         }
+        EXPECT_LE(std::fabs(e_meas - e), 0.01) << name << " e = " << e << " v = " << v;
         EXPECT_GT(e_meas, 0.0) << name << " e = " << e << " v = " << v;
         EXPECT_LT(e_meas, 1.0) << name << " e = " << e << " v = " << v;
         EXPECT_GT(e_meas, prev) << name << " e = " << e << " v = " << v;

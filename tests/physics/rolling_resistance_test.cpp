@@ -148,12 +148,12 @@ TEST(RollingResistance, TypeADecelerationAndStoppingDistance) {
 }
 
 // Type A, same roll: once stopped the sphere stays at rest (rigid body: v = w = 0; the torque
-// limit |M_r| <= I_r |w_r| / dt exists to stop the rolling instead of reversing it). The
+// limit |M_r| <= I_s |w_r| / (2 dt) exists to stop the rolling instead of reversing it). The
 // tangential dashpot damps any left-over motion within ~0.1 ms, so 40 ms after the analytic stop
 // the speed must be below 1e-6 v0 (0.1 um/s) for the rest of a 20 ms window.
-// Engine at 5144b25: fails. The stop limit uses I_r = (7/5) m R^2 while the torque turns w with
-// I = (2/5) m R^2, so it over-stops; torque and tangential force then flip sign every step and
-// the sphere drifts at a constant ~4e-6 m/s (dt = 0.2 T_R) that never decays.
+// This guards the inertia of the stop limit: with I_r = (7/5) m R^2 in place of the spin inertia
+// I = (2/5) m R^2 that the torque turns, the limit over-stops; torque and tangential force then
+// flip sign every step and the sphere drifts at a constant ~4e-6 m/s (dt = 0.2 T_R).
 TEST(RollingResistance, TypeAStaysAtRestAfterStop) {
   const double v0 = 0.1;
   Sim sim;

@@ -34,14 +34,15 @@ struct ContactInput {
   Vec3 n;              // unit normal, pointing from the partner to particle i
   double delta = 0.0;  // overlap (m); negative is a gap
   double R_star = 0.0, m_star = 0.0;
-  double m_min = 0.0;  // mass in Eq. (1): min(m_i, m_j), or m_i against a wall (kg)
-  double I_r = 0.0;    // rolling inertia 1/sum 1/(I + m R^2) (kg m^2)
-  double I_s = 0.0;    // spin inertia 1/sum 1/I (kg m^2)
-  double g_adh = 0.0;  // g of the adhesion law at this contact (m/s^2)
-  Vec3 v_step;         // contact-point relative velocity over the step (moves springs)
-  Vec3 v;              // contact-point relative velocity at the evaluation time (damping)
-  Vec3 w_step;         // relative angular velocity over the step
-  Vec3 w;              // relative angular velocity at the evaluation time
+  double R_roll = 0.0;  // rolling radius (m); 0: R_star (a wall: the particle's radius)
+  double m_min = 0.0;   // mass in Eq. (1): min(m_i, m_j), or m_i against a wall (kg)
+  double I_r = 0.0;     // rolling inertia 1/sum 1/(I + m R^2) (kg m^2)
+  double I_s = 0.0;     // spin inertia 1/sum 1/I (kg m^2)
+  double g_adh = 0.0;   // g of the adhesion law at this contact (m/s^2)
+  Vec3 v_step;          // contact-point relative velocity over the step (moves springs)
+  Vec3 v;               // contact-point relative velocity at the evaluation time (damping)
+  Vec3 w_step;          // relative angular velocity over the step
+  Vec3 w;               // relative angular velocity at the evaluation time
   double dt = 0.0;
 };
 
@@ -80,15 +81,16 @@ SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactIn
               .F_t;
   r.F_normal = hz.F_c - F_adh;
   r.force = r.F_normal * c.n + r.F_t;
+  const double R_r = c.R_roll > 0.0 ? c.R_roll : c.R_star;
   switch (p.rolling) {
     case RollingModel::none:
       break;
     case RollingModel::type_a:
-      r.torque_roll = rolling_type_a(p.mu_r, c.R_star, hz.F_c, c.I_s, tangential(c.w, c.n), c.dt);
+      r.torque_roll = rolling_type_a(p.mu_r, R_r, hz.F_c, c.I_s, tangential(c.w, c.n), c.dt);
       break;
     case RollingModel::type_c:
       r.torque_roll =
-          rolling_type_c(p.mu_r, p.eta_r, c.R_star, hz.F_c, hz.S_n, c.I_r, c.n,
+          rolling_type_c(p.mu_r, p.eta_r, R_r, hz.F_c, hz.S_n, c.I_r, c.n,
                          tangential(c.w_step, c.n), tangential(c.w, c.n), c.dt, h.m_roll);
       break;
   }

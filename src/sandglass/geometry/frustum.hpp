@@ -12,6 +12,11 @@ struct FrustumClosest {
   Vec3 point;         // closest point on the surface (m)
   double dist = 0.0;  // |c - point| (m)
   Vec3 n;             // unit, from the surface towards c
+  // normal curvature of the surface across the meridian (the hoop direction) at the closest
+  // point, (n . e_r) / r by Meusnier's theorem (1/m): > 0 when c is on the convex side (outside),
+  // < 0 on the concave side (inside); 0 at a rim (an edge) or an apex. The curvature along the
+  // meridian is 0 (a straight segment).
+  double kappa = 0.0;
 };
 
 SG_HD inline FrustumClosest frustum_closest(Vec3 c, Vec3 base, Vec3 axis, double r0, double z0,
@@ -43,6 +48,7 @@ SG_HD inline FrustumClosest frustum_closest(Vec3 c, Vec3 base, Vec3 axis, double
     const double len = std::sqrt(ar * ar + az * az);
     out.n = (az / len) * e_r + (-ar / len) * axis;
   }
+  if (t > 0.0 && t < 1.0 && qr > 0.0) out.kappa = dot(out.n, e_r) / qr;
   return out;
 }
 

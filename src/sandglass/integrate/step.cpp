@@ -11,6 +11,15 @@
 #include "sandglass/wall/servo.hpp"
 
 namespace sg {
+
+double wall_R_star(double R, double kappa) {
+  if (kappa == 0.0) return R;
+  const double inv = 1.0 / R + kappa;  // 1/R'' across the meridian
+  // a sphere as curved as a concave wall (or more) would conform: keep the Hertz form finite
+  const double R2 = inv > 1e-3 / R ? 1.0 / inv : 1e3 * R;
+  return std::sqrt(R * R2);
+}
+
 namespace {
 
 // Geometry and kinematics of one contact.
@@ -21,8 +30,10 @@ struct Geometry {
 
 // Particle i against wall w, with normal n (from the wall to the centre) and overlap delta: the
 // same for a plane and for each contact of a mesh.
+// kappa: the wall's normal curvature across the contact (1/m, > 0 convex, < 0 concave, 0 flat;
+// see wall_R_star).
 Geometry wall_contact_geometry(const Model& model, const State& state, const Workspace& ws, int i,
-                               int w, Vec3 n, double delta, bool springs_move) {
+                               int w, Vec3 n, double delta, bool springs_move, double kappa = 0.0) {
   const Particles& p = state.particles;
   const double Ri = p.radius[i];
   Geometry g;
@@ -30,7 +41,8 @@ Geometry wall_contact_geometry(const Model& model, const State& state, const Wor
   c.dt = model.dt;
   c.n = n;
   c.delta = delta;
-  c.R_star = Ri;
+  c.R_star = wall_R_star(Ri, kappa);
+  c.R_roll = Ri;
   c.m_star = p.mass[i];
   c.m_min = p.mass[i];
   c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
@@ -63,7 +75,7 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
     const geometry::FrustumClosest q =
         geometry::frustum_closest(p.x[i], wall.point, wall.normal, fw.r0, fw.z0, fw.r1, fw.z1);
     return wall_contact_geometry(model, state, ws, i, -(j + 1), q.n, p.radius[i] - q.dist,
-                                 springs_move);
+                                 springs_move, q.kappa);
   }
   if (j < 0) {
     const WallFrame& wall = ws.walls_now[-(j + 1)];
@@ -445,7 +457,15 @@ Energies energies(const Model& model, const State& state) {
     if (cs.delta[k] <= 0.0) continue;
     const int i = cs.i[k], j = cs.j[k];
     const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
-    const double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
+    double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
+    if (j < 0 && model.walls[-(j + 1)].is_frustum) {  // the curvature-aware R* of the law
+      const Wall& fw = model.walls[-(j + 1)];
+      const WallFrame wf =
+          wall_frame(fw, state.time, state.wall_offset.empty() ? 0.0 : state.wall_offset[-(j + 1)]);
+      R = wall_R_star(
+          p.radius[i],
+          geometry::frustum_closest(p.x[i], wf.point, wf.normal, fw.r0, fw.z0, fw.r1, fw.z1).kappa);
+    }
     const double E_star = model.pair(p.material[i], mj).E_star;
     if (cs.mesh_set[k] >= 0) {  // each distinct contact with the mesh
       const MeshSlots& m = state.mesh_slots[cs.mesh_set[k]];

@@ -17,6 +17,15 @@
 
 namespace sg {
 
+// Effective radius of a sphere of radius R against a wall whose normal curvature across the
+// contact is kappa (1/m; > 0 convex, < 0 concave, 0 flat) and 0 along it (analytic cylinders and
+// cones: geometry/frustum.hpp): the two relative radii are R' = R and 1/R'' = 1/R + kappa, and
+// the Hertz contact, elliptical, is taken as circular with Johnson's equivalent radius
+// R* = sqrt(R' R'') (Contact Mechanics, 1985, sec. 4.2). Inside a cylinder of radius R_w:
+// R* = R sqrt(R_w / (R_w - R)); outside: R sqrt(R_w / (R_w + R)). Planes and mesh triangles are
+// flat (R* = R): a mesh's curvature lies in its creases, not in its facets.
+double wall_R_star(double R, double kappa);
+
 // Build the neighbour list and the forces of the initial state (springs do not move).
 void initialize(const Model& model, State& state, Workspace& ws);
 

@@ -9,7 +9,9 @@
 #include <omp.h>
 #endif
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 
 #include "support/scene.hpp"
@@ -34,7 +36,8 @@ int max_threads() {
 }
 
 // 1176 polydisperse alumina spheres (radii 0.6 to 1.2 mm) on a jittered 7 x 7 x 24 lattice (more
-// than kMinParallel particles and contacts, so the loops really run on several threads) with
+// than kMinParallel particles at every step and, once the spheres close up, contact-list entries,
+// so the loops really run on several threads; the test counts both through the run) with
 // random velocities of up to 0.2 m/s, falling into a 18.2 mm box (floor and four side walls).
 // Friction mu = 0.5, rolling Type C mu_r = 0.1, constant adhesion f = 0.5 within 10 um.
 struct Pour {
@@ -76,6 +79,9 @@ struct RunResult {
   int64_t touching = 0;  // contacts with overlap, summed over samples every 10 steps
   int64_t sliding = 0;   // of those, contacts at the Coulomb limit
   int64_t n_rebuilds = 0;
+  int64_t parallel_contact_steps = 0;  // steps whose contact pass had > kMinParallel entries
+  size_t min_particles = SIZE_MAX;     // fewest particles seen (gather, kicks, neighbour build)
+  int threads = 0;                     // OpenMP threads the run had
 };
 
 // perturb: change particle 0's x-velocity by 1e-9 relative before the run (a one-ulp change can
@@ -88,14 +94,18 @@ RunResult run_pour(int threads, int64_t n_steps, bool perturb = false) {
   }
   RunResult r;
   const Contacts& cs = pour.sim.state.contacts;
-  for (int64_t s = 0; s < n_steps; s += 10) {
-    pour.sim.run(10);
+  for (int64_t s = 0; s < n_steps; ++s) {
+    pour.sim.run(1);
+    r.parallel_contact_steps += cs.size() > static_cast<size_t>(kMinParallel) ? 1 : 0;
+    r.min_particles = std::min(r.min_particles, pour.sim.state.particles.size());
+    if (s % 10 != 9) continue;
     for (size_t k = 0; k < cs.size(); ++k) {
       r.touching += cs.delta[k] > 0.0 ? 1 : 0;
       r.sliding += cs.delta[k] > 0.0 && cs.history[k].is_sliding ? 1 : 0;
     }
   }
   r.hash = state_hash(pour.sim.state);
+  r.threads = max_threads();
   r.n_rebuilds = pour.sim.ws.n_rebuilds;
   return r;
 }
@@ -104,6 +114,10 @@ RunResult run_pour(int threads, int64_t n_steps, bool perturb = false) {
 // and angular velocities is equal (exact: bit-identical states); a rerun repeats it. 400 steps
 // (~4 ms of falling, collisions among the spheres and with the walls, several list rebuilds).
 TEST(Determinism, ThreadCountIndependent) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP: there is one thread only, so thread-count independence "
+                  "cannot be tested (reruns are still compared by the other tests)";
+#endif
   const int saved = max_threads();
   const int64_t n_steps = 400;
   const uint64_t h_start = [] {
@@ -127,7 +141,17 @@ TEST(Determinism, ThreadCountIndependent) {
   EXPECT_NE(nudged.hash, one.hash);
   // the run did something: the state changed, contacts were touching, the list was rebuilt
   EXPECT_NE(one.hash, h_start);
-  EXPECT_GT(1176, kMinParallel);  // the parallel branches are taken
+  // the parallel branches were taken (read from the run, not from the set-up): the gather, the
+  // kicks and the neighbour build loop over the particles, in parallel above kMinParallel, at
+  // every step; the contact pass loops over the contact list, which passes kMinParallel once the
+  // falling spheres have closed up (at the start the lattice neighbours are beyond the skin):
+  // required for at least half of the steps
+  std::printf("[ measured ] contact pass parallel in %lld of %lld steps\n",
+              static_cast<long long>(one.parallel_contact_steps), static_cast<long long>(n_steps));
+  EXPECT_GE(2 * one.parallel_contact_steps, n_steps);
+  EXPECT_GT(one.min_particles, static_cast<size_t>(kMinParallel));
+  EXPECT_EQ(two.threads, 2);
+  EXPECT_EQ(three.threads, 3);
   EXPECT_GT(one.touching, 500);
   EXPECT_GT(one.sliding, 100);
   EXPECT_GT(one.n_rebuilds, 1);

@@ -30,6 +30,16 @@ walls:
   const geometry::TriangleMesh back = geometry::read_stl((dir / "wall_0.stl").string());
   const geometry::TriangleMesh& orig = c.model.meshes[0];
   ASSERT_EQ(back.n_triangles(), orig.n_triangles());
+  // every corner of every triangle, in order, exactly (17 significant digits round-trip a double)
+  int n_diff = 0;
+  for (int t = 0; t < orig.n_triangles(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 a = orig.vertices[orig.triangles[t][k]];
+      const Vec3 b = back.vertices[back.triangles[t][k]];
+      if (a.x != b.x || a.y != b.y || a.z != b.z) ++n_diff;
+    }
+  EXPECT_EQ(n_diff, 0) << "of " << 3 * orig.n_triangles() << " triangle corners";
+  EXPECT_EQ(back.vertices.size(), orig.vertices.size());
   EXPECT_NEAR(back.enclosed_volume(), orig.enclosed_volume(), 1e-15);
   EXPECT_NEAR(back.area(), orig.area(), 1e-15);
   EXPECT_TRUE(back.is_closed());

@@ -180,11 +180,12 @@ output: {interval: 1.0e-4, vtk: false}
 
 TEST(RunGuards, ParticleLeavingTheDomain) {
   TempDir tmp("domain");
-  // particle 1 moves at 1 m/s in +x from x = 2.05 mm and leaves the box at x = 5 mm,
-  // t = 2.95 ms (step 295); checkpoints every 1 ms come before
+  // particle 1 moves at 1 m/s in +x from x = 2.055 mm and leaves the box at x = 5 mm at
+  // t = 2.945 ms: step 295 is the first with x > 5 mm (5.005 mm; step 294 is at 4.995 mm, 5 um
+  // inside, far from any rounding); checkpoints every 1 ms come before
   const std::string text = "time: {end: 10.0e-3, step: 1.0e-5}\n" + kHead + R"(particles:
   - {material: glass, radius: 1.0e-3, position: [-2.0e-3, 0, 0]}
-  - {material: glass, radius: 1.0e-3, position: [2.05e-3, 0, 0], velocity: [1, 0, 0]}
+  - {material: glass, radius: 1.0e-3, position: [2.055e-3, 0, 0], velocity: [1, 0, 0]}
 domain: {min: [-5.0e-3, -5.0e-3, -5.0e-3], max: [5.0e-3, 5.0e-3, 5.0e-3]}
 output: {interval: 1.0e-3, vtk: false}
 checkpoint: {interval: 1.0e-3}
@@ -193,11 +194,11 @@ checkpoint: {interval: 1.0e-3}
   ASSERT_TRUE(f.threw);
   EXPECT_TRUE(contains(f.message, "particle 1 left the domain")) << f.message;
   EXPECT_FALSE(contains(f.message, "particle 0")) << f.message;
-  EXPECT_TRUE(contains(f.message, "run stopped at step 29")) << f.message;  // 295 or 296
+  EXPECT_TRUE(contains(f.message, "run stopped at step 295, t = ")) << f.message;
   const fs::path ckpt = f.out / kCheckpointFile;
   ASSERT_TRUE(fs::exists(ckpt));
-  EXPECT_TRUE(contains(f.message, ckpt.string())) << "the last checkpoint is not named: "
-                                                  << f.message;
+  EXPECT_TRUE(contains(f.message, ckpt.string()))
+      << "the last checkpoint is not named: " << f.message;
   // the checkpoint is the last good state: 2 ms, before the particle left
   const Checkpoint k = read_checkpoint(ckpt.string());
   EXPECT_NEAR(k.state.time, 2.0e-3, 1e-9);
@@ -230,8 +231,8 @@ checkpoint: {interval: 2.0e-3}
   EXPECT_TRUE(contains(f.message, "run stopped at step 51")) << f.message;
   const fs::path ckpt = f.out / kCheckpointFile;
   ASSERT_TRUE(fs::exists(ckpt));
-  EXPECT_TRUE(contains(f.message, ckpt.string())) << "the last checkpoint is not named: "
-                                                  << f.message;
+  EXPECT_TRUE(contains(f.message, ckpt.string()))
+      << "the last checkpoint is not named: " << f.message;
   const Checkpoint k = read_checkpoint(ckpt.string());
   EXPECT_NEAR(k.state.time, 4.0e-3, 1e-9);
   expect_failed_summary(f);
