@@ -26,6 +26,7 @@ sandglass_test(physics_normal_tests physics
   physics/hertz_impact_test.cpp
   physics/restitution_test.cpp
   physics/energy_test.cpp
+  physics/energy_balance_test.cpp
 )
 sandglass_test(physics_friction_tests physics
   physics/coulomb_incline_test.cpp

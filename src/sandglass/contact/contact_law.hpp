@@ -51,6 +51,9 @@ struct ContactHistory {
   Vec3 xi;      // tangential spring elongation (m)
   Vec3 m_roll;  // Type C rolling spring torque (N m)
   int is_sliding = 0;
+  // energy held by the tangential and rolling springs after the last update (J):
+  // S_t |xi|^2 / 2 + |m_roll|^2 / (2 k_r)
+  double e_spring = 0.0;
 };
 
 struct ContactResult {
@@ -58,6 +61,16 @@ struct ContactResult {
   Vec3 F_t;               // tangential part of force (N)
   Vec3 torque_roll;       // rolling torque on i (N m); j gets -torque_roll
   double F_normal = 0.0;  // net signed normal force, + repulsive, adhesion included (N)
+  // Energy bookkeeping (integrate/step.cpp: energy.csv). power: the rate at which the contact
+  // takes energy from the particles beyond the elastic normal spring and adhesion (W),
+  //   (F_e - F_c) v_n - F_t . v_t - M_r . w_r,
+  // at the evaluation velocities: normal damping (with the clamp), tangential and rolling forces.
+  // released: the drop of the springs' stored energy over this evaluation, e_spring before minus
+  // after (J). Dissipated over a step = the time integral of power + released: what the
+  // tangential and rolling forces take and their springs do not keep (damping, sliding and
+  // rolling friction, and the spring energy lost as S_t and k_r follow the contact radius).
+  double power = 0.0;
+  double released = 0.0;
 };
 
 SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactInput& c,
@@ -66,8 +79,10 @@ SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactIn
   double F_adh = 0.0;
   if (p.adhesion == AdhesionModel::constant)
     F_adh = adhesion_constant(p.f_adh, c.g_adh, c.m_min, p.delta_adh, c.delta);
+  const double e_before = h.e_spring;
   if (c.delta <= 0.0) {
     h = ContactHistory{};
+    r.released = e_before;
     r.F_normal = -F_adh;
     r.force = r.F_normal * c.n;
     return r;
@@ -81,19 +96,28 @@ SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactIn
               .F_t;
   r.F_normal = hz.F_c - F_adh;
   r.force = r.F_normal * c.n + r.F_t;
+  const double S_t = 8.0 * p.G_star * std::sqrt(c.R_star * c.delta);
+  double e_after = 0.5 * S_t * norm2(h.xi);
+  const Vec3 w_r = tangential(c.w, c.n);
   const double R_r = c.R_roll > 0.0 ? c.R_roll : c.R_star;
   switch (p.rolling) {
     case RollingModel::none:
       break;
     case RollingModel::type_a:
-      r.torque_roll = rolling_type_a(p.mu_r, R_r, hz.F_c, c.I_s, tangential(c.w, c.n), c.dt);
+      r.torque_roll = rolling_type_a(p.mu_r, R_r, hz.F_c, c.I_s, w_r, c.dt);
       break;
     case RollingModel::type_c:
-      r.torque_roll =
-          rolling_type_c(p.mu_r, p.eta_r, R_r, hz.F_c, hz.S_n, c.I_r, c.n,
-                         tangential(c.w_step, c.n), tangential(c.w, c.n), c.dt, h.m_roll);
+      r.torque_roll = rolling_type_c(p.mu_r, p.eta_r, R_r, hz.F_c, hz.S_n, c.I_r, c.n,
+                                     tangential(c.w_step, c.n), w_r, c.dt, h.m_roll);
+      {
+        const double k_r = 2.25 * hz.S_n * p.mu_r * p.mu_r * R_r * R_r;
+        if (k_r > 0.0) e_after += 0.5 * norm2(h.m_roll) / k_r;
+      }
       break;
   }
+  h.e_spring = e_after;
+  r.released = e_before - e_after;
+  r.power = (hz.F_e - hz.F_c) * v_n - dot(r.F_t, v_t) - dot(r.torque_roll, w_r);
   return r;
 }
 

@@ -17,6 +17,7 @@ namespace sg::contact {
 struct HertzResult {
   double S_n = 0.0;  // tangent stiffness 2 E* a (N/m)
   double F_c = 0.0;  // repulsive contact force, elastic plus damping, >= 0 (N)
+  double F_e = 0.0;  // elastic part (N)
 };
 
 // delta > 0 overlap (m), v_n normal velocity (m/s, > 0 opening).
@@ -27,6 +28,7 @@ SG_HD inline HertzResult hertz_normal(double E_star, double R_star, double m_sta
   r.S_n = 2.0 * E_star * a;
   const double F_e = (4.0 / 3.0) * E_star * a * delta;
   const double F_d = -gamma_n * std::sqrt(m_star * r.S_n) * v_n;
+  r.F_e = F_e;
   r.F_c = F_e + F_d > 0.0 ? F_e + F_d : 0.0;
   return r;
 }

@@ -26,7 +26,14 @@ namespace {
 struct Geometry {
   contact::ContactInput in;
   double r_i = 0.0, r_j = 0.0;  // lever arms (m): centre to contact point along -n / +n
+  Vec3 v_wall, w_wall;          // a wall's material velocity at the contact point and its spin, now
 };
+
+// Power of a wall on the particle through one contact (W): F . v_wall(x_c) + M_r . omega_wall,
+// what the contact passes to the particle beyond what its relative motion takes (energy.csv).
+double wall_power(const Geometry& g, const contact::ContactResult& r) {
+  return dot(r.force, g.v_wall) + dot(r.torque_roll, g.w_wall);
+}
 
 // Particle i against wall w, with normal n (from the wall to the centre) and overlap delta: the
 // same for a plane and for each contact of a mesh.
@@ -52,7 +59,9 @@ Geometry wall_contact_geometry(const Model& model, const State& state, const Wor
   const Vec3 x_c = p.x[i] - g.r_i * n;
   const motion::Twist& tw_now = ws.walls_now[w].twist;
   const motion::Twist& tw_mid = ws.walls_mid[w].twist;
-  c.v = ws.v_eval[i] - motion::velocity_of(tw_now, x_c) - g.r_i * cross(ws.w_eval[i], n);
+  g.v_wall = motion::velocity_of(tw_now, x_c);
+  g.w_wall = tw_now.omega;
+  c.v = ws.v_eval[i] - g.v_wall - g.r_i * cross(ws.w_eval[i], n);
   c.w = ws.w_eval[i] - tw_now.omega;
   if (springs_move) {
     // over the step the contact point moved with the particle: take the wall's velocity where
@@ -165,7 +174,8 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   MeshSlots next;
   next.n = now.n;
   Vec3 force{}, torque{};
-  double worst = -1e300, F_normal = 0.0, F_t = 0.0;
+  double worst = -1e300, F_normal = 0.0, F_t = 0.0, power = 0.0, p_wall = 0.0, released = 0.0;
+  for (int q = 0; q < slots.n; ++q) released += slots.history[q].e_spring;
   for (int q = 0; q < now.n; ++q) {
     contact::ContactHistory h = match[q] >= 0 ? slots.history[match[q]] : contact::ContactHistory{};
     Geometry g = wall_contact_geometry(model, state, ws, i, w, now.item[q].n, now.item[q].delta,
@@ -175,6 +185,9 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
     force += r.force;
     torque += cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
     next.history[q] = h;
+    power += r.power;
+    p_wall += wall_power(g, r);
+    released -= h.e_spring;
     next.normal[q] = g.in.n;
     next.delta[q] = g.in.delta;
     next.F_normal[q] = r.F_normal;
@@ -187,6 +200,9 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   ws.force[k] = force;
   ws.torque_i[k] = torque;
   ws.torque_j[k] = {};
+  ws.power[k] = power;
+  ws.power_ext[k] = p_wall;
+  ws.released[k] = released;
   cs.delta[k] = now.n > 0 ? worst : -1.0;
   cs.F_normal[k] = F_normal;
   cs.F_t[k] = F_t;
@@ -231,6 +247,9 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
   ws.force.resize(n_c);
   ws.torque_i.resize(n_c);
   ws.torque_j.resize(n_c);
+  ws.power.resize(n_c);
+  ws.power_ext.resize(n_c);
+  ws.released.resize(n_c);
 
   // pass 1: per contact
   double worst = 0.0;
@@ -250,6 +269,8 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
         const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
         const double d2 = norm2(p.x[i] - p.x[j]);
         if (d2 > reach * reach) {
+          ws.released[k] = cs.history[k].e_spring;
+          ws.power[k] = ws.power_ext[k] = 0.0;
           cs.history[k] = contact::ContactHistory{};
           ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
           cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
@@ -267,6 +288,9 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
         ws.force[k] = r.force;
         ws.torque_i[k] = cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
         ws.torque_j[k] = j >= 0 ? cross(g.r_j * g.in.n, -r.F_t) - r.torque_roll : Vec3{};
+        ws.power[k] = r.power;
+        ws.power_ext[k] = j >= 0 ? 0.0 : wall_power(g, r);
+        ws.released[k] = r.released;
         cs.delta[k] = g.in.delta;
         cs.F_normal[k] = r.F_normal;
         cs.F_t[k] = norm(r.F_t);
@@ -289,11 +313,16 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
 
   // pass 2: per particle, contacts in a fixed order
   const Vec3 g_lab = lab_gravity(model, state.time);
+  ws.power_body.resize(model.has_frame ? n : 0);
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     Vec3 f = p.mass[q] * g_lab;
-    if (model.has_frame)
-      f += p.mass[q] * frame_acceleration(model, state.time, p.x[q], ws.v_eval[q]);
+    if (model.has_frame) {
+      // the frame's work: everything beyond the constant model.gravity of the potential energy
+      const Vec3 a = frame_acceleration(model, state.time, p.x[q], ws.v_eval[q]);
+      ws.power_body[q] = p.mass[q] * dot(g_lab - model.gravity + a, ws.v_eval[q]);
+      f += p.mass[q] * a;
+    }
     Vec3 t{};
     for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) {
       f += ws.force[k];
@@ -343,6 +372,28 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
 }  // namespace
 
 namespace {
+// Sum the per-contact and per-particle powers of the last force pass in a fixed order (so the
+// ledger does not depend on the thread count) and, when accumulate, advance the ledger over the
+// step by the trapezoid rule (the released spring energy is already per step).
+void account_energy(const Model& model, State& state, const Workspace& ws, bool accumulate) {
+  if (!model.track_energy) return;
+  double power = 0.0, power_ext = 0.0, released = 0.0;
+  const size_t n_c = state.contacts.size();
+  for (size_t k = 0; k < n_c; ++k) {
+    power += ws.power[k];
+    power_ext += ws.power_ext[k];
+    released += ws.released[k];
+  }
+  for (double q : ws.power_body) power_ext += q;
+  EnergyLedger& e = state.energy;
+  if (accumulate) {
+    e.dissipated += 0.5 * model.dt * (e.power + power) + released;
+    e.external_work += 0.5 * model.dt * (e.power_ext + power_ext);
+  }
+  e.power = power;
+  e.power_ext = power_ext;
+}
+
 Worst prepare(const Model& model, State& state, Workspace& ws) {
   state.wall_offset.resize(model.walls.size(), 0.0);
   state.wall_offset_rate.resize(model.walls.size(), 0.0);
@@ -351,13 +402,16 @@ Worst prepare(const Model& model, State& state, Workspace& ws) {
   ws.has_list = false;
   update_wall_frames(model, state, ws);
   rebuild_neighbors(model, state, ws);
-  return compute_forces(model, state, ws, false);
+  const Worst w = compute_forces(model, state, ws, false);
+  account_energy(model, state, ws, false);
+  return w;
 }
 }  // namespace
 
 void initialize(const Model& model, State& state, Workspace& ws) {
   const Worst w = prepare(model, state, ws);
   if (w.ratio > model.max_overlap_fraction) fail_overlap(model, state, w);
+  state.energy.balance0 = energies(model, state).total();
 }
 
 OverlapReport start_overlap(const Model& model, State& state, Workspace& ws) {
@@ -399,7 +453,10 @@ void step(const Model& model, State& state, Workspace& ws) {
       const Vec3 x = p.x[q];
       keep[q] = !(x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z);
     }
+    // the energy they and their contacts hold leaves with them: booked as external work
+    const double before = model.track_energy ? energies(model, state).total() : 0.0;
     remove_particles(state, keep);
+    if (model.track_energy) state.energy.external_work -= before - energies(model, state).total();
     ws.has_list = false;
     // the predicted velocities follow the compacted arrays (f is still the last step's force)
     const size_t m = p.size();
@@ -414,6 +471,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
   const Worst worst = compute_forces(model, state, ws, true);
   if (worst.ratio > model.max_overlap_fraction) fail_overlap(model, state, worst);
+  account_energy(model, state, ws, true);
   update_servos(model, state, ws);
   const int n_now = static_cast<int>(p.size());  // after removals
   int n_nan = 0;
@@ -453,28 +511,61 @@ Energies energies(const Model& model, const State& state) {
     e.potential -= p.mass[q] * dot(model.gravity, p.x[q]);
   }
   const Contacts& cs = state.contacts;
+  const Vec3 g_lab = lab_gravity(model, state.time);
   for (size_t k = 0; k < cs.size(); ++k) {
-    if (cs.delta[k] <= 0.0) continue;
     const int i = cs.i[k], j = cs.j[k];
     const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
+    const contact::PairParams& pp = model.pair(p.material[i], mj);
+    if (cs.delta[k] <= 0.0 && pp.adhesion == contact::AdhesionModel::none) continue;
+    // adhesion potential of one contact with overlap delta and normal n (the law's force is
+    // constant over delta >= -delta_adh, so its potential is linear there)
+    const auto adhesion = [&](double delta, Vec3 n) {
+      if (pp.adhesion != contact::AdhesionModel::constant || delta < -pp.delta_adh) return 0.0;
+      const double m_min = j >= 0 ? std::min(p.mass[i], p.mass[j]) : p.mass[i];
+      const double g = pp.g_adh_local ? motion::artificial_gravity_magnitude(
+                                            model.frame, state.time,
+                                            p.x[i] - (p.radius[i] - 0.5 * delta) * n, g_lab)
+                                      : pp.g_adh;
+      return -pp.f_adh * g * m_min * (delta + pp.delta_adh);
+    };
     double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
-    if (j < 0 && model.walls[-(j + 1)].is_frustum) {  // the curvature-aware R* of the law
+    Vec3 n;
+    if (j >= 0) {
+      const Vec3 d = p.x[i] - p.x[j];
+      n = norm(d) > 0.0 ? d / norm(d) : Vec3{0, 0, 1};
+    } else if (model.walls[-(j + 1)].is_frustum) {  // the curvature-aware R* of the law
       const Wall& fw = model.walls[-(j + 1)];
       const WallFrame wf =
           wall_frame(fw, state.time, state.wall_offset.empty() ? 0.0 : state.wall_offset[-(j + 1)]);
-      R = wall_R_star(
-          p.radius[i],
-          geometry::frustum_closest(p.x[i], wf.point, wf.normal, fw.r0, fw.z0, fw.r1, fw.z1).kappa);
+      const geometry::FrustumClosest q =
+          geometry::frustum_closest(p.x[i], wf.point, wf.normal, fw.r0, fw.z0, fw.r1, fw.z1);
+      R = wall_R_star(p.radius[i], q.kappa);
+      n = q.n;
+    } else if (cs.mesh_set[k] < 0) {
+      n = wall_frame(model.walls[-(j + 1)], state.time,
+                     state.wall_offset.empty() ? 0.0 : state.wall_offset[-(j + 1)])
+              .normal;
     }
-    const double E_star = model.pair(p.material[i], mj).E_star;
+    const double E_star = pp.E_star;
     if (cs.mesh_set[k] >= 0) {  // each distinct contact with the mesh
       const MeshSlots& m = state.mesh_slots[cs.mesh_set[k]];
-      for (int q = 0; q < m.n; ++q) e.elastic += contact::hertz_energy(E_star, R, m.delta[q]);
+      for (int q = 0; q < m.n; ++q) {
+        e.elastic += contact::hertz_energy(E_star, R, m.delta[q]);
+        e.spring += m.history[q].e_spring;
+        e.adhesion += adhesion(m.delta[q], m.normal[q]);
+      }
       continue;
     }
     e.elastic += contact::hertz_energy(E_star, R, cs.delta[k]);
+    e.spring += cs.history[k].e_spring;
+    e.adhesion += adhesion(cs.delta[k], n);
   }
   return e;
+}
+
+double energy_balance(const Model& model, const State& state) {
+  const EnergyLedger& l = state.energy;
+  return energies(model, state).total() + l.dissipated - l.external_work - l.balance0;
 }
 
 }  // namespace sg

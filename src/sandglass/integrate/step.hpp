@@ -51,9 +51,19 @@ std::vector<WallLoad> wall_loads(const Model& model, const State& state, const W
 
 struct Energies {
   double kinetic = 0.0;    // translational + rotational (J)
-  double potential = 0.0;  // -m g.x (J)
+  double potential = 0.0;  // -m g.x with the model's gravity (J)
   double elastic = 0.0;    // Hertz energy of the contacts (J)
+  double spring = 0.0;     // tangential and rolling springs, S_t |xi|^2/2 + |M_k|^2/(2 k_r) (J)
+  double adhesion = 0.0;   // potential of constant adhesion, -F_adh (delta + delta_adh) (J, <= 0)
+  double stored() const { return elastic + spring + adhesion; }
+  double total() const { return kinetic + potential + stored(); }
 };
 Energies energies(const Model& model, const State& state);
+
+// The energy balance of energy.csv at the current state (J):
+//   kinetic + gravitational + elastic + dissipated - external_work - (its value at t = 0),
+// elastic = Energies::stored(); dissipated and external work from State::energy. Closes to the
+// integrator's error, O(dt^2) (tests/physics/energy_balance_test.cpp).
+double energy_balance(const Model& model, const State& state);
 
 }  // namespace sg

@@ -16,6 +16,7 @@ struct OutputDef {
   bool contacts_csv = true;
   bool vtk = true;
   bool walls_csv = true;
+  bool energy_csv = true;  // energy.csv: the energy balance (Model::track_energy follows it)
   double checkpoint_interval = 0.0;  // s of simulated time between checkpoints; 0 = t_end / 10
   bool checkpoint = true;
 };

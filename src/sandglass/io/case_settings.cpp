@@ -120,7 +120,8 @@ void read_output(const Reader& rd, const YAML::Node& root, Case& c) {
   const Model& model = c.model;
   if (const YAML::Node o = root["output"]; o.IsDefined()) {
     rd.check_keys(o, "output",
-                  {"directory", "interval", "particles_csv", "contacts_csv", "walls_csv", "vtk"});
+                  {"directory", "interval", "particles_csv", "contacts_csv", "walls_csv",
+                   "energy_csv", "vtk"});
     if (o["directory"].IsDefined()) c.output.directory = rd.text(o, "output", "directory");
     c.output.interval = rd.number_or(o, "output", "interval", Dim::time, 0.0);
     if (o["interval"].IsDefined())
@@ -130,7 +131,9 @@ void read_output(const Reader& rd, const YAML::Node& root, Case& c) {
     c.output.contacts_csv = rd.flag_or(o, "output", "contacts_csv", c.output.contacts_csv);
     c.output.vtk = rd.flag_or(o, "output", "vtk", c.output.vtk);
     c.output.walls_csv = rd.flag_or(o, "output", "walls_csv", c.output.walls_csv);
+    c.output.energy_csv = rd.flag_or(o, "output", "energy_csv", c.output.energy_csv);
   }
+  c.model.track_energy = c.output.energy_csv;
   if (model.walls.empty()) c.output.walls_csv = false;
   if (c.output.interval <= 0.0) c.output.interval = std::max(model.t_end / 100.0, model.dt);
   if (const YAML::Node k = root["checkpoint"]; k.IsDefined()) {

@@ -101,6 +101,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.pod(s.step);
   Particles::each_array(s.particles, [&](const auto& v) { o.vec(v); });
   o.pod(s.n_removed);
+  o.pod(s.energy);
   Contacts::each_array(s.contacts, [&](const auto& v) { o.vec(v); });
   o.vec(s.mesh_slots);
   o.vec(s.wall_offset);
@@ -114,6 +115,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.pod(c.output.particles_csv_bytes);
   o.pod(c.output.contacts_csv_bytes);
   o.pod(c.output.walls_csv_bytes);
+  o.pod(c.output.energy_csv_bytes);
   o.files(c.output.wall_files);
   o.files(c.output.vtu_files);
 
@@ -178,6 +180,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   Particles& p = s.particles;
   Particles::each_array(p, [&](auto& v) { in.vec(v); });
   s.n_removed = in.pod<int64_t>();
+  s.energy = in.pod<EnergyLedger>();
   Contacts& k = s.contacts;
   Contacts::each_array(k, [&](auto& v) { in.vec(v); });
   in.vec(s.mesh_slots);
@@ -192,6 +195,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   c.output.particles_csv_bytes = in.pod<uint64_t>();
   c.output.contacts_csv_bytes = in.pod<uint64_t>();
   c.output.walls_csv_bytes = in.pod<uint64_t>();
+  c.output.energy_csv_bytes = in.pod<uint64_t>();
   c.output.wall_files = in.files();
   c.output.vtu_files = in.files();
   const size_t np = p.x.size(), nc = k.i.size();

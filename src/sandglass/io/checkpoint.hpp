@@ -14,7 +14,8 @@
 
 namespace sg {
 
-constexpr uint32_t kCheckpointVersion = 1;
+// 2: the energy ledger (State::energy) and the energy.csv position
+constexpr uint32_t kCheckpointVersion = 2;
 
 // Where the outputs stood when the checkpoint was taken.
 struct OutputPosition {
@@ -22,6 +23,7 @@ struct OutputPosition {
   uint64_t particles_csv_bytes = 0;
   uint64_t contacts_csv_bytes = 0;
   uint64_t walls_csv_bytes = 0;
+  uint64_t energy_csv_bytes = 0;
   std::vector<std::pair<double, std::string>> wall_files;
   std::vector<std::pair<double, std::string>> vtu_files;
 };

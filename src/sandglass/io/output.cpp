@@ -62,6 +62,10 @@ OutputWriter::OutputWriter(std::string directory, const OutputDef& def,
   if (def_.walls_csv)
     walls_ = open_csv(dir_ + "/walls.csv.part", "time,wall,fx,fy,fz,tx,ty,tz,x,y,z\n",
                       resume ? &resume->walls_csv_bytes : nullptr);
+  if (def_.energy_csv)
+    energy_ = open_csv(dir_ + "/energy.csv.part",
+                       "time,kinetic,gravitational,elastic,dissipated,external_work,balance\n",
+                       resume ? &resume->energy_csv_bytes : nullptr);
   if (def_.vtk) fs::create_directories(dir_ + "/vtk", ec);
   if (resume) {
     n_records_ = resume->n_records;
@@ -74,6 +78,7 @@ OutputWriter::~OutputWriter() {
   if (particles_) std::fclose(particles_);
   if (contacts_) std::fclose(contacts_);
   if (walls_) std::fclose(walls_);
+  if (energy_) std::fclose(energy_);
 }
 
 OutputPosition OutputWriter::position() const {
@@ -82,6 +87,7 @@ OutputPosition OutputWriter::position() const {
   if (particles_) pos.particles_csv_bytes = static_cast<uint64_t>(std::ftell(particles_));
   if (contacts_) pos.contacts_csv_bytes = static_cast<uint64_t>(std::ftell(contacts_));
   if (walls_) pos.walls_csv_bytes = static_cast<uint64_t>(std::ftell(walls_));
+  if (energy_) pos.energy_csv_bytes = static_cast<uint64_t>(std::ftell(energy_));
   pos.vtu_files = vtu_files_;
   pos.wall_files = wall_files_;
   return pos;
@@ -90,7 +96,8 @@ OutputPosition OutputWriter::position() const {
 void OutputWriter::finish() {
   for (auto [file, name] : {std::pair{&particles_, "particles.csv"},
                             {&contacts_, "contacts.csv"},
-                            {&walls_, "walls.csv"}}) {
+                            {&walls_, "walls.csv"},
+                            {&energy_, "energy.csv"}}) {
     if (!*file) continue;
     std::fflush(*file);
     ::fsync(fileno(*file));
@@ -151,6 +158,16 @@ void OutputWriter::record(const Model& model, const State& state,
     }
     std::fwrite(b.data(), 1, b.size(), walls_);
     std::fflush(walls_);
+  }
+  if (energy_) {
+    const Energies e = energies(model, state);
+    const EnergyLedger& l = state.energy;
+    const std::string row =
+        fmt::format("{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g}\n", t, e.kinetic,
+                    e.potential, e.stored(), l.dissipated, l.external_work,
+                    e.total() + l.dissipated - l.external_work - l.balance0);
+    std::fputs(row.c_str(), energy_);
+    std::fflush(energy_);
   }
   if (def_.vtk) {
     write_vtu(model, state);

@@ -1,5 +1,5 @@
 #pragma once
-// Run outputs: particles.csv, contacts.csv, a .vtu per record with a particles.pvd series,
+// Run outputs: particles.csv, contacts.csv, walls.csv, energy.csv, a .vtu per record with a particles.pvd series,
 // walls.vtp, and summary.json. Written into one directory.
 #include <cstdio>
 #include <string>
@@ -59,6 +59,7 @@ class OutputWriter {
   std::FILE* particles_ = nullptr;
   std::FILE* contacts_ = nullptr;
   std::FILE* walls_ = nullptr;
+  std::FILE* energy_ = nullptr;
   std::vector<std::pair<double, std::string>> wall_files_;
   std::vector<std::pair<double, std::string>> vtu_files_;
   size_t n_records_ = 0;

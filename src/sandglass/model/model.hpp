@@ -54,6 +54,7 @@ struct Model {
   bool remove_outside_domain = false;  // false: leaving the domain stops the run
   Vec3 domain_min, domain_max;
   // centrifuge: the simulation runs in a frame rotating about an axis (motion/rotating_frame.hpp)
+  bool track_energy = true;  // keep State::energy (energy.csv); costs one pass over the contacts
   bool has_frame = false;
   motion::RotatingFrame frame;
 

@@ -68,6 +68,16 @@ struct Contacts {
   }
 };
 
+// The energy ledger of energy.csv (integrate/step.cpp: account_energy), carried in checkpoints so
+// a resumed run keeps a closed balance.
+struct EnergyLedger {
+  double dissipated = 0.0;     // J, since t = 0: damping, sliding and rolling friction
+  double external_work = 0.0;  // J, since t = 0: moving and servo walls, rotating frame, sinks
+  double power = 0.0;          // W, the contacts' dissipative power at the last force pass
+  double power_ext = 0.0;      // W, the walls' and the frame's power at the last force pass
+  double balance0 = 0.0;       // J, total energy at t = 0 (the balance is relative to it)
+};
+
 struct State {
   Particles particles;
   Contacts contacts;
@@ -75,6 +85,7 @@ struct State {
   std::vector<double> wall_offset;       // servo displacement of each wall along its normal (m)
   std::vector<double> wall_offset_rate;  // its rate (m/s)
   int64_t n_removed = 0;                 // particles removed at the domain boundary
+  EnergyLedger energy;
   double time = 0.0;
   int64_t step = 0;
 };

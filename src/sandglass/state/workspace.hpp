@@ -37,6 +37,11 @@ struct Workspace {
   std::vector<Vec3> force;     // on i
   std::vector<Vec3> torque_i;  // on i
   std::vector<Vec3> torque_j;  // on j (particle partners only)
+  // energy bookkeeping of the force pass (contact::ContactResult::power, released)
+  std::vector<double> power;       // per contact: dissipative power (W)
+  std::vector<double> power_ext;   // per contact: a wall's power on the particle (W)
+  std::vector<double> released;    // per contact: spring energy released this pass (J)
+  std::vector<double> power_body;  // per particle: the rotating frame's power (W), if any
 
   // velocities at the evaluation time (v_{n+1/2} + dt/2 a_n)
   std::vector<Vec3> v_eval, w_eval;
