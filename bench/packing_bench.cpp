@@ -5,14 +5,18 @@
 //     under gravity: about 6 contacts a particle, static, as in a settled bed.
 //   PeerPacking/N: the settled packings of ../shared/peers/data (CASE.md, closed floor), the
 //     state the LIGGGHTS/LAMMPS discharge runs start from.
+//   InsertRandomPacking/N: random sequential placement (insert/insert.hpp) of N spheres of the
+//     Table 1 sizes x 6 (coarse grain) in a cube of 6 plane walls, at a solid fraction of 0.25.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 
+#include "sandglass/insert/insert.hpp"
 #include "support/scene.hpp"
 
 namespace sg {
@@ -115,6 +119,45 @@ BENCHMARK(PeerPacking)
     ->Arg(50000)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
+    ->UseRealTime();
+
+void InsertRandomPacking(benchmark::State& bs) {
+  insert::InsertSpec spec;
+  spec.density = 3827.0;
+  spec.sizes = insert::gaussian_three_sizes(258e-6, 36e-6);
+  spec.coarse_grain = 6.0;
+  spec.count = bs.range(0);
+  const std::vector<double> radii = insert::particle_radii(spec);
+  double solid = 0.0;
+  for (double r : radii) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double side = std::cbrt(solid / 0.25);
+  insert::Region box;
+  box.min = {0, 0, 0};
+  box.max = {side, side, side};
+  spec.regions = {box};
+  Model model;
+  const Vec3 normals[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const Vec3& n : normals) {
+    Wall w;
+    w.material = 0;
+    w.normal = n;
+    w.point = Vec3{n.x < 0 ? side : 0.0, n.y < 0 ? side : 0.0, n.z < 0 ? side : 0.0};
+    model.walls.push_back(w);
+  }
+  for (auto _ : bs) {
+    State state;
+    Rng rng = insert::position_rng(1);
+    const insert::BatchResult r = insert::place_batch(model, spec, radii, 0.0, rng, state);
+    if (r.placed != spec.count) bs.SkipWithError("not all placed");
+    benchmark::DoNotOptimize(state.particles.x.data());
+  }
+  bs.counters["particles_per_s"] = benchmark::Counter(
+      static_cast<double>(spec.count), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(InsertRandomPacking)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 }  // namespace

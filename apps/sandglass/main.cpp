@@ -16,6 +16,20 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int sig) {
   g_stop = sig;
 }
+
+// What each insert block placed at t = 0: number, mass and mass fractions by size.
+void report_inserted(const sg::Case& c, std::FILE* to) {
+  for (const sg::insert::Placed& p : c.inserted) {
+    std::string fractions;
+    for (double m : p.mass_by_size) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s%.4f", fractions.empty() ? "" : " / ", m / p.mass);
+      fractions += buf;
+    }
+    std::fprintf(to, "%s: %lld particles, %.6g g (mass fractions %s)\n", p.key.c_str(),
+                 static_cast<long long>(p.count), 1e3 * p.mass, fractions.c_str());
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,6 +85,7 @@ int main(int argc, char** argv) {
       }
       if (check->parsed()) {
         sg::check_start_overlaps(c);
+        report_inserted(c, stdout);
         std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n", c.file.c_str(),
                     c.state.particles.size(), c.model.walls.size(), c.model.dt,
                     static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
@@ -80,6 +95,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "sandglass: %s: %zu particles, %zu walls, dt = %.4g s, to t = %.4g s\n",
                    c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
                    c.model.t_end);
+      report_inserted(c, stderr);
       s = sg::run_case(c, options);
     }
     if (s.status == "interrupted") {

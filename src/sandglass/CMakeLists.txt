@@ -16,6 +16,7 @@ add_library(sandglass
   io/case_particles.cpp
   io/case_walls.cpp
   io/case_settings.cpp
+  io/case_insert.cpp
   io/output.cpp
   io/checkpoint.cpp
   run/runner.cpp
@@ -28,6 +29,8 @@ add_library(sandglass
   geometry/mesh_query.cpp
   geometry/primitives.cpp
   geometry/hourglass.cpp
+  insert/insert.cpp
+  insert/pour.cpp
 )
 add_library(sandglass::sandglass ALIAS sandglass)
 target_compile_features(sandglass PUBLIC cxx_std_20)

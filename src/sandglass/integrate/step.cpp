@@ -408,6 +408,12 @@ Worst prepare(const Model& model, State& state, Workspace& ws) {
 }
 }  // namespace
 
+Vec3 body_acceleration(const Model& model, double t, Vec3 x, Vec3 v) {
+  Vec3 a = lab_gravity(model, t);
+  if (model.has_frame) a += frame_acceleration(model, t, x, v);
+  return a;
+}
+
 void initialize(const Model& model, State& state, Workspace& ws) {
   const Worst w = prepare(model, state, ws);
   if (w.ratio > model.max_overlap_fraction) fail_overlap(model, state, w);

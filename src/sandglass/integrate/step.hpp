@@ -38,6 +38,10 @@ struct OverlapReport {
 };
 OverlapReport start_overlap(const Model& model, State& state, Workspace& ws);
 
+// Acceleration of a free particle at x moving at v at time t: gravity (turned with a rotating
+// frame) plus the frame's fictitious accelerations, as the force pass adds them.
+Vec3 body_acceleration(const Model& model, double t, Vec3 x, Vec3 v);
+
 // Advance by model.dt. Throws RunError with a diagnosis when the state goes bad.
 void step(const Model& model, State& state, Workspace& ws);
 

@@ -25,6 +25,7 @@ CaseLines locate_sections(const YAML::Node& root) {
   l.particles = line("particles");
   l.fill = line("fill");
   l.walls = line("walls");
+  l.insert = line("insert");
   return l;
 }
 
@@ -38,7 +39,7 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   if (!is_map(root)) rd.fail(root, "(top level)", "a case file is a mapping of keys");
   rd.check_keys(root, "",
                 {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
-                 "output", "domain", "neighbor", "guards", "checkpoint", "frame"});
+                 "output", "domain", "neighbor", "guards", "checkpoint", "frame", "insert"});
 
   read_materials(rd, root, model);
   model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
@@ -48,11 +49,20 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   resolve_interactions(model, inter);
   read_particles(rd, root, c, max_particles);
   const Particles& p = c.state.particles;
-  read_time(rd, root, model, p);
+  std::vector<YAML::Node> insert_nodes;
+  const std::vector<insert::InsertSpec> inserts =
+      read_inserts(rd, root, model, insert_nodes, max_particles - static_cast<int64_t>(p.size()));
+  // the time step and the interactions see every size and material the run will hold
+  Particles sizes = p;
+  for (const insert::InsertSpec& s : inserts)
+    for (size_t k = 0; k < s.sizes.diameters.size(); ++k)
+      sizes.add(s.material, 0.5 * s.diameter(k), s.density, {}, {}, {});
+  read_time(rd, root, model, sizes);
   read_walls(rd, root, model, wall_nodes, base_dir);
+  place_inserts(rd, inserts, insert_nodes, c);
 
   // every material pair that can touch needs an interaction
-  std::set<int> used_p(p.material.begin(), p.material.end());
+  std::set<int> used_p(sizes.material.begin(), sizes.material.end());
   for (int a : used_p) {
     for (int b : used_p)
       if (!model.has_interaction(a, b))
@@ -67,6 +77,9 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   }
 
   read_limits(rd, root, model, p);
+  // a default skin that also fits the particles poured later
+  if (!is_map(root["neighbor"]) || !root["neighbor"]["skin"].IsDefined())
+    for (double r : sizes.radius) model.skin = std::max(model.skin, 0.4 * r);
   read_output(rd, root, c);
   c.lines = locate_sections(root);
   return c;

@@ -4,6 +4,7 @@
 // InputError naming the file, line, key and reason.
 #include <string>
 
+#include "sandglass/insert/insert.hpp"
 #include "sandglass/model/model.hpp"
 #include "sandglass/state/state.hpp"
 
@@ -23,7 +24,7 @@ struct OutputDef {
 
 // Lines (1-based, 0 = absent) of the case file's sections, for checks made after reading.
 struct CaseLines {
-  int particles = 0, fill = 0, walls = 0;
+  int particles = 0, fill = 0, walls = 0, insert = 0;
 };
 
 struct Case {
@@ -34,6 +35,8 @@ struct Case {
   std::string file;      // as given, for messages
   std::string base_dir;  // folder that relative paths start from
   CaseLines lines;
+  insert::Pours pours;                   // insert blocks placed during the run
+  std::vector<insert::Placed> inserted;  // insert blocks placed at t = 0
 };
 
 // Load a case from a file.

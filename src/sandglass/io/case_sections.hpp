@@ -22,6 +22,13 @@ void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Par
 void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
                 std::vector<YAML::Node>& wall_nodes, const std::string& base_dir);
 void read_frame(const Reader& rd, const YAML::Node& root, Model& model);
+// insert: read (after materials), then placed (after walls): t = 0 blocks into c.state, the
+// others into c.pours with their progress in c.state.inserts
+std::vector<insert::InsertSpec> read_inserts(const Reader& rd, const YAML::Node& root,
+                                             const Model& model, std::vector<YAML::Node>& nodes,
+                                             int64_t max_particles);
+void place_inserts(const Reader& rd, const std::vector<insert::InsertSpec>& specs,
+                   const std::vector<YAML::Node>& nodes, Case& c);
 // neighbor, guards, domain (after particles and time)
 void read_limits(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p);
 // output and checkpoint (after time)

@@ -102,6 +102,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   Particles::each_array(s.particles, [&](const auto& v) { o.vec(v); });
   o.pod(s.n_removed);
   o.pod(s.energy);
+  o.vec(s.inserts);
   Contacts::each_array(s.contacts, [&](const auto& v) { o.vec(v); });
   o.vec(s.mesh_slots);
   o.vec(s.wall_offset);
@@ -181,6 +182,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   Particles::each_array(p, [&](auto& v) { in.vec(v); });
   s.n_removed = in.pod<int64_t>();
   s.energy = in.pod<EnergyLedger>();
+  in.vec(s.inserts);
   Contacts& k = s.contacts;
   Contacts::each_array(k, [&](auto& v) { in.vec(v); });
   in.vec(s.mesh_slots);

@@ -14,8 +14,9 @@
 
 namespace sg {
 
-// 2: the energy ledger (State::energy) and the energy.csv position
-constexpr uint32_t kCheckpointVersion = 2;
+// 2: the energy ledger (State::energy) and the energy.csv position; 3: pouring progress
+// (State::inserts)
+constexpr uint32_t kCheckpointVersion = 3;
 
 // Where the outputs stood when the checkpoint was taken.
 struct OutputPosition {

@@ -55,6 +55,9 @@ constexpr Unit kUnits[] = {
     {"m2", 1.0, Dim::area},
     {"rad", 1.0, Dim::angle},
     {"deg", std::numbers::pi / 180.0, Dim::angle},
+    {"kg/s", 1.0, Dim::mass_rate},
+    {"g/s", 1e-3, Dim::mass_rate},
+    {"mg/s", 1e-6, Dim::mass_rate},
 };
 
 }  // namespace
@@ -85,6 +88,8 @@ const char* dim_name(Dim d) {
       return "angle";
     case Dim::area:
       return "area";
+    case Dim::mass_rate:
+      return "mass rate";
   }
   return "?";
 }

@@ -19,7 +19,8 @@ enum class Dim {
   angular_velocity,
   force,
   angle,
-  area
+  area,
+  mass_rate
 };
 
 const char* dim_name(Dim d);

@@ -11,6 +11,7 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/core/hash.hpp"
+#include "sandglass/insert/insert.hpp"
 #include "sandglass/integrate/step.hpp"
 #include "sandglass/io/checkpoint.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
@@ -123,10 +124,13 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
   };
   try {
     if (fresh) {
+      insert::pour_due(model, c.pours, state, false);  // a batch at t = 0: the initial state
       initialize(model, state, ws);
       writer.record(model, state, wall_loads(model, state, ws));
     }
     for (int64_t s = state.step + 1; s <= n_steps; ++s) {
+      if (!c.pours.empty() && insert::pour_due(model, c.pours, state) > 0)
+        rebuild_neighbors(model, state, ws);
       step(model, state, ws);
       if (s % record_every == 0 || s == n_steps)
         writer.record(model, state, wall_loads(model, state, ws));
@@ -183,6 +187,10 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
       std::fprintf(stderr, "sandglass: warning: %s\n", buf);
     }
   }
+  for (const std::string& w : insert::pour_warnings(c.pours, state)) {
+    summary.warnings.push_back(w);
+    std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
+  }
   writer.finish();
   checkpoint();  // the final state, for inspection (resuming a finished run is refused)
   finish("completed", "");
@@ -218,10 +226,14 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
     throw RunError(path +
                    ": the wall geometry (an STL file or a primitive) changed since the "
                    "checkpoint was written; the run cannot continue bit-identically");
-  // removed particles (a domain sink) are gone from the checkpoint but counted
-  if (k.state.particles.size() + static_cast<size_t>(k.state.n_removed) != c.state.particles.size())
+  // removed particles (a domain sink) are gone from the checkpoint but counted; poured ones are
+  // in the checkpoint, not in the case
+  if (k.state.inserts.size() != c.state.inserts.size() ||
+      k.state.particles.size() + static_cast<size_t>(k.state.n_removed) !=
+          c.state.particles.size() + static_cast<size_t>(insert::poured_count(k.state)))
     throw RunError(path + ": checkpoint holds " + std::to_string(k.state.particles.size()) +
-                   " particles (+" + std::to_string(k.state.n_removed) + " removed), the case " +
+                   " particles (+" + std::to_string(k.state.n_removed) + " removed, " +
+                   std::to_string(insert::poured_count(k.state)) + " poured), the case " +
                    std::to_string(c.state.particles.size()));
   const int64_t n_steps = static_cast<int64_t>(std::ceil(c.model.t_end / c.model.dt - 1e-9));
   if (k.state.step >= n_steps)

@@ -78,6 +78,16 @@ struct EnergyLedger {
   double balance0 = 0.0;       // J, total energy at t = 0 (the balance is relative to it)
 };
 
+// Where one pouring insert block stands (insert/insert.hpp), checkpointed with the State.
+struct InsertProgress {
+  int64_t next = 0;           // index of the next particle of the block's sequence to place
+  int64_t batches = 0;        // batches placed so far
+  int64_t short_batches = 0;  // batches that found no room for all their particles
+  double mass = 0.0;          // kg inserted so far
+  double start_time = -1.0;   // s; < 0: not started yet (waits for its phase)
+  uint64_t rng = 0;           // state of the candidate stream
+};
+
 struct State {
   Particles particles;
   Contacts contacts;
@@ -86,6 +96,7 @@ struct State {
   std::vector<double> wall_offset_rate;  // its rate (m/s)
   int64_t n_removed = 0;                 // particles removed at the domain boundary
   EnergyLedger energy;
+  std::vector<InsertProgress> inserts;   // one per pouring insert block
   double time = 0.0;
   int64_t step = 0;
 };

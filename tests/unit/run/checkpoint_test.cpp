@@ -343,6 +343,42 @@ TEST_F(Checkpoints, SinkRemovalsResumeBitIdentical) {
   EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
 }
 
+// The fall case with its particles poured instead of filled: 1.6 g at 20 g/s in batches every
+// 10 ms into the upper part of the box, so batches come before and after the interruption. The
+// pour's progress (mass, count, batches, generator) is in the checkpoint; the particle count
+// grows through particles.csv.
+TEST_F(Checkpoints, PourResumesBitIdentical) {
+  std::string t = kFall;
+  const size_t a = t.find("fill:\n"), b = t.find("walls:\n");
+  t.replace(a, b - a,
+            "insert:\n"
+            "  - material: glass\n"
+            "    regions: [{type: box, min: [-7 mm, -7 mm, 12 mm], max: [7 mm, 7 mm, 22 mm]}]\n"
+            "    diameters: [1.8 mm, 2.0 mm]\n"
+            "    mass_fractions: [0.5, 0.5]\n"
+            "    mass: 1.6 g\n"
+            "    seed: 5\n"
+            "    velocity: [0, 0, -0.3]\n"
+            "    rate: 20 g/s\n"
+            "    interval: 10 ms\n");
+  const fs::path pour_case = root / "pour.yaml";
+  spit(pour_case, t);
+  const fs::path ref = root / "pour_reference";
+  const fs::path log = root / "pour_reference.log";
+  ASSERT_EQ(run_cli({"run", pour_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
+                    log),
+            0)
+      << slurp(log);
+  const Checkpoint end = read_checkpoint((ref / kCheckpointFile).string());
+  ASSERT_EQ(end.state.inserts.size(), 1u);
+  EXPECT_EQ(end.state.inserts[0].batches, 8);  // 1.6 g / (20 g/s x 10 ms)
+  EXPECT_GT(end.state.particles.size(), 100u);
+  const fs::path out = root / "pour_sigint";
+  interrupt_and_resume(pour_case, out, SIGINT);
+  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
+  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+}
+
 // The time of the last complete record of a .part CSV (first column of the last full line).
 double last_record_time(const fs::path& part) {
   const std::string text = slurp(part);

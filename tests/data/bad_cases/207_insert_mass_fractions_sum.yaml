@@ -1,0 +1,12 @@
+# expect: 11: key 'insert[0].mass_fractions': must sum to 1 (sum is 0.9)
+time: {end: 1.0e-3, step: auto}
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, glass], restitution: 0.5, static_friction: 0.3}
+insert:
+  - material: glass
+    regions: [{type: box, min: [0, 0, 0], max: [1 cm, 1 cm, 1 cm]}]
+    diameters: [1 mm, 2 mm]
+    mass_fractions: [0.5, 0.4]
+    count: 10
