@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <set>
@@ -286,11 +286,86 @@ walls:
   // worst |balance| below 1 % of dissipated + external (the integrator's error at the default
   // 0.2 T_R step; energy_balance_test has 1e-3 at 0.05 T_R)
   const double scale = s.energy.dissipated + std::fabs(s.energy.external_work);
-  std::printf("[ measured ] pour: external work %.4g J, dissipated %.4g J, worst |balance| %.3g J "
-              "(%.3g of their sum)\n",
-              s.energy.external_work, s.energy.dissipated, worst_balance, worst_balance / scale);
+  std::printf(
+      "[ measured ] pour: external work %.4g J, dissipated %.4g J, worst |balance| %.3g J "
+      "(%.3g of their sum)\n",
+      s.energy.external_work, s.energy.dissipated, worst_balance, worst_balance / scale);
   EXPECT_GT(s.energy.external_work, 0.0);
   EXPECT_LT(worst_balance, 1e-2 * scale);
+}
+
+}  // namespace
+}  // namespace sg
+
+namespace sg {
+namespace {
+
+// A pour of 40 spheres (r = 1 mm) into a box of side `side` above a floor, in code.
+struct SmallPour {
+  Model model;
+  State state;
+  insert::Pours pours;
+  SmallPour(double side, const std::string& phase) {
+    model.gravity = {0, 0, -9.80665};
+    model.dt = 1e-5;
+    Wall floor;
+    floor.material = 0;
+    floor.point = {0, 0, 0};
+    floor.normal = {0, 0, 1};
+    model.walls.push_back(floor);
+    insert::InsertSpec s;
+    s.key = "insert[0]";
+    s.density = 2500.0;
+    s.sizes = {{2e-3}, {1.0}};
+    s.count = 40;
+    s.rate = 1.0;  // kg/s: everything in the first batch
+    s.interval = 1e-3;
+    s.phase = phase;
+    insert::Region box;
+    box.min = {0, 0, 0};
+    box.max = {side, side, side};
+    s.regions = {box};
+    pours.specs.push_back(s);
+    pours.radii.push_back(insert::particle_radii(s));
+    state.inserts = insert::initial_progress(pours);
+  }
+};
+
+// phase: NAME waits for start_phase (the phase runner's hook), then pours at that time.
+TEST(InsertPour, PhaseStartIsTheHook) {
+  SmallPour p(20e-3, "fill");
+  p.state.time = 0.5;
+  EXPECT_EQ(insert::pour_due(p.model, p.pours, p.state), 0);
+  EXPECT_EQ(p.state.particles.size(), 0u);
+  const std::vector<std::string> w = insert::pour_warnings(p.pours, p.state);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("phase 'fill' never started"), std::string::npos) << w[0];
+  insert::start_phase(p.pours, p.state, "settle", 0.5);  // another phase: nothing
+  EXPECT_EQ(insert::pour_due(p.model, p.pours, p.state), 0);
+  insert::start_phase(p.pours, p.state, "fill", 0.5);
+  EXPECT_EQ(p.state.inserts[0].start_time, 0.5);
+  EXPECT_EQ(insert::pour_due(p.model, p.pours, p.state), 40);
+  EXPECT_TRUE(insert::pour_warnings(p.pours, p.state).empty());
+  // new particles start with their weight as force
+  EXPECT_DOUBLE_EQ(p.state.particles.f[0].z, -9.80665 * p.state.particles.mass[0]);
+}
+
+// A region that holds fewer than the pour's particles: a short batch, the rest waits, and the
+// run's end reports the shortfall.
+TEST(InsertPour, FullRegionEndsShortWithAWarning) {
+  SmallPour p(5e-3, "");  // room for a handful of 2 mm spheres
+  EXPECT_GT(insert::pour_due(p.model, p.pours, p.state), 0);
+  const InsertProgress& g = p.state.inserts[0];
+  EXPECT_LT(g.next, 40);
+  EXPECT_EQ(g.short_batches, 1);
+  p.state.time = 1e-3;  // the next batch finds the region as full (nothing fell)
+  (void)insert::pour_due(p.model, p.pours, p.state);
+  EXPECT_EQ(g.batches, 2);
+  EXPECT_EQ(g.short_batches, 2);
+  EXPECT_EQ(static_cast<size_t>(g.next), p.state.particles.size());
+  const std::vector<std::string> w = insert::pour_warnings(p.pours, p.state);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("ends short"), std::string::npos) << w[0];
 }
 
 }  // namespace
