@@ -86,9 +86,14 @@ int main(int argc, char** argv) {
       if (check->parsed()) {
         sg::check_start_overlaps(c);
         report_inserted(c, stdout);
-        std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n", c.file.c_str(),
-                    c.state.particles.size(), c.model.walls.size(), c.model.dt,
-                    static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
+        if (std::isfinite(c.model.t_end))
+          std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n",
+                      c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
+                      static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
+        else  // the phases end the run
+          std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %zu phases)\n",
+                      c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
+                      c.phases.size());
         return 0;
       }
       dir = sg::output_directory(c, options);

@@ -17,12 +17,16 @@ add_library(sandglass
   io/case_walls.cpp
   io/case_settings.cpp
   io/case_insert.cpp
+  io/case_phases.cpp
+  io/case_probes.cpp
   io/output.cpp
   io/checkpoint.cpp
   run/runner.cpp
   run/start_check.cpp
   wall/wall.cpp
   wall/servo.cpp
+  phase/phase.cpp
+  probe/probe.cpp
   motion/schedule.cpp
   geometry/triangle_mesh.cpp
   geometry/stl_reader.cpp

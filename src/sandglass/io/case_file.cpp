@@ -37,9 +37,10 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   c.base_dir = base_dir;
   Model& model = c.model;
   if (!is_map(root)) rd.fail(root, "(top level)", "a case file is a mapping of keys");
-  rd.check_keys(root, "",
-                {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
-                 "output", "domain", "neighbor", "guards", "checkpoint", "frame", "insert"});
+  rd.check_keys(
+      root, "",
+      {"time", "gravity", "materials", "interactions", "particles", "fill", "walls", "output",
+       "domain", "neighbor", "guards", "checkpoint", "frame", "insert", "phases", "probes"});
 
   read_materials(rd, root, model);
   model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
@@ -58,8 +59,11 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
     for (size_t k = 0; k < s.sizes.diameters.size(); ++k)
       sizes.add(s.material, 0.5 * s.diameter(k), s.density, {}, {}, {});
   read_time(rd, root, model, sizes);
-  read_walls(rd, root, model, wall_nodes, base_dir);
+  read_phases(rd, root, c);
+  read_walls(rd, root, model, wall_nodes, base_dir, c.phases);
   place_inserts(rd, inserts, insert_nodes, c);
+  read_probes(rd, root, c);
+  link_phase_probes(rd, root, c);
 
   // every material pair that can touch needs an interaction
   std::set<int> used_p(sizes.material.begin(), sizes.material.end());
@@ -81,6 +85,9 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   if (!is_map(root["neighbor"]) || !root["neighbor"]["skin"].IsDefined())
     for (double r : sizes.radius) model.skin = std::max(model.skin, 0.4 * r);
   read_output(rd, root, c);
+  c.output.probes_csv = !c.probes.empty();
+  for (probe::ProbeDef& d : c.probes)
+    if (d.interval <= 0.0) d.interval = c.output.interval;
   c.lines = locate_sections(root);
   return c;
 }

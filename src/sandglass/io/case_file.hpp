@@ -6,6 +6,8 @@
 
 #include "sandglass/insert/insert.hpp"
 #include "sandglass/model/model.hpp"
+#include "sandglass/phase/phase.hpp"
+#include "sandglass/probe/probe.hpp"
 #include "sandglass/state/state.hpp"
 
 namespace sg {
@@ -18,6 +20,7 @@ struct OutputDef {
   bool vtk = true;
   bool walls_csv = true;
   bool energy_csv = true;  // energy.csv: the energy balance (Model::track_energy follows it)
+  bool probes_csv = false;           // true when the case has probes
   double checkpoint_interval = 0.0;  // s of simulated time between checkpoints; 0 = t_end / 10
   bool checkpoint = true;
 };
@@ -31,9 +34,13 @@ struct Case {
   Model model;
   State state;
   OutputDef output;
-  std::string text;      // the YAML text, kept for checkpoints
-  std::string file;      // as given, for messages
-  std::string base_dir;  // folder that relative paths start from
+  // phases (phase/phase.hpp); empty: one stretch to time.end. With phases, model.t_end is the
+  // optional cap (infinite when time.end is not given)
+  std::vector<phase::PhaseDef> phases;
+  std::vector<probe::ProbeDef> probes;  // -> probes.csv, every probe's interval
+  std::string text;                     // the YAML text, kept for checkpoints
+  std::string file;                     // as given, for messages
+  std::string base_dir;                 // folder that relative paths start from
   CaseLines lines;
   insert::Pours pours;                   // insert blocks placed during the run
   std::vector<insert::Placed> inserted;  // insert blocks placed at t = 0

@@ -20,7 +20,17 @@ std::vector<InteractionDef> read_interactions(const Reader& rd,
 void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles);
 void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p);
 void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
-                std::vector<YAML::Node>& wall_nodes, const std::string& base_dir);
+                std::vector<YAML::Node>& wall_nodes, const std::string& base_dir,
+                const std::vector<phase::PhaseDef>& phases);
+// phases (after time, before walls: motion segments may name a phase)
+void read_phases(const Reader& rd, const YAML::Node& root, Case& c);
+// probes (after walls and time; intervals default to output.interval, set in read_output)
+void read_probes(const Reader& rd, const YAML::Node& root, Case& c);
+// after probes: the probes that phases wait for, and the values of their conditions
+void link_phase_probes(const Reader& rd, const YAML::Node& root, Case& c);
+// The latest time the run can reach: time.end, or with phases and no time.end the sum of the
+// phases' bounds (duration, until time, max_duration); infinite when a phase has none.
+double run_horizon(const Model& model, const std::vector<phase::PhaseDef>& phases);
 void read_frame(const Reader& rd, const YAML::Node& root, Model& model);
 // insert: read (after materials), then placed (after walls): t = 0 blocks into c.state, the
 // others into c.pours with their progress in c.state.inserts

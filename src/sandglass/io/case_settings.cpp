@@ -10,8 +10,12 @@ void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Par
   const YAML::Node t = root["time"];
   if (!t.IsDefined()) rd.fail(root, "time", "missing required key");
   rd.check_keys(t, "time", {"end", "step", "rayleigh_fraction"});
-  model.t_end = rd.number(t, "time", "end", Dim::time);
-  require(rd, model.t_end > 0.0, t["end"], "time.end", "must be > 0");
+  if (!t["end"].IsDefined() && root["phases"].IsDefined()) {
+    model.t_end = std::numeric_limits<double>::infinity();  // the phases end the run
+  } else {
+    model.t_end = rd.number(t, "time", "end", Dim::time);
+    require(rd, model.t_end > 0.0, t["end"], "time.end", "must be > 0");
+  }
   const double fraction = rd.number_or(t, "time", "rayleigh_fraction", Dim::none, 0.2);
   require(rd, fraction > 0.0 && fraction <= 1.0, t["rayleigh_fraction"], "time.rayleigh_fraction",
           "must be in (0, 1]");
@@ -135,7 +139,12 @@ void read_output(const Reader& rd, const YAML::Node& root, Case& c) {
   }
   c.model.track_energy = c.output.energy_csv;
   if (model.walls.empty()) c.output.walls_csv = false;
-  if (c.output.interval <= 0.0) c.output.interval = std::max(model.t_end / 100.0, model.dt);
+  const double horizon = run_horizon(model, c.phases);
+  if (!std::isfinite(horizon) && c.output.interval <= 0.0)
+    rd.fail(root["output"].IsDefined() ? root["output"] : root, "output.interval",
+            "required when the run has no known end (no time.end, and a phase without duration, "
+            "until.time or max_duration)");
+  if (c.output.interval <= 0.0) c.output.interval = std::max(horizon / 100.0, model.dt);
   if (const YAML::Node k = root["checkpoint"]; k.IsDefined()) {
     rd.check_keys(k, "checkpoint", {"interval", "enabled"});
     c.output.checkpoint = rd.flag_or(k, "checkpoint", "enabled", true);
@@ -145,7 +154,8 @@ void read_output(const Reader& rd, const YAML::Node& root, Case& c) {
               "must not be below the time step " + fmt_num(model.dt) + " s");
   }
   if (c.output.checkpoint_interval <= 0.0)
-    c.output.checkpoint_interval = std::max(model.t_end / 10.0, model.dt);
+    c.output.checkpoint_interval =
+        std::isfinite(horizon) ? std::max(horizon / 10.0, model.dt) : 10.0 * c.output.interval;
 }
 
 }  // namespace sg::caseio

@@ -11,14 +11,49 @@ namespace sg::caseio {
 
 namespace {
 
-motion::Segment read_segment(const Reader& rd, const YAML::Node& e, const std::string& path) {
+// One motion segment; with `phase: NAME` its start (default 0) and end (default: the phase's
+// length) count from the phase's start, and *phase is the phase's index (else -1).
+motion::Segment read_segment(const Reader& rd, const YAML::Node& e, const std::string& path,
+                             const std::vector<phase::PhaseDef>& phases, int* phase,
+                             bool* has_end) {
   rd.check_keys(e, path,
                 {"type", "start", "end", "velocity", "from", "to", "axis", "pivot", "angle", "rate",
-                 "profile", "frame"});
+                 "profile", "frame", "phase"});
   motion::Segment g;
   const std::string type = rd.text(e, path, "type");
-  g.t_start = rd.number(e, path, "start", Dim::time);
-  g.t_end = rd.number(e, path, "end", Dim::time);
+  *phase = -1;
+  *has_end = true;
+  if (e["phase"].IsDefined()) {
+    const std::string name = rd.text(e, path, "phase");
+    std::string list;
+    for (size_t k = 0; k < phases.size(); ++k) {
+      if (phases[k].name == name) *phase = static_cast<int>(k);
+      list += (list.empty() ? "" : ", ") + phases[k].name;
+    }
+    if (*phase < 0)
+      rd.fail(e["phase"], path + ".phase",
+              "unknown phase '" + name + "' (" + (list.empty() ? "the case has no phases" : list) +
+                  ")");
+    const phase::PhaseDef& ph = phases[static_cast<size_t>(*phase)];
+    g.t_start = rd.number_or(e, path, "start", Dim::time, 0.0);
+    *has_end = e["end"].IsDefined();
+    if (*has_end) {
+      g.t_end = rd.number(e, path, "end", Dim::time);
+    } else if (ph.duration >= 0.0) {
+      g.t_end = ph.duration;
+    } else if (ph.until == phase::Until::time) {
+      g.t_end = g.t_start + 1.0;  // the phase's length is known when it starts; checked then
+    } else {
+      rd.fail(e, path + ".end",
+              "phase '" + name +
+                  "' ends on a condition, its length is not known in advance: give the "
+                  "segment an end (from the phase's start)");
+    }
+    *has_end = *has_end || ph.duration >= 0.0;
+  } else {
+    g.t_start = rd.number(e, path, "start", Dim::time);
+    g.t_end = rd.number(e, path, "end", Dim::time);
+  }
   const auto need_vec = [&](const char* key, Dim dim) {
     if (!e[key].IsDefined()) rd.fail(e, path + "." + key, "missing required key for " + type);
     return rd.vec3(e[key], path + "." + key, dim);
@@ -153,7 +188,8 @@ geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e,
 }  // namespace
 
 void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
-                std::vector<YAML::Node>& nodes, const std::string& base_dir) {
+                std::vector<YAML::Node>& nodes, const std::string& base_dir,
+                const std::vector<phase::PhaseDef>& phases) {
   const YAML::Node list = root["walls"];
   if (!list.IsDefined()) return;
   rd.expect_seq(list, "walls");
@@ -217,18 +253,40 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
       if (e["motion"].IsDefined())
         rd.fail(e["velocity"], path + ".velocity", "give either velocity or motion, not both");
       // shorthand: a steady translation over the whole run
+      // (with phases and no time.end: to the latest end the phases allow, or for ever)
+      const double until = run_horizon(model, phases);
       segments.push_back(motion::Segment::translate(
-          0.0, model.t_end + model.dt, rd.vec3(e["velocity"], path + ".velocity", Dim::velocity),
-          motion::Frame::world));
+          0.0, std::isfinite(until) ? until + model.dt : 1e300,
+          rd.vec3(e["velocity"], path + ".velocity", Dim::velocity), motion::Frame::world));
     }
     if (const YAML::Node m = e["motion"]; m.IsDefined()) {
       rd.expect_seq(m, path + ".motion");
-      for (size_t q = 0; q < m.size(); ++q)
-        segments.push_back(read_segment(rd, m[q], path + ".motion[" + std::to_string(q) + "]"));
-      if (const auto err = motion::validate_segments(segments))
-        rd.fail(m[static_cast<size_t>(std::max(err->segment, 0))],
-                path + ".motion[" + std::to_string(err->segment) + "]", err->reason);
+      std::vector<int> where;  // motion index of each absolute segment
+      for (size_t q = 0; q < m.size(); ++q) {
+        const std::string mp = path + ".motion[" + std::to_string(q) + "]";
+        int ph = -1;
+        bool has_end = true;
+        const motion::Segment g = read_segment(rd, m[q], mp, phases, &ph, &has_end);
+        if (ph < 0) {
+          segments.push_back(g);
+          where.push_back(static_cast<int>(q));
+          continue;
+        }
+        // alone and against the same phase's segments, in the phase's own time
+        std::vector<motion::Segment> same{g};
+        for (const Wall::PhaseSegment& o : w.phase_segments)
+          if (o.phase == ph) same.push_back(o.segment);
+        if (const auto err = motion::validate_segments(same))
+          rd.fail(m[q], mp, "(from the start of phase '" + phases[ph].name + "') " + err->reason);
+        w.phase_segments.push_back({ph, static_cast<int>(q), has_end, g});
+      }
+      if (const auto err = motion::validate_segments(segments)) {
+        const int q = where[static_cast<size_t>(std::max(err->segment, 0))];
+        rd.fail(m[static_cast<size_t>(q)], path + ".motion[" + std::to_string(q) + "]",
+                err->reason);
+      }
     }
+    w.segments = segments;
     if (!segments.empty()) w.motion = motion::make_schedule(segments);
     if (const YAML::Node sv = e["servo"]; sv.IsDefined()) {
       const std::string sp = path + ".servo";

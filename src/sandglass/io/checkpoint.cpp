@@ -119,6 +119,18 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.pod(c.output.energy_csv_bytes);
   o.files(c.output.wall_files);
   o.files(c.output.vtu_files);
+  o.pod(c.output.probes_csv_bytes);
+  o.pod(c.phases.index);
+  o.pod(c.phases.since_step);
+  o.pod(c.phases.reference);
+  o.pod<uint64_t>(c.phases.spans.size());
+  for (const phase::Span& sp : c.phases.spans) {  // field by field: no padding bytes in the file
+    o.pod(sp.start_step);
+    o.pod(sp.end_step);
+    o.pod(sp.start_s);
+    o.pod(sp.end_s);
+    o.pod(static_cast<int32_t>(sp.reason));
+  }
 
   std::string file(kMagic, sizeof(kMagic));
   const uint32_t version = kCheckpointVersion;
@@ -200,6 +212,20 @@ Checkpoint read_checkpoint(const std::string& path) {
   c.output.energy_csv_bytes = in.pod<uint64_t>();
   c.output.wall_files = in.files();
   c.output.vtu_files = in.files();
+  c.output.probes_csv_bytes = in.pod<uint64_t>();
+  c.phases.index = in.pod<int32_t>();
+  c.phases.since_step = in.pod<int64_t>();
+  c.phases.reference = in.pod<double>();
+  const uint64_t n_spans = in.pod<uint64_t>();
+  for (uint64_t q = 0; q < n_spans; ++q) {  // a count past the data ends in need()'s error
+    phase::Span sp;
+    sp.start_step = in.pod<int64_t>();
+    sp.end_step = in.pod<int64_t>();
+    sp.start_s = in.pod<double>();
+    sp.end_s = in.pod<double>();
+    sp.reason = static_cast<phase::EndReason>(in.pod<int32_t>());
+    c.phases.spans.push_back(sp);
+  }
   const size_t np = p.x.size(), nc = k.i.size();
   bool same = c.x_at_build.size() == np;
   Particles::each_array(p, [&](const auto& v) { same = same && v.size() == np; });

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "sandglass/phase/phase.hpp"
 #include "sandglass/state/state.hpp"
 #include "sandglass/state/workspace.hpp"
 
@@ -16,7 +17,8 @@ namespace sg {
 
 // 2: the energy ledger (State::energy) and the energy.csv position; 3: pouring progress
 // (State::inserts)
-constexpr uint32_t kCheckpointVersion = 3;
+// 4: the probes.csv position and the phase progress
+constexpr uint32_t kCheckpointVersion = 4;
 
 // Where the outputs stood when the checkpoint was taken.
 struct OutputPosition {
@@ -25,6 +27,7 @@ struct OutputPosition {
   uint64_t contacts_csv_bytes = 0;
   uint64_t walls_csv_bytes = 0;
   uint64_t energy_csv_bytes = 0;
+  uint64_t probes_csv_bytes = 0;
   std::vector<std::pair<double, std::string>> wall_files;
   std::vector<std::pair<double, std::string>> vtu_files;
 };
@@ -40,6 +43,7 @@ struct Checkpoint {
   double build_time = 0.0;
   int64_t n_rebuilds = 0;
   OutputPosition output;
+  phase::Progress phases;  // where the run stands in its phases (none: empty)
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);

@@ -66,6 +66,9 @@ OutputWriter::OutputWriter(std::string directory, const OutputDef& def,
     energy_ = open_csv(dir_ + "/energy.csv.part",
                        "time,kinetic,gravitational,elastic,dissipated,external_work,balance\n",
                        resume ? &resume->energy_csv_bytes : nullptr);
+  if (def_.probes_csv)
+    probes_ = open_csv(dir_ + "/probes.csv.part", "time,probe,value\n",
+                       resume ? &resume->probes_csv_bytes : nullptr);
   if (def_.vtk) fs::create_directories(dir_ + "/vtk", ec);
   if (resume) {
     n_records_ = resume->n_records;
@@ -79,6 +82,7 @@ OutputWriter::~OutputWriter() {
   if (contacts_) std::fclose(contacts_);
   if (walls_) std::fclose(walls_);
   if (energy_) std::fclose(energy_);
+  if (probes_) std::fclose(probes_);
 }
 
 OutputPosition OutputWriter::position() const {
@@ -88,6 +92,7 @@ OutputPosition OutputWriter::position() const {
   if (contacts_) pos.contacts_csv_bytes = static_cast<uint64_t>(std::ftell(contacts_));
   if (walls_) pos.walls_csv_bytes = static_cast<uint64_t>(std::ftell(walls_));
   if (energy_) pos.energy_csv_bytes = static_cast<uint64_t>(std::ftell(energy_));
+  if (probes_) pos.probes_csv_bytes = static_cast<uint64_t>(std::ftell(probes_));
   pos.vtu_files = vtu_files_;
   pos.wall_files = wall_files_;
   return pos;
@@ -97,7 +102,8 @@ void OutputWriter::finish() {
   for (auto [file, name] : {std::pair{&particles_, "particles.csv"},
                             {&contacts_, "contacts.csv"},
                             {&walls_, "walls.csv"},
-                            {&energy_, "energy.csv"}}) {
+                            {&energy_, "energy.csv"},
+                            {&probes_, "probes.csv"}}) {
     if (!*file) continue;
     std::fflush(*file);
     ::fsync(fileno(*file));
@@ -176,6 +182,16 @@ void OutputWriter::record(const Model& model, const State& state,
     if (moving || vtu_files_.size() == 1) write_walls(model, state, moving);
   }
   ++n_records_;
+}
+
+void OutputWriter::record_probes(double time, const std::vector<probe::Row>& rows) {
+  if (!probes_) return;
+  fmt::memory_buffer b;
+  for (const probe::Row& r : rows)
+    fmt::format_to(std::back_inserter(b), "{:.14g},{},{:.14g}\n", time, r.name,
+                   r.value == 0.0 ? 0.0 : r.value);  // no "-0"
+  std::fwrite(b.data(), 1, b.size(), probes_);
+  std::fflush(probes_);
 }
 
 void OutputWriter::write_vtu(const Model& model, const State& state) {
@@ -345,6 +361,10 @@ void OutputWriter::write_walls(const Model& model, const State& state, bool seri
 }
 
 void OutputWriter::write_summary(const RunSummary& s) const {
+  sg::write_summary(dir_, s);
+}
+
+void write_summary(const std::string& dir, const RunSummary& s) {
   auto esc = [](const std::string& in) {
     std::string o;
     for (char ch : in) {
@@ -357,13 +377,14 @@ void OutputWriter::write_summary(const RunSummary& s) const {
     }
     return o;
   };
-  const std::string json = fmt::format(
+  auto num = [](double x) { return std::isfinite(x) ? fmt::format("{:.14g}", x) : "null"; };
+  std::string json = fmt::format(
       "{{\n  \"status\": \"{}\",\n  \"message\": \"{}\",\n  \"n_particles\": {},\n"
       "  \"steps\": {},\n  \"time_step\": {:.14g},\n  \"simulated_time\": {:.14g},\n"
       "  \"wall_seconds\": {:.6g},\n  \"particle_steps_per_second\": {:.6g},\n"
       "  \"threads\": {},\n  \"neighbor_rebuilds\": {},\n  \"records\": {},\n"
       "  \"kinetic_energy\": {:.14g},\n  \"max_overlap_fraction\": {:.6g},\n"
-      "  \"active_contacts\": {},\n  \"removed\": {},\n  \"warnings\": [{}]\n}}\n",
+      "  \"active_contacts\": {},\n  \"removed\": {},\n  \"warnings\": [{}]",
       s.status, esc(s.message), s.n_particles, s.steps, s.time_step, s.simulated_time,
       s.wall_seconds, s.particle_steps_per_second, s.threads, s.n_rebuilds, s.n_records,
       s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed, [&] {
@@ -371,7 +392,27 @@ void OutputWriter::write_summary(const RunSummary& s) const {
         for (const std::string& x : s.warnings) w += (w.empty() ? "\"" : ", \"") + esc(x) + "\"";
         return w;
       }());
-  write_file_atomic(dir_ + "/summary.json", json);
+  if (!s.phases.empty()) {
+    json += ",\n  \"phases\": [";
+    std::string csv = "phase,name,start_s,end_s,end_reason\n";
+    for (size_t k = 0; k < s.phases.size(); ++k) {
+      const PhaseRecord& p = s.phases[k];
+      json += fmt::format(
+          "{}\n    {{\"name\": \"{}\", \"start_s\": {:.14g}, \"end_s\": {}, \"end_reason\": "
+          "\"{}\"}}",
+          k ? "," : "", esc(p.name), p.start_s, p.ended ? num(p.end_s) : "null", p.end_reason);
+      csv += fmt::format("{},{},{:.14g},{},{}\n", k, p.name, p.start_s,
+                         p.ended ? fmt::format("{:.14g}", p.end_s) : "", p.end_reason);
+    }
+    json += "\n  ]";
+    write_file_atomic(dir + "/phases.csv", csv);
+  }
+  for (const auto& [key, value] : s.results)
+    json += fmt::format(",\n  \"{}\": {}", esc(key), num(value));
+  for (const auto& [key, text] : s.result_texts)
+    json += fmt::format(",\n  \"{}\": \"{}\"", esc(key), esc(text));
+  json += "\n}\n";
+  write_file_atomic(dir + "/summary.json", json);
 }
 
 }  // namespace sg

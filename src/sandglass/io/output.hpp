@@ -8,8 +8,18 @@
 #include "sandglass/integrate/step.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/checkpoint.hpp"
+#include "sandglass/probe/probe.hpp"
 
 namespace sg {
+
+// One phase of the run as summary.json and phases.csv give it.
+struct PhaseRecord {
+  std::string name;
+  double start_s = 0.0;
+  double end_s = 0.0;
+  bool ended = false;  // false: the run stopped during the phase
+  std::string end_reason;
+};
 
 struct RunSummary {
   size_t n_particles = 0;
@@ -28,7 +38,16 @@ struct RunSummary {
   std::vector<std::string> warnings;
   std::string status = "completed";
   std::string message;
+  std::vector<PhaseRecord> phases;  // -> "phases": [...] and phases.csv
+  // named results of an analysis (scenario/), written as top-level keys of summary.json; units
+  // go in the names (mass_flow_rate_g_per_s). A non-finite number is written as null.
+  std::vector<std::pair<std::string, double>> results;
+  std::vector<std::pair<std::string, std::string>> result_texts;
 };
+
+// summary.json (and phases.csv when the run has phases) in dir, written atomically: also for a
+// caller that adds results after the run and writes the summary again.
+void write_summary(const std::string& dir, const RunSummary& s);
 
 // CSV files grow as NAME.csv.part during a run and are renamed to NAME.csv when it ends (or stops
 // with a diagnosis), so a file under its final name is always complete. On resume the .part
@@ -41,6 +60,8 @@ class OutputWriter {
   OutputWriter& operator=(const OutputWriter&) = delete;
 
   void record(const Model& model, const State& state, const std::vector<WallLoad>& loads);
+  // rows "time,probe,value" of probes.csv (def.probes_csv)
+  void record_probes(double time, const std::vector<probe::Row>& rows);
   void write_summary(const RunSummary& s) const;
   OutputPosition position() const;
   // Close the CSV files and give them their final names.
@@ -60,6 +81,7 @@ class OutputWriter {
   std::FILE* contacts_ = nullptr;
   std::FILE* walls_ = nullptr;
   std::FILE* energy_ = nullptr;
+  std::FILE* probes_ = nullptr;
   std::vector<std::pair<double, std::string>> wall_files_;
   std::vector<std::pair<double, std::string>> vtu_files_;
   size_t n_records_ = 0;

@@ -58,6 +58,12 @@ constexpr Unit kUnits[] = {
     {"kg/s", 1.0, Dim::mass_rate},
     {"g/s", 1e-3, Dim::mass_rate},
     {"mg/s", 1e-6, Dim::mass_rate},
+    {"J", 1.0, Dim::energy},
+    {"mJ", 1e-3, Dim::energy},
+    {"uJ", 1e-6, Dim::energy},
+    {"µJ", 1e-6, Dim::energy},
+    {"nJ", 1e-9, Dim::energy},
+    {"pJ", 1e-12, Dim::energy},
 };
 
 }  // namespace
@@ -90,6 +96,8 @@ const char* dim_name(Dim d) {
       return "area";
     case Dim::mass_rate:
       return "mass rate";
+    case Dim::energy:
+      return "energy";
   }
   return "?";
 }

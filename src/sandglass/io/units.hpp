@@ -20,7 +20,8 @@ enum class Dim {
   force,
   angle,
   area,
-  mass_rate
+  mass_rate,
+  energy
 };
 
 const char* dim_name(Dim d);

@@ -2,6 +2,7 @@
 // The run driver: initial state -> steps -> records at t = 0, every interval, and at the end;
 // checkpoints every checkpoint interval and when asked to stop (SIGINT / SIGTERM).
 #include <csignal>
+#include <functional>
 #include <string>
 
 #include "sandglass/io/case_file.hpp"
@@ -15,12 +16,17 @@ struct RunOptions {
   bool progress = true;  // progress line on stderr when it is a terminal
   // set (by a signal handler) to make the run write a checkpoint and return "interrupted"
   const volatile std::sig_atomic_t* stop = nullptr;
+  // called when a run completes, after its CSV files are closed and before summary.json is
+  // written: an analysis (scenario/) reads the final state in c and the files in dir and adds
+  // its results to the summary. An exception from it fails the run (status "failed").
+  std::function<void(const Case& c, const std::string& dir, RunSummary& summary)> analyze;
 };
 
 // Name of the checkpoint file inside the output directory.
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
-// Runs the case to its end time, writing outputs. Throws RunError on an unstable run (after
+// Runs the case to its end time (or the end of its last phase), writing outputs; c.state is the
+// final state afterwards. Throws RunError on an unstable run (after
 // writing summary.json with status "failed"; the last checkpoint is the last good state).
 RunSummary run_case(Case& c, const RunOptions& options);
 

@@ -2,6 +2,10 @@
 // The wall concept, one home: the wall record (plane, analytic frustum or triangle mesh), its pose
 // and velocity field at a time (prescribed motion plus the servo's offset), and the servo
 // (wall/servo.hpp). Walls enter the one contact path as j = -(wall + 1).
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/motion/schedule.hpp"
 
@@ -29,8 +33,24 @@ struct Wall {
   // analytic frustum (geometry/frustum.hpp): point is the axis base, normal the axis direction
   bool is_frustum = false;
   double r0 = 0.0, z0 = 0.0, r1 = 0.0, z1 = 0.0;  // m
-  bool is_moving() const { return !motion.pieces.empty() || has_servo; }
+  // motion measured from the start of a phase (`phase:` in a motion segment): its times are
+  // relative to the phase's start until the run resolves them (add_phase_segments), then the
+  // segment joins `segments`, the absolute list `motion` is built from
+  struct PhaseSegment {
+    int phase = -1;
+    int index = 0;         // position in the case file's motion list
+    bool has_end = false;  // false: ends with the phase (known length)
+    motion::Segment segment;
+  };
+  std::vector<motion::Segment> segments{};
+  std::vector<PhaseSegment> phase_segments{};
+  bool is_moving() const { return !motion.pieces.empty() || has_servo || !phase_segments.empty(); }
 };
+
+// Phase `phase` started at `start` (s), with `length` when known: its segments get absolute
+// times, join w.segments, and w.motion is rebuilt. Returns the problem (a segment with no end
+// left, one overlapping another) or an empty string.
+std::string add_phase_segments(Wall& w, int phase, double start, std::optional<double> length);
 
 // A wall's pose and velocity field at one time.
 struct WallFrame {

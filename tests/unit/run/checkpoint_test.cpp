@@ -243,7 +243,8 @@ void expect_only_part_files(const fs::path& dir) {
   }
 }
 
-void interrupt_and_resume(const fs::path& fall_case, const fs::path& out, int sig) {
+void interrupt_and_resume(const fs::path& fall_case, const fs::path& out, int sig,
+                          int64_t expect_steps = 12000) {
   const fs::path log = out.string() + ".log";
   const pid_t pid = spawn_cli(
       {"run", fall_case.string(), "--out", out.string(), "--threads", "1", "--quiet"}, log);
@@ -259,13 +260,14 @@ void interrupt_and_resume(const fs::path& fall_case, const fs::path& out, int si
   expect_only_part_files(out);
   const Checkpoint k = read_checkpoint((out / kCheckpointFile).string());
   EXPECT_GT(k.state.step, 0);
-  EXPECT_LT(k.state.step, 12000);
+  EXPECT_LT(k.state.step, expect_steps);
 
   const fs::path log2 = out.string() + ".resume.log";
   EXPECT_EQ(run_cli({"run", "--resume", out.string(), "--threads", "1", "--quiet"}, log2), 0)
       << slurp(log2);
   EXPECT_TRUE(contains(slurp(out / "summary.json"), "\"status\": \"completed\""));
-  EXPECT_TRUE(contains(slurp(out / "summary.json"), "\"steps\": 12000"))
+  EXPECT_TRUE(contains(slurp(out / "summary.json"),
+                       "\"steps\": " + std::to_string(expect_steps)))
       << slurp(out / "summary.json");
   for (const char* f : kCsv) EXPECT_FALSE(fs::exists(out / (std::string(f) + ".part"))) << f;
 }
@@ -377,6 +379,60 @@ TEST_F(Checkpoints, PourResumesBitIdentical) {
   interrupt_and_resume(pour_case, out, SIGINT);
   for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
   EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+}
+
+// The fall case in phases (a fixed fall, a settle on the kinetic energy, a squeeze by a side wall
+// whose motion starts with its phase, ended when the mass near the floor is steady) with probes:
+// the phase index, its start and the settled / steady timers are in the checkpoint, and the
+// wall motion of a phase that started before the checkpoint is rebuilt on resume.
+const std::string kPhased = [] {
+  std::string t = kFall;
+  const std::string side =
+      "  - {type: plane, material: steel, point: [7.5 mm, 0, 0], normal: [-1, 0, 0]}\n";
+  t.replace(t.find(side), side.size(),
+            "  - type: plane\n    material: steel\n    point: [7.5 mm, 0, 0]\n"
+            "    normal: [-1, 0, 0]\n    motion:\n"
+            "      - {type: translate, phase: squeeze, end: 20 ms, velocity: [-20 mm/s, 0, 0]}\n");
+  t += "probes:\n"
+       "  - {name: low, type: mass, region: {type: box, min: [-8 mm, -8 mm, 0], max: [8 mm, 8 mm, "
+       "4 mm]}}\n"
+       "  - {name: floor, type: wall_force, wall: 0, interval: 3 ms}\n"
+       "  - {name: top, type: surface_profile, region: {type: box, min: [-7.5 mm, -7.5 mm, 0], "
+       "max: [7.5 mm, 7.5 mm, 30 mm]}, bins: 4}\n"
+       "phases:\n"
+       "  - {name: fall, duration: 36 ms}\n"
+       "  - name: settle\n"
+       "    until: {settled: {kinetic_energy_per_particle: 1e-8 J, for: 4 ms}}\n"
+       "    max_duration: 30 ms\n"
+       "  - name: squeeze\n"
+       "    until: {probe: low, steady: {tolerance: 0.5 mg, for: 6 ms}}\n"
+       "    max_duration: 40 ms\n";
+  return t;
+}();
+
+TEST_F(Checkpoints, PhasesAndProbesResumeBitIdentical) {
+  const fs::path phased_case = root / "phased.yaml";
+  spit(phased_case, kPhased);
+  const fs::path ref = root / "phased_reference";
+  const fs::path log = root / "phased_reference.log";
+  ASSERT_EQ(run_cli({"run", phased_case.string(), "--out", ref.string(), "--threads", "1",
+                     "--quiet"},
+                    log),
+            0)
+      << slurp(log);
+  const std::string summary = slurp(ref / "summary.json");
+  ASSERT_TRUE(contains(summary, "\"name\": \"squeeze\"")) << summary;
+  const size_t at = summary.find("\"steps\": ");
+  ASSERT_NE(at, std::string::npos);
+  const int64_t steps = std::stoll(summary.substr(at + 9));
+  const fs::path out = root / "phased_sigint";
+  interrupt_and_resume(phased_case, out, SIGINT, steps);
+  for (const char* f : {"particles.csv", "contacts.csv", "walls.csv", "probes.csv", "phases.csv"})
+    EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
+  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+  // the summaries agree on the phases
+  const std::string resumed = slurp(out / "summary.json");
+  EXPECT_EQ(summary.substr(summary.find("\"phases\"")), resumed.substr(resumed.find("\"phases\"")));
 }
 
 // The time of the last complete record of a .part CSV (first column of the last full line).
