@@ -363,13 +363,23 @@ void OutputWriter::write_summary(const RunSummary& s) const {
       "  \"wall_seconds\": {:.6g},\n  \"particle_steps_per_second\": {:.6g},\n"
       "  \"threads\": {},\n  \"neighbor_rebuilds\": {},\n  \"records\": {},\n"
       "  \"kinetic_energy\": {:.14g},\n  \"max_overlap_fraction\": {:.6g},\n"
-      "  \"active_contacts\": {},\n  \"removed\": {},\n  \"warnings\": [{}]\n}}\n",
+      "  \"active_contacts\": {},\n  \"removed\": {},\n  \"warnings\": [{}]{}\n}}\n",
       s.status, esc(s.message), s.n_particles, s.steps, s.time_step, s.simulated_time,
       s.wall_seconds, s.particle_steps_per_second, s.threads, s.n_rebuilds, s.n_records,
-      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed, [&] {
+      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed,
+      [&] {
         std::string w;
         for (const std::string& x : s.warnings) w += (w.empty() ? "\"" : ", \"") + esc(x) + "\"";
         return w;
+      }(),
+      [&] {
+        std::string r;
+        for (const auto& [k, v] : s.result_texts)
+          r += fmt::format(",\n  \"{}\": \"{}\"", esc(k), esc(v));
+        for (const auto& [k, v] : s.results)
+          r += std::isfinite(v) ? fmt::format(",\n  \"{}\": {:.10g}", esc(k), v)
+                                : fmt::format(",\n  \"{}\": null", esc(k));
+        return r;
       }());
   write_file_atomic(dir_ + "/summary.json", json);
 }

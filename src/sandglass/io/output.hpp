@@ -28,6 +28,10 @@ struct RunSummary {
   std::vector<std::string> warnings;
   std::string status = "completed";
   std::string message;
+  // named results of a post-processing step (analysis:), written as top-level keys of
+  // summary.json after the run's own: numbers (NaN is written as null) and texts
+  std::vector<std::pair<std::string, double>> results;
+  std::vector<std::pair<std::string, std::string>> result_texts;
 };
 
 // CSV files grow as NAME.csv.part during a run and are renamed to NAME.csv when it ends (or stops
