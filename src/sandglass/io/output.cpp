@@ -387,7 +387,8 @@ void write_summary(const std::string& dir, const RunSummary& s) {
       "  \"active_contacts\": {},\n  \"removed\": {},\n  \"warnings\": [{}]",
       s.status, esc(s.message), s.n_particles, s.steps, s.time_step, s.simulated_time,
       s.wall_seconds, s.particle_steps_per_second, s.threads, s.n_rebuilds, s.n_records,
-      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed, [&] {
+      s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed,
+      [&] {
         std::string w;
         for (const std::string& x : s.warnings) w += (w.empty() ? "\"" : ", \"") + esc(x) + "\"";
         return w;
