@@ -17,6 +17,7 @@ add_library(sandglass
   io/case_walls.cpp
   io/case_settings.cpp
   io/case_insert.cpp
+  io/lammps_data.cpp
   io/output.cpp
   io/checkpoint.cpp
   run/runner.cpp
