@@ -65,3 +65,4 @@ sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(scenario_tests unit unit/scenario/shear_analysis_test.cpp
   unit/scenario/direct_shear_keys_test.cpp)
 sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)
+sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_test.cpp)
