@@ -57,7 +57,7 @@ add_dependencies(hardening_tests sandglass-cli)
 sandglass_test(physics_mesh_tests physics physics/mesh_wall_test.cpp)
 sandglass_test(physics_frustum_tests physics physics/frustum_wall_test.cpp)
 # the shipped examples stay valid cases
-foreach(example pour hourglass insert)
+foreach(example pour hourglass insert direct_shear)
   add_test(NAME example_${example}_is_valid
            COMMAND sandglass-cli check ${PROJECT_SOURCE_DIR}/examples/${example}/${example}.yaml)
   set_tests_properties(example_${example}_is_valid PROPERTIES LABELS unit)
@@ -69,3 +69,7 @@ sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
 sandglass_test(scenario_tests unit unit/scenario/overrides_test.cpp unit/scenario/fit_test.cpp
   unit/scenario/scenario_test.cpp)
 add_dependencies(scenario_tests sandglass-cli)
+sandglass_test(shear_tests unit unit/scenario/shear_analysis_test.cpp
+  unit/scenario/direct_shear_keys_test.cpp)
+sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)
+sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_test.cpp)

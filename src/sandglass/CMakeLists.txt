@@ -41,11 +41,16 @@ add_library(sandglass
   scenario/registry.cpp
   scenario/fit.cpp
   scenario/hourglass.cpp
+  scenario/shear_analysis.cpp
+  scenario/direct_shear.cpp
 )
 # plotting scripts of the scenarios' analyses (run with python3 after a run)
 set_source_files_properties(scenario/scenario.cpp PROPERTIES COMPILE_DEFINITIONS
                             SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 add_library(sandglass::sandglass ALIAS sandglass)
+# the plotting scripts the direct_shear scenario calls (failing soft without python3-matplotlib)
+set_source_files_properties(scenario/direct_shear.cpp PROPERTIES COMPILE_DEFINITIONS
+                            SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_compile_features(sandglass PUBLIC cxx_std_20)
 target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
