@@ -73,3 +73,8 @@ sandglass_test(shear_tests unit unit/scenario/shear_analysis_test.cpp
   unit/scenario/direct_shear_keys_test.cpp)
 sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)
 sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_test.cpp)
+sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp)
+# the repose physics: the fast version in the default suite, the Table 1 one labelled long
+sandglass_test(physics_heap_tests physics physics/heap_repose_test.cpp)
+sandglass_test(physics_heap_long_tests long physics/heap_repose_test.cpp)
+target_compile_definitions(physics_heap_long_tests PRIVATE SANDGLASS_LONG_TESTS=1)

@@ -43,6 +43,10 @@ add_library(sandglass
   scenario/hourglass.cpp
   scenario/shear_analysis.cpp
   scenario/direct_shear.cpp
+  scenario/heap_inputs.cpp
+  scenario/heap_angle.cpp
+  scenario/min_bulk_density.cpp
+  scenario/repose.cpp
 )
 # plotting scripts of the scenarios' analyses (run with python3 after a run)
 set_source_files_properties(scenario/scenario.cpp PROPERTIES COMPILE_DEFINITIONS
