@@ -36,6 +36,7 @@ sandglass_test(physics_friction_tests physics
 )
 sandglass_test(physics_adhesion_tests physics
   physics/adhesion_test.cpp
+  physics/linear_gravity_adhesion_test.cpp
 )
 add_dependencies(unit_tests sandglass-cli)
 sandglass_test(motion_tests unit
@@ -78,3 +79,17 @@ sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp)
 sandglass_test(physics_heap_tests physics physics/heap_repose_test.cpp)
 sandglass_test(physics_heap_long_tests long physics/heap_repose_test.cpp)
 target_compile_definitions(physics_heap_long_tests PRIVATE SANDGLASS_LONG_TESTS=1)
+sandglass_test(study_tests unit unit/study/fit_test.cpp unit/study/root_finder_test.cpp
+               unit/study/study_test.cpp)
+add_executable(fake_engine support/fake_engine.cpp)
+target_include_directories(fake_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fake_engine PRIVATE sandglass_warnings)
+sandglass_test(study_process_tests unit unit/study/study_process_test.cpp)
+target_compile_definitions(study_process_tests PRIVATE FAKE_ENGINE="$<TARGET_FILE:fake_engine>")
+if(SANDGLASS_MPI_FOUND)
+  target_compile_definitions(study_process_tests PRIVATE SANDGLASS_TEST_MPI=1)
+endif()
+add_dependencies(study_process_tests sandglass-cli fake_engine)
+sandglass_test(study_browser_tests long unit/study/study_browser_test.cpp)
+target_compile_definitions(study_browser_tests PRIVATE FAKE_ENGINE="$<TARGET_FILE:fake_engine>")
+add_dependencies(study_browser_tests sandglass-cli fake_engine)
