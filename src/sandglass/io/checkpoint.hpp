@@ -15,8 +15,8 @@
 namespace sg {
 
 // 2: the energy ledger (State::energy) and the energy.csv position; 3: pouring progress
-// (State::inserts)
-constexpr uint32_t kCheckpointVersion = 3;
+// (State::inserts); 4: the mesh truncation count (State::n_mesh_truncated)
+constexpr uint32_t kCheckpointVersion = 4;
 
 // Where the outputs stood when the checkpoint was taken.
 struct OutputPosition {
