@@ -65,10 +65,6 @@ add_library(sandglass
   scenario/heap_angle.cpp
   scenario/min_bulk_density.cpp
   scenario/repose.cpp
-)
-# plotting scripts of the scenarios' analyses (run with python3 after a run)
-set_source_files_properties(scenario/scenario.cpp PROPERTIES COMPILE_DEFINITIONS
-                            SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
   study/study_file.cpp
   study/fit.cpp
   study/root_finder.cpp
@@ -80,8 +76,9 @@ set_source_files_properties(scenario/scenario.cpp PROPERTIES COMPILE_DEFINITIONS
 )
 add_dependencies(sandglass sandglass_version)
 add_library(sandglass::sandglass ALIAS sandglass)
-# the plotting scripts the direct_shear scenario calls (failing soft without python3-matplotlib)
-set_source_files_properties(scenario/direct_shear.cpp PROPERTIES COMPILE_DEFINITIONS
+# the plotting scripts the scenarios call after a run (python3, failing soft without matplotlib)
+set_source_files_properties(scenario/scenario.cpp scenario/direct_shear.cpp scenario/repose.cpp
+                            scenario/min_bulk_density.cpp PROPERTIES COMPILE_DEFINITIONS
                             SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_compile_features(sandglass PUBLIC cxx_std_20)
 target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src
