@@ -7,6 +7,7 @@ option(SANDGLASS_OPENMP "Use OpenMP threads" ON)
 option(SANDGLASS_WERROR "Treat warnings as errors" OFF)
 option(SANDGLASS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SANDGLASS_BUILD_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(SANDGLASS_NATIVE "Tune for this machine's CPU (-march=native): faster, not portable" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,12 @@ find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 if(SANDGLASS_OPENMP)
   find_package(OpenMP REQUIRED)
+endif()
+
+# sqrt without the errno branch (the engine never reads errno): an inlined instruction
+add_compile_options(-fno-math-errno)
+if(SANDGLASS_NATIVE)
+  add_compile_options(-march=native)
 endif()
 
 add_library(sandglass_warnings INTERFACE)

@@ -19,6 +19,7 @@ add_library(sandglass
   io/case_insert.cpp
   io/case_phases.cpp
   io/case_probes.cpp
+  io/lammps_data.cpp
   io/output.cpp
   io/checkpoint.cpp
   run/runner.cpp

@@ -40,7 +40,8 @@ double wall_power(const Geometry& g, const contact::ContactResult& r) {
 // kappa: the wall's normal curvature across the contact (1/m, > 0 convex, < 0 concave, 0 flat;
 // see wall_R_star).
 Geometry wall_contact_geometry(const Model& model, const State& state, const Workspace& ws, int i,
-                               int w, Vec3 n, double delta, bool springs_move, double kappa = 0.0) {
+                               int w, Vec3 n, double delta, bool springs_move,
+                               const contact::PairParams& pp, double kappa = 0.0) {
   const Particles& p = state.particles;
   const double Ri = p.radius[i];
   Geometry g;
@@ -52,8 +53,8 @@ Geometry wall_contact_geometry(const Model& model, const State& state, const Wor
   c.R_roll = Ri;
   c.m_star = p.mass[i];
   c.m_min = p.mass[i];
-  c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
-  c.I_s = p.inertia[i];
+  if (pp.rolling == contact::RollingModel::type_c) c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
+  if (pp.rolling == contact::RollingModel::type_a) c.I_s = p.inertia[i];
   g.r_i = Ri - 0.5 * delta;
   // the wall's material velocity at the contact point, mid-step for springs, now for dashpots
   const Vec3 x_c = p.x[i] - g.r_i * n;
@@ -73,8 +74,11 @@ Geometry wall_contact_geometry(const Model& model, const State& state, const Wor
   return g;
 }
 
+Geometry pair_geometry(const Model& model, const State& state, const Workspace& ws, int i, int j,
+                       bool springs_move, const contact::PairParams& pp);
+
 Geometry contact_geometry(const Model& model, const State& state, const Workspace& ws, int k,
-                          bool springs_move) {
+                          bool springs_move, const contact::PairParams& pp) {
   const Particles& p = state.particles;
   const int i = state.contacts.i[k];
   const int j = state.contacts.j[k];
@@ -84,13 +88,20 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
     const geometry::FrustumClosest q =
         geometry::frustum_closest(p.x[i], wall.point, wall.normal, fw.r0, fw.z0, fw.r1, fw.z1);
     return wall_contact_geometry(model, state, ws, i, -(j + 1), q.n, p.radius[i] - q.dist,
-                                 springs_move, q.kappa);
+                                 springs_move, pp, q.kappa);
   }
   if (j < 0) {
     const WallFrame& wall = ws.walls_now[-(j + 1)];
     return wall_contact_geometry(model, state, ws, i, -(j + 1), wall.normal,
-                                 p.radius[i] - dot(p.x[i] - wall.point, wall.normal), springs_move);
+                                 p.radius[i] - dot(p.x[i] - wall.point, wall.normal), springs_move,
+                                 pp);
   }
+  return pair_geometry(model, state, ws, i, j, springs_move, pp);
+}
+
+Geometry pair_geometry(const Model& model, const State& state, const Workspace& ws, int i, int j,
+                       bool springs_move, const contact::PairParams& pp) {
+  const Particles& p = state.particles;
   Geometry g;
   contact::ContactInput& c = g.in;
   c.dt = model.dt;
@@ -102,9 +113,13 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
   c.R_star = Ri * Rj / (Ri + Rj);
   c.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
   c.m_min = std::min(p.mass[i], p.mass[j]);
-  c.I_r = 1.0 /
-          (1.0 / (p.inertia[i] + p.mass[i] * Ri * Ri) + 1.0 / (p.inertia[j] + p.mass[j] * Rj * Rj));
-  c.I_s = 1.0 / (1.0 / p.inertia[i] + 1.0 / p.inertia[j]);
+  // the inertias only for the rolling model that uses them (each costs three divisions)
+  if (pp.rolling == contact::RollingModel::type_c) {
+    const double a = p.inertia[i] + p.mass[i] * Ri * Ri, b = p.inertia[j] + p.mass[j] * Rj * Rj;
+    c.I_r = a * b / (a + b);
+  }
+  if (pp.rolling == contact::RollingModel::type_a)
+    c.I_s = p.inertia[i] * p.inertia[j] / (p.inertia[i] + p.inertia[j]);
   g.r_i = Ri - 0.5 * c.delta;
   g.r_j = Rj - 0.5 * c.delta;
   // v_i + w_i x (-r_i n) - v_j - w_j x (r_j n)
@@ -179,7 +194,7 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   for (int q = 0; q < now.n; ++q) {
     contact::ContactHistory h = match[q] >= 0 ? slots.history[match[q]] : contact::ContactHistory{};
     Geometry g = wall_contact_geometry(model, state, ws, i, w, now.item[q].n, now.item[q].delta,
-                                       springs_move);
+                                       springs_move, pp);
     g.in.g_adh = adhesion_g(model, state, pp, g, c);
     const contact::ContactResult r = contact::evaluate_contact(pp, g.in, h);
     force += r.force;
@@ -208,6 +223,31 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   cs.F_t[k] = F_t;
   cs.is_active[k] = now.n > 0 && (worst > 0.0 || F_normal != 0.0);
   return cs.delta[k];
+}
+
+// Candidate k, a pair of particles i < j within reach: the contact law, inlined with its
+// geometry so that the hot loop keeps everything in registers. Returns the overlap.
+#if defined(__GNUC__)
+[[gnu::flatten]]
+#endif
+double pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j,
+                  bool springs_move, const contact::PairParams& pp) {
+  Contacts& cs = state.contacts;
+  const Geometry g = pair_geometry(model, state, ws, i, j, springs_move, pp);
+  contact::ContactInput in = g.in;
+  in.g_adh = adhesion_g(model, state, pp, g, state.particles.x[i]);
+  const contact::ContactResult r = contact::evaluate_contact(pp, in, cs.history[k]);
+  ws.force[k] = r.force;
+  ws.torque_i[k] = cross(-g.r_i * in.n, r.F_t) + r.torque_roll;
+  ws.torque_j[k] = cross(g.r_j * in.n, -r.F_t) - r.torque_roll;
+  ws.power[k] = r.power;
+  ws.power_ext[k] = 0.0;
+  ws.released[k] = r.released;
+  cs.delta[k] = in.delta;
+  cs.F_normal[k] = r.F_normal;
+  cs.F_t[k] = norm(r.F_t);
+  cs.is_active[k] = in.delta > 0.0 || r.F_normal != 0.0;
+  return in.delta;
 }
 
 // The worst overlap of a force pass: overlap / smaller radius, and its contact.
@@ -269,6 +309,12 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
         const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
         const double d2 = norm2(p.x[i] - p.x[j]);
         if (d2 > reach * reach) {
+          // an inactive candidate has no history (no spring energy) and no force already, and
+          // the gather skips it: nothing to write but the energy terms
+          if (!cs.is_active[k]) {
+            if (model.track_energy) ws.released[k] = ws.power[k] = ws.power_ext[k] = 0.0;
+            continue;
+          }
           ws.released[k] = cs.history[k].e_spring;
           ws.power[k] = ws.power_ext[k] = 0.0;
           cs.history[k] = contact::ContactHistory{};
@@ -279,10 +325,12 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
           continue;
         }
       }
-      if (cs.mesh_set[k] >= 0) {
+      if (j >= 0) {
+        delta = pair_entry(model, state, ws, k, i, j, springs_move, pp);
+      } else if (cs.mesh_set[k] >= 0) {
         delta = mesh_entry(model, state, ws, k, springs_move, pp);
       } else {
-        Geometry g = contact_geometry(model, state, ws, k, springs_move);
+        Geometry g = contact_geometry(model, state, ws, k, springs_move, pp);
         g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
         const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
         ws.force[k] = r.force;
@@ -324,12 +372,15 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
       f += p.mass[q] * a;
     }
     Vec3 t{};
+    // inactive candidates carry no force (and may hold stale values): skipped
     for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) {
+      if (!cs.is_active[k]) continue;
       f += ws.force[k];
       t += ws.torque_i[k];
     }
     for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
       const int k = ws.j_index[s];
+      if (!cs.is_active[k]) continue;
       f -= ws.force[k];
       t += ws.torque_j[k];
     }
@@ -377,12 +428,30 @@ namespace {
 // step by the trapezoid rule (the released spring energy is already per step).
 void account_energy(const Model& model, State& state, const Workspace& ws, bool accumulate) {
   if (!model.track_energy) return;
+  // in a fixed number of blocks summed in order, so that the threads share the pass and the
+  // sum does not depend on their count
+  constexpr int kBlocks = 64;
+  const int n_c = static_cast<int>(state.contacts.size());
+  double b_power[kBlocks], b_ext[kBlocks], b_rel[kBlocks];
+#pragma omp parallel for schedule(static) if (n_c > 16 * kMinParallel)
+  for (int b = 0; b < kBlocks; ++b) {
+    const int k0 = static_cast<int>(static_cast<int64_t>(n_c) * b / kBlocks);
+    const int k1 = static_cast<int>(static_cast<int64_t>(n_c) * (b + 1) / kBlocks);
+    double pw = 0.0, pe = 0.0, rl = 0.0;
+    for (int k = k0; k < k1; ++k) {
+      pw += ws.power[k];
+      pe += ws.power_ext[k];
+      rl += ws.released[k];
+    }
+    b_power[b] = pw;
+    b_ext[b] = pe;
+    b_rel[b] = rl;
+  }
   double power = 0.0, power_ext = 0.0, released = 0.0;
-  const size_t n_c = state.contacts.size();
-  for (size_t k = 0; k < n_c; ++k) {
-    power += ws.power[k];
-    power_ext += ws.power_ext[k];
-    released += ws.released[k];
+  for (int b = 0; b < kBlocks; ++b) {
+    power += b_power[b];
+    power_ext += b_ext[b];
+    released += b_rel[b];
   }
   for (double q : ws.power_body) power_ext += q;
   EnergyLedger& e = state.energy;
@@ -453,7 +522,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   ++state.step;
   if (n_bad > 0 || (n_out > 0 && !model.remove_outside_domain)) fail_state(model, state);
   if (n_out > 0) {
-    // a sink: particles that left the domain are gone, and the neighbour list is rebuilt
+    // a sink: particles that left the domain are gone; the neighbour list stays valid
     std::vector<char> keep(n);
     for (int q = 0; q < n; ++q) {
       const Vec3 x = p.x[q];
@@ -461,9 +530,8 @@ void step(const Model& model, State& state, Workspace& ws) {
     }
     // the energy they and their contacts hold leaves with them: booked as external work
     const double before = model.track_energy ? energies(model, state).total() : 0.0;
-    remove_particles(state, keep);
+    remove_keeping_list(state, ws, keep);
     if (model.track_energy) state.energy.external_work -= before - energies(model, state).total();
-    ws.has_list = false;
     // the predicted velocities follow the compacted arrays (f is still the last step's force)
     const size_t m = p.size();
     ws.v_eval.resize(m);

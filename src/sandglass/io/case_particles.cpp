@@ -1,8 +1,10 @@
 // Case file sections: particles listed one by one and lattice fill blocks.
 #include <cmath>
+#include <filesystem>
 
 #include "sandglass/core/rng.hpp"
 #include "sandglass/io/case_sections.hpp"
+#include "sandglass/io/lammps_data.hpp"
 
 namespace sg::caseio {
 
@@ -10,7 +12,31 @@ namespace sg::caseio {
 void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles) {
   Model& model = c.model;
   Particles& p = c.state.particles;
-  if (const YAML::Node list = root["particles"]; list.IsDefined()) {
+  if (const YAML::Node pf = root["particles"]; is_map(pf)) {
+    // particles from a data file: particles: {file: ..., format: lammps_data, material: ...}
+    rd.check_keys(pf, "particles", {"file", "format", "material"});
+    const std::string format = rd.text(pf, "particles", "format");
+    if (format != "lammps_data")
+      rd.fail(pf["format"], "particles.format", "unknown format '" + format + "' (lammps_data)");
+    const int mat = material_index(rd, model, pf["material"], "particles.material",
+                                   rd.text(pf, "particles", "material"));
+    const std::filesystem::path f(rd.text(pf, "particles", "file"));
+    const std::string file =
+        f.is_absolute() ? f.string() : (std::filesystem::path(c.base_dir) / f).string();
+    if (!std::filesystem::exists(file))
+      rd.fail(pf["file"], "particles.file", "no such file: " + file);
+    const std::vector<DataParticle> data = read_lammps_data(file, "particles.file");
+    require(rd, static_cast<int64_t>(data.size() + p.size()) <= max_particles, pf["file"],
+            "particles.file",
+            "the case would hold more than " + std::to_string(max_particles) + " particles");
+    const double rho = model.materials[mat].density;
+    for (const DataParticle& d : data) {
+      require(rd, std::fabs(d.density - rho) <= 1e-9 * rho, pf["material"], "particles.material",
+              "particle " + std::to_string(d.id) + " of " + file + " has density " +
+                  fmt_num(d.density) + " kg/m^3, the material " + fmt_num(rho) + " kg/m^3");
+      p.add(mat, d.radius, rho, d.x, {}, {});
+    }
+  } else if (const YAML::Node list = root["particles"]; list.IsDefined()) {
     rd.expect_seq(list, "particles");
     for (size_t k = 0; k < list.size(); ++k) {
       const YAML::Node e = list[k];

@@ -159,6 +159,35 @@ void build_gather_index(const State& state, Workspace& ws) {
     if (c.j[k] >= 0) ws.j_index[fill[c.j[k]]++] = k;
 }
 
+void remove_keeping_list(State& state, Workspace& ws, const std::vector<char>& keep) {
+  const Contacts& c = state.contacts;
+  const bool listed = ws.has_list && ws.x_at_build.size() == state.particles.size() &&
+                      ws.tri_start.size() == state.mesh_slots.size() + 1;
+  // the candidate triangles of the mesh sets that survive, in order (remove_particles keeps the
+  // surviving contacts, and so their mesh sets, in order)
+  std::vector<int> tri_start{0}, tri_ids;
+  if (listed)
+    for (size_t k = 0; k < c.size(); ++k) {
+      if (c.mesh_set[k] < 0 || !keep[c.i[k]]) continue;
+      const int s = c.mesh_set[k];
+      tri_ids.insert(tri_ids.end(), ws.tri_ids.begin() + ws.tri_start[s],
+                     ws.tri_ids.begin() + ws.tri_start[s + 1]);
+      tri_start.push_back(static_cast<int>(tri_ids.size()));
+    }
+  remove_particles(state, keep);
+  if (!listed) {
+    ws.has_list = false;
+    return;
+  }
+  size_t out = 0;
+  for (size_t q = 0; q < keep.size(); ++q)
+    if (keep[q]) ws.x_at_build[out++] = ws.x_at_build[q];
+  ws.x_at_build.resize(out);
+  ws.tri_start = std::move(tri_start);
+  ws.tri_ids = std::move(tri_ids);
+  build_gather_index(state, ws);
+}
+
 void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   const Particles& p = state.particles;
   const int n = static_cast<int>(p.size());

@@ -17,6 +17,10 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws);
 // Rebuild state.contacts (keeping history of surviving pairs) and the gather index in ws.
 void rebuild_neighbors(const Model& model, State& state, Workspace& ws);
 
+// Remove the particles with keep[q] == 0 (state/state.hpp) and keep the neighbour list: the
+// surviving candidates stay valid (removing particles brings none closer), so no rebuild is due.
+void remove_keeping_list(State& state, Workspace& ws, const std::vector<char>& keep);
+
 // Index of each particle's contacts for the force gather (from the sorted contact list).
 void build_gather_index(const State& state, Workspace& ws);
 
