@@ -4,9 +4,9 @@
 // below z = -15 mm are removed), loaded by the case-file reader and stepped by the engine's step;
 // only the output writer is left out. Prints one line of the table of ../shared/peers/RESULTS.md
 // (bench/compare-peers.sh reads it):
-//   | sandglass | N | T threads | steps | loop s | Mparticle-steps/s | discharged at t_open+0.04 s |
-//   discharged at end |
-//   usage: sandglass_discharge N [threads [steps]]     (N = 5000 or 50000; steps: stop early,
+//   | sandglass | N | T threads | steps | loop s | Mparticle-steps/s | discharged at t_open+0.04 s
+//   | discharged at end | usage: sandglass_discharge N [threads [steps]]     (N = 5000 or 50000;
+//   steps: stop early,
 //          for profiling; the table line then covers those steps only)
 // Loop time counts the first force pass (initialize) and every step, not the case-file reading.
 #include <algorithm>
@@ -60,6 +60,14 @@ int main(int argc, char** argv) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     initialize(model, state, ws);
+    int64_t n_active = 0, n_wall = 0;
+    for (size_t k = 0; k < state.contacts.size(); ++k) {
+      n_active += state.contacts.is_active[k];
+      n_wall += state.contacts.j[k] < 0;
+    }
+    std::fprintf(stderr, "start: %zu candidates (%lld with walls), %lld touching\n",
+                 state.contacts.size(), static_cast<long long>(n_wall),
+                 static_cast<long long>(n_active));
     double particle_steps = 0.0, discharged_40ms = -1.0;
     for (int64_t s = 1; s <= n_steps; ++s) {
       step(model, state, ws);

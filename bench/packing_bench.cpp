@@ -8,6 +8,7 @@
 //   InsertRandomPacking/N: random sequential placement (insert/insert.hpp) of N spheres of the
 //     Table 1 sizes x 6 (coarse grain) in a cube of 6 plane walls, at a solid fraction of 0.25.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <cstdio>
@@ -56,6 +57,11 @@ void run_bench(benchmark::State& bs, test::Sim& sim) {
   bs.counters["particle_steps_per_s"] =
       benchmark::Counter(n * static_cast<double>(bs.iterations()), benchmark::Counter::kIsRate);
   bs.counters["bytes_per_particle"] = static_cast<double>(bytes_in_use(sim.state, sim.ws)) / n;
+  // peak resident memory of the whole process over N (run one size alone for its own figure:
+  // --benchmark_filter=SettledLattice/1000000)
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  bs.counters["peak_rss_bytes_per_particle"] = static_cast<double>(ru.ru_maxrss) * 1024.0 / n;
   size_t active = 0;
   for (char c : sim.state.contacts.is_active) active += c != 0;
   bs.counters["contacts_per_particle"] = static_cast<double>(active) / n;
@@ -85,6 +91,7 @@ BENCHMARK(SettledLattice)
     ->Arg(1000)
     ->Arg(10000)
     ->Arg(100000)
+    ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();

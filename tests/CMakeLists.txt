@@ -22,6 +22,7 @@ sandglass_test(unit_tests unit
   unit/integrate/determinism_test.cpp
   unit/io/export_walls_test.cpp
   unit/io/lammps_data_test.cpp
+  unit/io/steps_per_contact_test.cpp
 )
 sandglass_test(physics_normal_tests physics
   physics/hertz_impact_test.cpp

@@ -33,6 +33,15 @@ SG_HD inline HertzResult hertz_normal(double E_star, double R_star, double m_sta
   return r;
 }
 
+// Duration of an elastic Hertz impact at normal speed v (m/s): t_c = 2.9432 delta_max / v with
+// delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (Johnson 1985, sec. 11.4); the dashpot
+// lengthens a real contact a little (e = 0.38: by ~15 %), so this is the shortest (s).
+SG_HD inline double hertz_contact_time(double E_star, double R_star, double m_star, double v) {
+  const double delta_max =
+      std::pow(15.0 * m_star * v * v / (16.0 * E_star * std::sqrt(R_star)), 0.4);
+  return 2.9432 * delta_max / v;
+}
+
 // Elastic energy stored in a Hertz contact, (8/15) E* sqrt(R*) delta^(5/2) (J).
 SG_HD inline double hertz_energy(double E_star, double R_star, double delta) {
   return delta > 0.0 ? (8.0 / 15.0) * E_star * std::sqrt(R_star) * std::pow(delta, 2.5) : 0.0;

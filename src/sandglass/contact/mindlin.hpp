@@ -26,18 +26,20 @@ SG_HD inline TangentialResult mindlin_tangential(double G_star, double R_star, d
                                                  Vec3 v_t, double dt, Vec3& xi, int& is_sliding) {
   TangentialResult r;
   // rotate the old elongation into the current tangent plane, keeping its length
-  const double xi_len = norm(xi);
+  // (lengths compared and rescaled as squares: one square root instead of two or three)
+  const double xi_len2 = norm2(xi);
   Vec3 xi_t = tangential(xi, n);
-  const double xi_t_len = norm(xi_t);
-  xi = xi_t_len > 0.0 ? (xi_len / xi_t_len) * xi_t : Vec3{};
+  const double xi_t_len2 = norm2(xi_t);
+  xi = xi_t_len2 > 0.0 ? std::sqrt(xi_len2 / xi_t_len2) * xi_t : Vec3{};
   xi += dt * v_t_step;
 
   const double S_t = 8.0 * G_star * std::sqrt(R_star * delta);
   const Vec3 trial = -S_t * xi - gamma_t * std::sqrt(m_star * S_t) * v_t;
-  const double trial_len = norm(trial);
-  const double mu = is_sliding ? mu_d : mu_s;
-  if (trial_len > mu * F_c) {
+  const double trial_len2 = norm2(trial);
+  const double cap = (is_sliding ? mu_d : mu_s) * F_c;
+  if (trial_len2 > cap * cap) {
     is_sliding = 1;
+    const double trial_len = std::sqrt(trial_len2);
     r.F_t = trial_len > 0.0 ? (mu_d * F_c / trial_len) * trial : Vec3{};
     xi = S_t > 0.0 ? (-1.0 / S_t) * r.F_t : Vec3{};
   } else {

@@ -35,16 +35,17 @@ SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_s
 SG_HD inline Vec3 rolling_type_c(double mu_r, double eta_r, double R_r, double F_c, double S_n,
                                  double I_r, Vec3 n, Vec3 w_r_step, Vec3 w_r, double dt,
                                  Vec3& m_k) {
-  const double m_len = norm(m_k);
+  const double m_len2 = norm2(m_k);
   Vec3 m_t = tangential(m_k, n);
-  const double m_t_len = norm(m_t);
-  m_k = m_t_len > 0.0 ? (m_len / m_t_len) * m_t : Vec3{};
+  const double m_t_len2 = norm2(m_t);
+  m_k = m_t_len2 > 0.0 ? std::sqrt(m_len2 / m_t_len2) * m_t : Vec3{};
 
   const double k_r = 2.25 * S_n * mu_r * mu_r * R_r * R_r;
   m_k -= (k_r * dt) * w_r_step;
   const double M_cap = mu_r * R_r * F_c;
-  const double len = norm(m_k);
-  if (len >= M_cap) {
+  const double len2 = norm2(m_k);
+  if (len2 >= M_cap * M_cap) {
+    const double len = std::sqrt(len2);
     m_k = len > 0.0 ? (M_cap / len) * m_k : Vec3{};
     return m_k;
   }

@@ -108,7 +108,7 @@ Geometry pair_geometry(const Model& model, const State& state, const Workspace& 
   const double Ri = p.radius[i], Rj = p.radius[j];
   const Vec3 d = p.x[i] - p.x[j];
   const double dist = norm(d);
-  c.n = dist > 0.0 ? d / dist : Vec3{0, 0, 1};
+  c.n = dist > 0.0 ? (1.0 / dist) * d : Vec3{0, 0, 1};
   c.delta = Ri + Rj - dist;
   c.R_star = Ri * Rj / (Ri + Rj);
   c.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
@@ -230,8 +230,9 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
 #if defined(__GNUC__)
 [[gnu::flatten]]
 #endif
-double pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j,
-                  bool springs_move, const contact::PairParams& pp) {
+double
+pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j, bool springs_move,
+           const contact::PairParams& pp) {
   Contacts& cs = state.contacts;
   const Geometry g = pair_geometry(model, state, ws, i, j, springs_move, pp);
   contact::ContactInput in = g.in;

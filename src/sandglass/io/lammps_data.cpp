@@ -60,8 +60,8 @@ std::vector<DataParticle> read_lammps_data(const std::string& path, const std::s
   if (!seen_atoms) throw InputError(path, line_no, key, "no 'Atoms' section in the data file");
   if (n_header >= 0 && static_cast<long long>(out.size()) != n_header)
     throw InputError(path, line_no, key,
-                     "the header says " + std::to_string(n_header) + " atoms, the Atoms section has " +
-                         std::to_string(out.size()));
+                     "the header says " + std::to_string(n_header) +
+                         " atoms, the Atoms section has " + std::to_string(out.size()));
   return out;
 }
 

@@ -25,6 +25,8 @@ struct RunSummary {
   size_t n_particles = 0;
   int64_t steps = 0;
   double time_step = 0.0;
+  double impact_speed = 0.0;       // time.impact_speed (m/s); 0: not stated
+  double steps_per_contact = 0.0;  // Hertz contact time at impact_speed / time_step; 0: none
   double simulated_time = 0.0;
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;

@@ -44,9 +44,11 @@ struct Model {
   std::vector<Wall> walls;
   std::vector<geometry::TriangleMesh> meshes;  // of the mesh walls, t = 0 coordinates
   Vec3 gravity;
-  double dt = 0.0;                     // s
-  double t_end = 0.0;                  // s
-  double skin = 0.0;                   // Verlet skin (m)
+  double dt = 0.0;            // s
+  double impact_speed = 0.0;  // time.impact_speed (m/s); 0: not stated
+  double contact_time = 0.0;  // shortest Hertz pair contact time at impact_speed (s); 0: none
+  double t_end = 0.0;         // s
+  double skin = 0.0;          // Verlet skin (m)
   double max_adhesion_distance = 0.0;  // largest delta_adh of any pair (m)
   double max_overlap_fraction = 0.1;   // guard: overlap / smaller radius
   double max_speed = 100.0;            // guard: m/s; beyond it energy grew without a source

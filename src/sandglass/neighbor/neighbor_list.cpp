@@ -5,6 +5,9 @@
 
 #include "sandglass/geometry/frustum.hpp"
 #include "sandglass/neighbor/cell_hash.hpp"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace sg {
 namespace {
@@ -262,12 +265,35 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
         }
   };
 
+  // one pass: each thread visits a static block of particles into its own buffer (in particle
+  // order, each particle's partners sorted), then the blocks are laid end to end
   ws.count.assign(n, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n > kMinParallel)
-  for (int i = 0; i < n; ++i) {
-    int c = 0;
-    visit(i, [&](int) { ++c; });
-    ws.count[i] = c;
+  const bool par = n > kMinParallel;
+#ifdef _OPENMP
+  const int n_threads = par ? omp_get_max_threads() : 1;
+#else
+  const int n_threads = 1;
+#endif
+  std::vector<std::vector<int>> found(n_threads);
+  std::vector<int> first(n_threads, n), last(n_threads, n);
+#pragma omp parallel num_threads(n_threads) if (par)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num();
+#else
+    const int t = 0;
+#endif
+    std::vector<int>& out = found[t];
+    out.reserve(static_cast<size_t>(12) * static_cast<size_t>(n / n_threads + 1));
+#pragma omp for schedule(static) nowait
+    for (int i = 0; i < n; ++i) {
+      if (first[t] == n) first[t] = i;
+      last[t] = i + 1;
+      const size_t at = out.size();
+      visit(i, [&](int j) { out.push_back(j); });
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(at), out.end());
+      ws.count[i] = static_cast<int>(out.size() - at);
+    }
   }
   ws.i_start.assign(n + 1, 0);
   for (int i = 0; i < n; ++i) ws.i_start[i + 1] = ws.i_start[i] + ws.count[i];
@@ -275,37 +301,39 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
 
   Contacts fresh;
   fresh.resize(n_new);
-#pragma omp parallel for schedule(dynamic, 256) if (n > kMinParallel)
-  for (int i = 0; i < n; ++i) {
-    int at = ws.i_start[i];
-    visit(i, [&](int j) {
-      fresh.i[at] = i;
-      fresh.j[at] = j;
-      ++at;
-    });
-    std::sort(fresh.j.begin() + ws.i_start[i], fresh.j.begin() + ws.i_start[i + 1]);
-  }
-
-  // carry history: both lists are sorted by (i, j)
   const Contacts& old = state.contacts;
-  std::vector<MeshSlots> slots;
-  size_t o = 0;
-  for (int k = 0; k < n_new; ++k) {
-    const bool is_mesh = fresh.j[k] < 0 && model.walls[-(fresh.j[k] + 1)].mesh >= 0;
-    if (is_mesh) {
-      fresh.mesh_set[k] = static_cast<int>(slots.size());
-      slots.emplace_back();
-    }
-    while (o < old.size() &&
-           (old.i[o] < fresh.i[k] || (old.i[o] == fresh.i[k] && old.j[o] < fresh.j[k])))
-      ++o;
-    if (o < old.size() && old.i[o] == fresh.i[k] && old.j[o] == fresh.j[k]) {
-      fresh.history[k] = old.history[o];
-      fresh.delta[k] = old.delta[o];
-      fresh.F_normal[k] = old.F_normal[o];
-      fresh.F_t[k] = old.F_t[o];
-      fresh.is_active[k] = old.is_active[o];
-      if (is_mesh && old.mesh_set[o] >= 0) slots.back() = state.mesh_slots[old.mesh_set[o]];
+  const int n_old = static_cast<int>(old.size());
+#pragma omp parallel for schedule(static) num_threads(n_threads) if (par)
+  for (int t = 0; t < n_threads; ++t) {
+    if (first[t] >= last[t]) continue;
+    std::copy(found[t].begin(), found[t].end(), fresh.j.begin() + ws.i_start[first[t]]);
+    for (int i = first[t]; i < last[t]; ++i)
+      std::fill(fresh.i.begin() + ws.i_start[i], fresh.i.begin() + ws.i_start[i + 1], i);
+  }
+  // mesh entries get their slots in list order
+  int n_slots = 0;
+  for (int k = 0; k < n_new; ++k)
+    if (fresh.j[k] < 0 && model.walls[-(fresh.j[k] + 1)].mesh >= 0) fresh.mesh_set[k] = n_slots++;
+  std::vector<MeshSlots> slots(n_slots);
+
+  // carry history: both lists are sorted by (i, j); each particle's old entries are found by
+  // binary search, then merged with its new ones
+#pragma omp parallel for schedule(static) if (par)
+  for (int i = 0; i < n; ++i) {
+    const int k0 = ws.i_start[i], k1 = ws.i_start[i + 1];
+    if (k0 == k1) continue;
+    int o = static_cast<int>(std::lower_bound(old.i.begin(), old.i.end(), i) - old.i.begin());
+    for (int k = k0; k < k1; ++k) {
+      while (o < n_old && old.i[o] == i && old.j[o] < fresh.j[k]) ++o;
+      if (o < n_old && old.i[o] == i && old.j[o] == fresh.j[k]) {
+        fresh.history[k] = old.history[o];
+        fresh.delta[k] = old.delta[o];
+        fresh.F_normal[k] = old.F_normal[o];
+        fresh.F_t[k] = old.F_t[o];
+        fresh.is_active[k] = old.is_active[o];
+        if (fresh.mesh_set[k] >= 0 && old.mesh_set[o] >= 0)
+          slots[fresh.mesh_set[k]] = state.mesh_slots[old.mesh_set[o]];
+      }
     }
   }
   state.contacts = std::move(fresh);

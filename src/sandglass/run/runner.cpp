@@ -49,17 +49,18 @@ uint64_t geometry_hash(const Model& m) {
   return h;
 }
 
+// particle_steps: the sum over the steps of this run of the particles stepped (removals count)
 void fill_summary(RunSummary& s, const Model& model, const State& state, double seconds,
-                  int64_t steps) {
+                  double particle_steps) {
   s.n_particles = state.particles.size();
   s.n_removed = state.n_removed;
   s.steps = state.step;
   s.time_step = model.dt;
+  s.impact_speed = model.impact_speed;
+  s.steps_per_contact = model.contact_time > 0.0 ? model.contact_time / model.dt : 0.0;
   s.simulated_time = state.time;
   s.wall_seconds = seconds;
-  s.particle_steps_per_second =
-      seconds > 0.0 ? static_cast<double>(s.n_particles) * static_cast<double>(steps) / seconds
-                    : 0.0;
+  s.particle_steps_per_second = seconds > 0.0 ? particle_steps / seconds : 0.0;
   s.kinetic_energy = energies(model, state).kinetic;
   const Contacts& c = state.contacts;
   s.n_active_contacts = 0;
@@ -140,6 +141,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
   const auto t0 = clock::now();
   auto last_print = t0;
   const int64_t step0 = state.step;
+  double particle_steps = 0.0;
   auto checkpoint = [&] {
     if (!c.output.checkpoint) return;
     Checkpoint k;
@@ -158,7 +160,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
   };
   auto finish = [&](const char* status, const std::string& message) {
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
-    fill_summary(summary, model, state, el, state.step - step0);
+    fill_summary(summary, model, state, el, particle_steps);
     summary.status = status;
     summary.message = message;
     summary.n_rebuilds = ws.n_rebuilds;
@@ -208,6 +210,7 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
       if (!c.pours.empty() && insert::pour_due(model, c.pours, state) > 0)
         rebuild_neighbors(model, state, ws);
       step(model, state, ws);
+      particle_steps += static_cast<double>(state.particles.size());
       have_loads = false;
       const int64_t s = state.step;
       if (n_phases > 0 && !pr.finished(n_phases)) {

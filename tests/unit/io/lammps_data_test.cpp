@@ -92,7 +92,9 @@ void expect_error(const Tmp& t, const std::string& text, int line, const std::st
     FAIL() << "accepted: " << why;
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    if (line >= 0) EXPECT_EQ(e.line(), line) << e.what();
+    if (line >= 0) {
+      EXPECT_EQ(e.line(), line) << e.what();
+    }
     EXPECT_NE(e.key().find("particles"), std::string::npos) << e.what();
   }
 }
