@@ -22,6 +22,21 @@ find_package(CLI11 CONFIG REQUIRED)
 if(SANDGLASS_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
+# Open MPI (optional): `mpirun -n N sandglass study` shares the runs between ranks
+option(SANDGLASS_MPI "Use MPI for studies when found" ON)
+set(SANDGLASS_MPI_FOUND OFF)
+# (FindMPI fails hard where the mpicxx wrapper exists without its headers: look for mpi.h first)
+find_file(SANDGLASS_MPI_HEADER mpi.h
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openmpi/include
+                /usr/include/${CMAKE_LIBRARY_ARCHITECTURE}/openmpi /usr/include/openmpi
+                /usr/include/${CMAKE_LIBRARY_ARCHITECTURE}/mpich /usr/include)
+if(SANDGLASS_MPI AND SANDGLASS_MPI_HEADER)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(SANDGLASS_MPI_FOUND ON)
+  endif()
+endif()
+message(STATUS "sandglass: MPI for studies: ${SANDGLASS_MPI_FOUND}")
 
 add_library(sandglass_warnings INTERFACE)
 target_compile_options(sandglass_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -9,6 +9,7 @@
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/run/start_check.hpp"
+#include "sandglass/study/command.hpp"
 
 namespace {
 // The only global: a signal handler can reach nothing else.
@@ -54,7 +55,33 @@ int main(int argc, char** argv) {
   CLI::App* walls = app.add_subcommand("export-walls", "Write each wall of a case as STL (t = 0)");
   walls->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
   walls->add_option("--out", stl_dir, "Directory for wall_K.stl (default walls_stl)");
+  sg::study::StudyCommand study_cmd;
+  CLI::App* study =
+      app.add_subcommand("study", "Run a gravity study (the built-in default study if no file)");
+  study->add_option("study", study_cmd.study_file, "Study file (YAML)")->check(CLI::ExistingFile);
+  study->add_option("--out", study_cmd.out_dir, "Output directory (default out/study)");
+  study
+      ->add_option("--workers", study_cmd.workers,
+                   "Concurrent single-threaded runs (default: one per core)")
+      ->check(CLI::Range(1, 4096));
+  study->add_flag("--dry-run", study_cmd.dry_run,
+                  "Print the runs, their particle counts and a cost estimate; run nothing");
+  study
+      ->add_option("--sample-seconds", study_cmd.sample_seconds,
+                   "Dry run: wall seconds of the timed sample (default 15)")
+      ->check(CLI::Range(1.0, 3600.0));
+  study->add_flag("--quiet", study_cmd.quiet, "No progress lines");
+  study
+      ->add_option("--engine", study_cmd.engine,
+                   "sandglass binary for the runs (default: this one)")
+      ->group("");  // hidden: tests use a fake engine
   CLI11_PARSE(app, argc, argv);
+  if (study->parsed()) {
+    study_cmd.stop = &g_stop;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    return sg::study::study_command(study_cmd);
+  }
 
   try {
     options.progress = !quiet;

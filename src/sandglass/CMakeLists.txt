@@ -3,6 +3,24 @@ file(READ ${PROJECT_SOURCE_DIR}/examples/pour/pour.yaml SANDGLASS_DEFAULT_CASE)
 configure_file(io/default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/io/default_case.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/pour/pour.yaml)
 
+# The study's built-in default (examples/study/) and its plotting script, compiled in.
+file(READ ${PROJECT_SOURCE_DIR}/examples/study/study.yaml SANDGLASS_DEFAULT_STUDY)
+file(READ ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml SANDGLASS_DEFAULT_STUDY_CASE)
+file(READ ${PROJECT_SOURCE_DIR}/scripts/plot_study.py SANDGLASS_PLOT_STUDY)
+configure_file(study/default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/study/default_study.hpp @ONLY)
+configure_file(study/plot_script.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/study/plot_script.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/examples/study/study.yaml
+             ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml
+             ${PROJECT_SOURCE_DIR}/scripts/plot_study.py)
+# git describe, baked in at every build (the header changes only when the version does)
+add_custom_target(sandglass_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/version.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/version.hpp
+  COMMENT "" VERBATIM)
+
 add_library(sandglass
   model/model.cpp
   model/restitution.cpp
@@ -31,7 +49,16 @@ add_library(sandglass
   geometry/hourglass.cpp
   insert/insert.cpp
   insert/pour.cpp
+  study/study_file.cpp
+  study/fit.cpp
+  study/root_finder.cpp
+  study/executor.cpp
+  study/mpi.cpp
+  study/study.cpp
+  study/report.cpp
+  study/command.cpp
 )
+add_dependencies(sandglass sandglass_version)
 add_library(sandglass::sandglass ALIAS sandglass)
 target_compile_features(sandglass PUBLIC cxx_std_20)
 target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src
@@ -39,4 +66,8 @@ target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src
 target_link_libraries(sandglass PUBLIC yaml-cpp fmt::fmt PRIVATE sandglass_warnings)
 if(SANDGLASS_OPENMP)
   target_link_libraries(sandglass PUBLIC OpenMP::OpenMP_CXX)
+endif()
+if(SANDGLASS_MPI_FOUND)
+  target_link_libraries(sandglass PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(sandglass PRIVATE SANDGLASS_HAVE_MPI=1)
 endif()

@@ -1,0 +1,254 @@
+#include "sandglass/study/command.hpp"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/study/executor.hpp"
+#include "sandglass/study/report.hpp"
+#include "sandglass/study/study.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sg::study {
+namespace {
+
+std::string capture(const std::vector<std::string>& args, int& code) {
+  std::string cmd;
+  for (const std::string& a : args) {
+    std::string q = "'";
+    for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    cmd += q + "' ";
+  }
+  cmd += "2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  if (!p) {
+    code = 1;
+    return out;
+  }
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
+  return out;
+}
+
+struct CaseSize {
+  long particles = -1;
+  long long steps = -1;
+};
+
+CaseSize check_size(const std::string& engine, const std::string& case_path,
+                    const std::vector<Override>& sets) {
+  std::vector<std::string> a{engine, "check", case_path};
+  for (const Override& o : sets) {
+    a.push_back("--set");
+    a.push_back(o.path + "=" + o.value);
+  }
+  int code = 0;
+  const std::string out = capture(a, code);
+  CaseSize s;
+  std::smatch m;
+  if (std::regex_search(out, m, std::regex(R"(\((\d+) particles)"))) s.particles = std::stol(m[1]);
+  if (std::regex_search(out, m, std::regex(R"((\d+) steps\))"))) s.steps = std::stoll(m[1]);
+  if (code != 0) throw RunError("`sandglass check` failed: " + out);
+  return s;
+}
+
+// Run one case for `seconds` of wall time, stop it (SIGTERM: it checkpoints and writes its
+// summary) and return its particle-steps per second.
+double timed_sample(const std::string& engine, const std::string& case_text, const std::string& dir,
+                    double seconds) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  { std::ofstream(dir + "/case.yaml") << case_text; }
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string c = dir + "/case.yaml";
+    std::freopen((dir + "/log.txt").c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    execl(engine.c_str(), engine.c_str(), "run", c.c_str(), "--out", dir.c_str(), "--threads", "1",
+          "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  bool ended = false;
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < seconds) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      ended = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (!ended) {
+    kill(pid, SIGTERM);
+    waitpid(pid, &status, 0);
+  }
+  std::ifstream in(dir + "/summary.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::smatch m;
+  const std::string s = ss.str();
+  if (std::regex_search(s, m, std::regex(R"("particle_steps_per_second":\s*([0-9.eE+-]+))")))
+    return std::stod(m[1]);
+  return 0.0;
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  if (s >= 3600) return fmt::format("{:.1f} h", s / 3600);
+  if (s >= 60) return fmt::format("{:.1f} min", s / 60);
+  return fmt::format("{:.0f} s", s);
+}
+
+int dry_run(const StudyDef& d, const std::string& engine, const std::string& case_path,
+            const std::string& out, int workers, int ranks, double sample_seconds) {
+  std::printf("study %s: %zu levels, case %s\n", d.file.c_str(), d.levels.size(),
+              case_path.c_str());
+  std::vector<CaseSize> sizes;
+  for (double G : d.levels) {
+    std::vector<Override> sets = d.set;
+    sets.push_back({d.level_key, fmt::format("{:.6g}", G)});
+    sets.push_back({d.seed_key, std::to_string(d.seed)});
+    sizes.push_back(check_size(engine, case_path, sets));
+  }
+  std::vector<Override> first = d.set;
+  first.push_back({d.level_key, fmt::format("{:.6g}", d.levels.back())});
+  first.push_back({d.seed_key, std::to_string(d.seed)});
+  std::printf("timed sample: the run at G = %.4g for %.0f s of wall time...\n", d.levels.back(),
+              sample_seconds);
+  std::fflush(stdout);
+  const double pps = timed_sample(engine, expand_case(engine, case_path, first),
+                                  out + "/dry-run-sample", sample_seconds);
+  std::printf("  %.4g particle-steps per second on one thread\n\n", pps);
+  std::printf("%-10s %10s %12s %12s %s\n", "G", "particles", "steps (max)", "est. time",
+              "runs (at most)");
+  int per_level = d.sweep_seeds + (d.validation ? 1 : 0);
+  for (const CalibrationStage& s : d.stages) per_level += s.max_runs + 1;
+  double total = 0.0;
+  int nruns = 0;
+  for (size_t k = 0; k < d.levels.size(); ++k) {
+    const double t = pps > 0 ? static_cast<double>(sizes[k].particles) *
+                                   static_cast<double>(sizes[k].steps) / pps
+                             : NAN;
+    int n = per_level;
+    if (d.centrifuge && std::fabs(d.levels[k] - d.centrifuge_level) < 1e-9) n += 2;
+    total += t * n;
+    nruns += n;
+    std::printf("%-10.4g %10ld %12lld %12s %d\n", d.levels[k], sizes[k].particles, sizes[k].steps,
+                duration(t).c_str(), n);
+  }
+  std::printf(
+      "\nat most %d runs (sweep %d, calibration up to %d per level and stage, validation "
+      "%d, centrifuge %d); fewer when the calibration converges early\n",
+      nruns, static_cast<int>(d.levels.size()) * d.sweep_seeds,
+      d.stages.empty() ? 0 : d.stages[0].max_runs + 1,
+      d.validation ? static_cast<int>(d.levels.size()) : 0, d.centrifuge ? 2 : 0);
+  std::printf(
+      "estimated cost: %s of single-thread CPU time at most; %s of wall time on %d "
+      "worker(s) x %d rank(s) (steps are an upper bound where a phase ends early)\n",
+      duration(total).c_str(), duration(total / (workers * ranks)).c_str(), workers, ranks);
+  return 0;
+}
+
+}  // namespace
+
+int study_command(const StudyCommand& cmd) {
+  const bool mpi = init_mpi_if_launched();
+  const int rank = mpi_rank(), ranks = mpi_size();
+  struct Fin {
+    ~Fin() { finalize_mpi(); }
+  } fin;
+  if (!mpi && std::getenv("OMPI_COMM_WORLD_SIZE") &&
+      std::atoi(std::getenv("OMPI_COMM_WORLD_SIZE")) > 1) {
+    std::fprintf(stderr,
+                 "error: started by mpirun, but this sandglass was built without MPI "
+                 "(install libopenmpi-dev and rebuild)\n");
+    return 2;
+  }
+  try {
+    StudyDef d = cmd.study_file.empty()
+                     ? load_study_text(default_study_text(), "<built-in default study>", ".")
+                     : load_study_file(cmd.study_file);
+    const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
+    fs::create_directories(out + "/inputs");
+    std::string case_path;
+    if (cmd.study_file.empty() && d.case_path == "hourglass.yaml") {
+      case_path = out + "/inputs/case.yaml";  // the built-in study's built-in case
+      if (rank == 0) std::ofstream(case_path) << default_study_case_text();
+    } else if (d.case_path.empty()) {
+      throw InputError(d.file, 0, "case", "missing required key (the scenario case file)");
+    } else {
+      case_path = fs::path(d.case_path).is_absolute()
+                      ? d.case_path
+                      : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
+      if (!fs::exists(case_path)) throw InputError(d.file, 0, "case", "no such file: " + case_path);
+      if (rank == 0)
+        fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
+    }
+    if (rank == 0)
+      std::ofstream(out + "/inputs/study.yaml")
+          << (cmd.study_file.empty() ? default_study_text() : [&] {
+               std::ifstream in(cmd.study_file);
+               std::stringstream ss;
+               ss << in.rdbuf();
+               return ss.str();
+             }());
+    const unsigned hw = std::thread::hardware_concurrency();
+    const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
+    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
+    if (cmd.dry_run)
+      return rank == 0 ? dry_run(d, engine, case_path, out, workers, ranks, cmd.sample_seconds) : 0;
+    ProcessOptions po;
+    po.engine = engine;
+    po.case_path = case_path;
+    po.base_sets = d.set;
+    po.out_dir = out;
+    po.workers = workers;
+    po.stop = cmd.stop;
+    po.live = isatty(2) && rank == 0;
+    po.quiet = cmd.quiet || rank != 0;
+    po.rank = rank;
+    po.nranks = ranks;
+    if (rank == 0)
+      std::fprintf(stderr, "sandglass study: %s: %zu levels, %d worker(s)%s, output in %s\n",
+                   d.file.c_str(), d.levels.size(), workers,
+                   ranks > 1 ? fmt::format(" x {} MPI ranks", ranks).c_str() : "", out.c_str());
+    auto ex = make_process_executor(po);
+    StudyResults r = run_study(d, *ex);
+    r.workers = workers;
+    r.ranks = ranks;
+    if (rank == 0) {
+      const ReportFiles rf = write_report(r, out);
+      if (!rf.figures)
+        std::fprintf(stderr, "sandglass study: figures not drawn: %s\n", rf.figure_message.c_str());
+      std::printf("%s", summary_text(r, out).c_str());
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const StudyInterrupted& e) {
+    std::fprintf(stderr, "sandglass study: %s\n", e.what());
+    return cmd.stop && *cmd.stop ? 128 + static_cast<int>(*cmd.stop) : 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace sg::study

@@ -1,0 +1,480 @@
+#include "sandglass/study/executor.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/core/hash.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sg::study {
+
+std::optional<double> RunResult::get(const std::string& k) const {
+  const auto it = values.find(k);
+  if (it == values.end() || !std::isfinite(it->second)) return std::nullopt;
+  return it->second;
+}
+
+std::string run_key(const std::string& text) {
+  uint64_t h = kFnvOffset;
+  fnv1a(h, text.data(), text.size());
+  return fmt::format("{:016x}", h);
+}
+
+std::string self_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("sandglass") : p.string();
+}
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    if (!out) throw RunError("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      o += '\\';
+      o += ch;
+    } else if (ch == '\n' || ch == '\t' || ch == '\r') {
+      o += ' ';
+    } else if (static_cast<unsigned char>(ch) >= 0x20) {
+      o += ch;
+    }
+  }
+  return o;
+}
+
+// Last non-empty line of a text file (a child's log): the reason a run died.
+std::string last_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  if (last.size() > 300) last = last.substr(last.size() - 300);
+  return last;
+}
+
+std::vector<std::string> cli_args(const std::string& engine, const std::string& verb,
+                                  const std::string& case_path, const std::vector<Override>& sets) {
+  std::vector<std::string> a{engine, verb, case_path};
+  for (const Override& o : sets) {
+    a.push_back("--set");
+    a.push_back(o.path + "=" + o.value);
+  }
+  return a;
+}
+
+// fork + exec: the child's stdout goes to out_fd (or the log), stderr to the log file; the child
+// is sent SIGTERM when this process dies (kill -9 of the study leaves no orphan running).
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, int out_fd) {
+  std::vector<char*> argv;
+  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw RunError("fork failed");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(143);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(out_fd >= 0 ? out_fd : fd, 1);
+      dup2(fd, 2);
+    }
+    const int devnull = open("/dev/null", O_RDONLY);
+    if (devnull >= 0) dup2(devnull, 0);
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "cannot start %s\n", argv[0]);
+    _exit(127);
+  }
+  return pid;
+}
+
+int exit_code(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
+}
+
+std::string format_duration(double s) {
+  if (!(s >= 0.0) || !std::isfinite(s)) return "?";
+  const long t = std::lround(s);
+  if (t >= 3600) return fmt::format("{}h{:02d}m", t / 3600, static_cast<int>((t % 3600) / 60));
+  if (t >= 60) return fmt::format("{}m{:02d}s", t / 60, static_cast<int>(t % 60));
+  return fmt::format("{}s", t);
+}
+
+// One line per result, fields separated by \x1f, summary values by \x1e (MPI exchange).
+std::string serialize(const std::vector<std::pair<size_t, RunResult>>& rs) {
+  std::string o;
+  for (const auto& [i, r] : rs) {
+    std::string vals;
+    for (const auto& [k, v] : r.values) vals += fmt::format("{}={:.17g}\x1e", k, v);
+    std::string msg = r.message;
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    o += fmt::format("{}\x1f{}\x1f{}\x1f{}\x1f{}\x1f{:.17g}\x1f{}\x1f{}\n", i, r.key, r.dir,
+                     r.status, msg, r.wall_seconds, r.reused ? 1 : 0, vals);
+  }
+  return o;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char ch : s) {
+    if (ch == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+void deserialize(const std::string& text, std::vector<RunResult>& into) {
+  for (const std::string& line : split(text, '\n')) {
+    const auto f = split(line, '\x1f');
+    if (f.size() < 7) continue;
+    const size_t i = std::stoul(f[0]);
+    if (i >= into.size()) continue;
+    RunResult r;
+    r.key = f[1];
+    r.dir = f[2];
+    r.status = f[3];
+    r.message = f[4];
+    r.wall_seconds = std::stod(f[5]);
+    r.reused = f[6] == "1";
+    if (f.size() > 7)
+      for (const std::string& kv : split(f[7], '\x1e')) {
+        const size_t eq = kv.find('=');
+        if (eq != std::string::npos) r.values[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
+      }
+    into[i] = r;
+  }
+}
+
+}  // namespace
+
+std::optional<RunResult> read_finished_run(const std::string& dir) {
+  const std::string path = dir + "/summary.json";
+  if (!fs::exists(path)) return std::nullopt;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+  if (!root.IsMap() || !root["status"]) return std::nullopt;
+  RunResult r;
+  r.dir = dir;
+  r.key = fs::path(dir).filename().string();
+  r.status = root["status"].as<std::string>("");
+  if (r.status != "completed" && r.status != "failed") return std::nullopt;
+  if (root["message"] && root["message"].IsScalar()) r.message = root["message"].Scalar();
+  for (const auto& kv : root) {
+    if (!kv.first.IsScalar() || !kv.second.IsScalar()) continue;
+    try {
+      const double v = kv.second.as<double>();
+      r.values[kv.first.Scalar()] = v;
+    } catch (const YAML::Exception&) {
+    }
+  }
+  r.wall_seconds = r.get("wall_seconds").value_or(0.0);
+  return r;
+}
+
+std::string expand_case(const std::string& engine, const std::string& case_path,
+                        const std::vector<Override>& sets) {
+  int fds[2];
+  if (pipe(fds) != 0) throw RunError("pipe failed");
+  const std::string err = (fs::temp_directory_path() /
+                           fmt::format("sandglass-expand-{}.log", static_cast<long>(getpid())))
+                              .string();
+  const pid_t pid = spawn(cli_args(engine, "expand", case_path, sets), err, fds[1]);
+  close(fds[1]);
+  std::string out;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = read(fds[0], buf, sizeof buf);
+    if (n > 0) {
+      out.append(buf, static_cast<size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const int code = exit_code(status);
+  const std::string why = last_line(err);
+  fs::remove(err);
+  if (code != 0) {
+    std::string what = case_path;
+    for (const Override& o : sets) what += " --set " + o.path + "=" + o.value;
+    if (code == 2) {
+      // the engine's own file:line:key message; strip its "error: " prefix
+      throw InputError(
+          case_path, 0, "(expand)",
+          (why.rfind("error: ", 0) == 0 ? why.substr(7) : why) + " [expanding " + what + "]");
+    }
+    throw RunError(fmt::format("`{} expand {}` failed (exit {}): {}", engine, what, code, why));
+  }
+  return out;
+}
+
+namespace {
+
+class ProcessExecutor final : public Executor {
+ public:
+  explicit ProcessExecutor(const ProcessOptions& o) : opt_(o) {
+    if (opt_.engine.empty()) opt_.engine = self_executable();
+    opt_.workers = std::max(1, opt_.workers);
+    fs::create_directories(opt_.out_dir + "/runs");
+  }
+
+  void set_expected_total(int total) override { expected_total_ = total; }
+  int runs_made() const override { return made_; }
+  int runs_reused() const override { return reused_; }
+
+  std::vector<RunResult> execute(const std::vector<RunRequest>& batch) override {
+    std::vector<RunResult> results(batch.size());
+    std::vector<std::pair<size_t, RunResult>> mine;
+    // identical requests (same key) run once: the first owner runs, the rest copy
+    std::vector<std::string> keys(batch.size()), texts(batch.size());
+    for (size_t i = 0; i < batch.size(); ++i) {
+      std::vector<Override> sets = opt_.base_sets;
+      sets.insert(sets.end(), batch[i].sets.begin(), batch[i].sets.end());
+      std::string id;
+      for (const Override& o : sets) id += o.path + "=" + o.value + "\n";
+      auto it = expanded_.find(id);
+      if (it == expanded_.end()) {
+        const std::string text = expand_case(opt_.engine, opt_.case_path, sets);
+        it = expanded_.emplace(id, std::make_pair(run_key(text), text)).first;
+      }
+      keys[i] = it->second.first;
+      texts[i] = it->second.second;
+    }
+    std::vector<size_t> todo;  // first index of each distinct key that is this rank's
+    std::set<std::string> seen;
+    size_t distinct = 0;
+    for (size_t i = 0; i < batch.size(); ++i) {
+      if (!seen.insert(keys[i]).second) continue;
+      if (static_cast<int>(distinct++ % static_cast<size_t>(opt_.nranks)) == opt_.rank)
+        todo.push_back(i);
+    }
+    run_local(batch, keys, texts, todo, mine);
+    std::vector<RunResult> first(batch.size());
+    if (opt_.nranks > 1) {
+      for (const std::string& s : allgather_strings(serialize(mine))) deserialize(s, first);
+    } else {
+      for (auto& [i, r] : mine) first[i] = r;
+    }
+    std::map<std::string, RunResult> by_key;
+    for (size_t i = 0; i < batch.size(); ++i)
+      if (!first[i].key.empty()) by_key[first[i].key] = first[i];
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const auto it = by_key.find(keys[i]);
+      if (it == by_key.end()) throw RunError("internal: no result for run " + keys[i]);
+      results[i] = it->second;
+    }
+    return results;
+  }
+
+ private:
+  struct Job {
+    size_t index = 0;
+    std::string key, dir, label;
+    pid_t pid = -1;
+    bool resumed = false;
+    std::chrono::steady_clock::time_point start;
+  };
+
+  void run_local(const std::vector<RunRequest>& batch, const std::vector<std::string>& keys,
+                 const std::vector<std::string>& texts, const std::vector<size_t>& todo,
+                 std::vector<std::pair<size_t, RunResult>>& mine) {
+    std::vector<Job> queue;
+    for (size_t i : todo) {
+      const std::string dir = opt_.out_dir + "/runs/" + keys[i];
+      if (auto r = read_finished_run(dir)) {
+        r->reused = true;
+        mine.emplace_back(i, *r);
+        ++reused_;
+        ++done_;
+        continue;
+      }
+      fs::create_directories(dir);
+      if (!fs::exists(dir + "/case.yaml") || read_text(dir + "/case.yaml") != texts[i])
+        write_atomic(dir + "/case.yaml", texts[i]);
+      Job j;
+      j.index = i;
+      j.key = keys[i];
+      j.dir = dir;
+      j.label = batch[i].label;
+      queue.push_back(j);
+    }
+    size_t next = 0;
+    std::vector<Job> running;
+    bool stopping = false;
+    while (next < queue.size() || !running.empty()) {
+      const bool stop_now = opt_.stop && *opt_.stop;
+      if (stop_now && !stopping) {
+        stopping = true;
+        for (const Job& j : running) kill(j.pid, SIGTERM);  // each writes its checkpoint
+      }
+      while (!stopping && next < queue.size() && static_cast<int>(running.size()) < opt_.workers) {
+        Job j = queue[next++];
+        launch(j);
+        running.push_back(j);
+        show(running);
+      }
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid <= 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (opt_.live && ++ticks_ % 20 == 0) show(running);
+        continue;
+      }
+      auto it =
+          std::find_if(running.begin(), running.end(), [&](const Job& j) { return j.pid == pid; });
+      if (it == running.end()) continue;
+      Job j = *it;
+      running.erase(it);
+      const int code = exit_code(status);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - j.start).count();
+      if (stopping || code == 130 || code == 143) {
+        if (!stopping) {  // stopped from outside: leave it resumable, stop the study too
+          stopping = true;
+          for (const Job& o : running) kill(o.pid, SIGTERM);
+        }
+        continue;
+      }
+      if (j.resumed && code == 2) {  // checkpoint unusable: start the run afresh
+        fs::remove(j.dir + "/checkpoint.bin");
+        queue.push_back(j);
+        continue;
+      }
+      std::optional<RunResult> r = read_finished_run(j.dir);
+      if (!r) {
+        RunResult f;
+        f.key = j.key;
+        f.dir = j.dir;
+        f.status = "failed";
+        f.message = fmt::format("exit code {}: {}", code, last_line(j.dir + "/log.txt"));
+        f.wall_seconds = wall;
+        write_atomic(j.dir + "/summary.json",
+                     fmt::format("{{\n  \"status\": \"failed\",\n  \"message\": \"{}\",\n"
+                                 "  \"wall_seconds\": {:.6g}\n}}\n",
+                                 json_escape(f.message), wall));
+        r = f;
+      }
+      r->key = j.key;
+      r->dir = j.dir;
+      ++made_;
+      ++done_;
+      wall_sum_ += wall;
+      mine.emplace_back(j.index, *r);
+      report(j, *r, wall, running);
+    }
+    if (stopping) {
+      if (opt_.live) std::fprintf(stderr, "\n");
+      throw StudyInterrupted(
+          "study interrupted; finished runs are kept, runs in flight checkpointed: rerun the "
+          "same command to resume");
+    }
+  }
+
+  void launch(Job& j) {
+    const bool resume = fs::exists(j.dir + "/checkpoint.bin");
+    std::vector<std::string> args;
+    if (resume)
+      args = {opt_.engine, "run", "--resume", j.dir, "--threads", "1", "--quiet"};
+    else
+      args = {opt_.engine, "run",    j.dir + "/case.yaml", "--out", j.dir, "--threads",
+              "1",         "--quiet"};
+    j.resumed = resume;
+    j.start = std::chrono::steady_clock::now();
+    j.pid = spawn(args, j.dir + "/log.txt", -1);
+  }
+
+  std::string eta() const {
+    if (made_ == 0 || expected_total_ <= 0) return "?";
+    const double mean = wall_sum_ / made_;
+    const int left = std::max(0, expected_total_ - done_);
+    return format_duration(mean * left / (opt_.workers * opt_.nranks));
+  }
+
+  void show(const std::vector<Job>& running) {
+    if (!opt_.live || opt_.quiet) return;
+    std::string names;
+    for (const Job& j : running) names += (names.empty() ? "" : ", ") + j.label;
+    if (names.size() > 70) names = names.substr(0, 67) + "...";
+    std::fprintf(stderr, "\r\033[K[study] %d/%s done, %zu running: %s | ETA %s", done_,
+                 expected_total_ > 0 ? std::to_string(expected_total_).c_str() : "?",
+                 running.size(), names.c_str(), eta().c_str());
+    std::fflush(stderr);
+  }
+
+  void report(const Job& j, const RunResult& r, double wall, const std::vector<Job>& running) {
+    if (opt_.quiet) return;
+    if (opt_.live) {
+      if (!r.ok())
+        std::fprintf(stderr, "\r\033[K[study] %s failed: %s\n", j.label.c_str(), r.message.c_str());
+      show(running);
+      return;
+    }
+    std::fprintf(stderr, "[study] %d/%s done: %s (%s) %s in %.1f s%s%s | ETA %s\n", done_,
+                 expected_total_ > 0 ? std::to_string(expected_total_).c_str() : "?",
+                 j.label.c_str(), j.key.c_str(), r.status.c_str(), wall, r.ok() ? "" : ": ",
+                 r.ok() ? "" : r.message.c_str(), eta().c_str());
+  }
+
+  ProcessOptions opt_;
+  std::map<std::string, std::pair<std::string, std::string>> expanded_;  // sets -> key, text
+  int expected_total_ = 0, done_ = 0, made_ = 0, reused_ = 0;
+  double wall_sum_ = 0.0;
+  long ticks_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Executor> make_process_executor(const ProcessOptions& options) {
+  return std::make_unique<ProcessExecutor>(options);
+}
+
+}  // namespace sg::study

@@ -1,0 +1,541 @@
+#include "sandglass/study/report.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/study/plot_script.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sg::study {
+namespace {
+
+// paper values (the reference's Eq. 3 and Eq. 4)
+constexpr double kPaperAlpha = 15.41, kPaperBeta = 0.0836;
+constexpr double kPaperA = 7.31e-6, kPaperB = 0.09e-6, kPaperR2 = 0.980;
+
+std::string n(double v, int digits = 6) {
+  if (!std::isfinite(v)) return "";
+  return fmt::format("{:.{}g}", v, digits);
+}
+std::string j(double v) {  // JSON number or null
+  return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null";
+}
+std::string q(const std::string& s) {  // JSON string
+  std::string o = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      o += '\\';
+      o += ch;
+    } else if (ch == '\n') {
+      o += "\\n";
+    } else if (static_cast<unsigned char>(ch) >= 0x20) {
+      o += ch;
+    }
+  }
+  return o + "\"";
+}
+std::string csvq(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    if (ch == '"') o += '"';
+    if (ch != '\n') o += ch;
+  }
+  return o + "\"";
+}
+std::string h(const std::string& s) {  // HTML escape
+  std::string o;
+  for (char ch : s) {
+    switch (ch) {
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += ch;
+    }
+  }
+  return o;
+}
+
+void write(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
+    out << text;
+    if (!out) throw RunError("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string pair_text(const StudyResults& r) {
+  const double cg = r.levels.empty() ? 1.0 : r.levels.front().coarse_grain;
+  return fmt::format(
+      "two of the smallest beads at the simulated size, d = {:.4g} um ({:.4g} um x "
+      "coarse grain {:.3g}), m_min = {:.4g} kg, density {:.5g} kg/m^3",
+      r.def.diameter * cg * 1e6, r.def.diameter * 1e6, cg,
+      sphere_mass(r.def.density, r.def.diameter * cg), r.def.density);
+}
+
+double cg_of(const StudyResults& r) {
+  return r.levels.empty() ? 1.0 : r.levels.front().coarse_grain;
+}
+
+std::string status_of(const LevelResult& L, int stage) {
+  if (stage < 0 || stage >= static_cast<int>(L.stages.size())) return "";
+  return finder_status_name(L.stages[stage].finder.status);
+}
+
+std::string results_csv(const StudyResults& r) {
+  std::string o =
+      "phase,G,seed,stage,parameter_value,key,status,reused,mass_flow_rate_g_per_s,"
+      "angle_of_repose_deg,t0_s,te_s,discharged_fraction,steady_r2,n_particles,wall_seconds,"
+      "message\n";
+  for (const RunRecord& rr : r.runs) {
+    const RunResult& x = rr.result;
+    auto v = [&](const char* k) { return n(x.get(k).value_or(std::nan("")), 8); };
+    o += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", rr.phase, n(rr.G),
+                     rr.seed, rr.stage, n(rr.param, 8), x.key, x.status, x.reused ? 1 : 0,
+                     n(x.get(r.def.rate_key).value_or(std::nan("")), 8),
+                     n(x.get(r.def.aor_key).value_or(std::nan("")), 8), v("t0_s"), v("te_s"),
+                     v("discharged_fraction"), v("steady_r2"), v("n_particles"),
+                     n(x.wall_seconds, 5), csvq(x.message));
+  }
+  return o;
+}
+
+std::string levels_csv(const StudyResults& r) {
+  std::string o =
+      "G,target_g_per_s,target_unc_g_per_s,sweep_rate_g_per_s,sweep_rate_sd_g_per_s,"
+      "sweep_aor_deg,sweep_aor_sd_deg,calibration_status,f_adh,f_adh_unc,"
+      "calibrated_rate_g_per_s,calibrated_rate_sem_g_per_s,calibrated_aor_deg,coarse_grain,"
+      "m_min_kg,F_N,F_unc_N,F_real_bead_N,eq5_F_N,validation_rate_g_per_s,validation_aor_deg\n";
+  for (const LevelResult& L : r.levels) {
+    const bool fs_ok = r.force_stage >= 0;
+    const StageLevel* S = fs_ok ? &L.stages[r.force_stage] : nullptr;
+    o += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", n(L.G),
+                     n(L.target), n(L.target_unc), n(L.sweep_rate), n(L.sweep_rate_sd),
+                     n(L.sweep_aor), n(L.sweep_aor_sd), status_of(L, r.force_stage), n(L.f_adh),
+                     n(L.f_unc), S ? n(S->rate) : "", S ? n(S->rate_sem) : "", n(L.cal_aor),
+                     n(L.coarse_grain), n(L.m_min), n(L.F), n(L.F_unc), n(L.F_real), n(L.eq5_F),
+                     n(L.val_rate), n(L.val_aor));
+  }
+  return o;
+}
+
+std::string points_json(const std::vector<TargetPoint>& p) {
+  std::string o = "[";
+  for (size_t k = 0; k < p.size(); ++k)
+    o +=
+        fmt::format("{}[{}, {}, {}]", k ? ", " : "", j(p[k].g), j(p[k].value), j(p[k].uncertainty));
+  return o + "]";
+}
+
+std::string study_json(const StudyResults& r) {
+  const StudyDef& d = r.def;
+  const LineFit& f = r.force_fit;
+  const double cg3 = std::pow(cg_of(r), 3.0);
+  std::string o = "{\n";
+  o += fmt::format("  \"name\": {},\n  \"version\": {},\n", q(d.name), q(r.version));
+  o += fmt::format(
+      "  \"alpha\": {},\n  \"beta\": {},\n  \"alpha_beta_from\": \"calibrated rates\",\n",
+      j(r.cal_law.ok ? r.cal_law.alpha : NAN), j(r.cal_law.ok ? r.cal_law.beta : NAN));
+  o += fmt::format("  \"alpha_sweep\": {},\n  \"beta_sweep\": {},\n",
+                   j(r.sweep_law.ok ? r.sweep_law.alpha : NAN),
+                   j(r.sweep_law.ok ? r.sweep_law.beta : NAN));
+  o += fmt::format("  \"alpha_validation\": {},\n  \"beta_validation\": {},\n",
+                   j(r.val_law.ok ? r.val_law.alpha : NAN), j(r.val_law.ok ? r.val_law.beta : NAN));
+  o += fmt::format("  \"a\": {},\n  \"b\": {},\n  \"r2\": {},\n  \"a_uN\": {},\n  \"b_uN\": {},\n",
+                   j(f.ok ? f.a : NAN), j(f.ok ? f.b : NAN), j(f.ok ? f.r2 : NAN),
+                   j(f.ok ? f.a * 1e6 : NAN), j(f.ok ? f.b * 1e6 : NAN));
+  o += fmt::format("  \"a_real_bead\": {},\n  \"b_real_bead\": {},\n", j(f.ok ? f.a / cg3 : NAN),
+                   j(f.ok ? f.b / cg3 : NAN));
+  o += fmt::format(
+      "  \"force_fit\": {{\"ok\": {}, \"a_N\": {}, \"b_N\": {}, \"r2\": {}, \"a_se_N\": {}, "
+      "\"b_se_N\": {}, \"n\": {}}},\n",
+      f.ok ? "true" : "false", j(f.a), j(f.b), j(f.r2), j(f.a_se), j(f.b_se), f.n);
+  o += fmt::format("  \"pair\": {},\n", q(pair_text(r)));
+  o += fmt::format(
+      "  \"paper\": {{\"alpha\": {}, \"beta\": {}, \"a\": {}, \"b\": {}, \"r2\": {}}},\n",
+      kPaperAlpha, kPaperBeta, kPaperA, kPaperB, kPaperR2);
+  o += fmt::format(
+      "  \"targets\": {{\"alpha\": {}, \"beta\": {}, \"scale\": {}, \"scale_reason\": {}, "
+      "\"points\": {}, \"angle_of_repose\": {}}},\n",
+      j(d.alpha), j(d.beta), j(d.target_scale), q(d.target_scale_reason),
+      points_json(d.rate_points), points_json(d.aor_points));
+  o += "  \"calibration\": [";
+  for (size_t s = 0; s < d.stages.size(); ++s) {
+    const CalibrationStage& st = d.stages[s];
+    o += fmt::format(
+        "{}{{\"parameter\": {}, \"range\": [{}, {}], \"match\": {}, \"tolerance\": {}, "
+        "\"max_runs\": {}, \"replicates\": {}, \"max_seeds\": {}, \"log\": {}}}",
+        s ? ", " : "", q(st.parameter), j(st.lo), j(st.hi), q(st.match), j(st.tolerance),
+        st.max_runs, st.replicates, st.max_seeds, st.log_space ? "true" : "false");
+  }
+  o += "],\n  \"levels\": [\n";
+  for (size_t k = 0; k < r.levels.size(); ++k) {
+    const LevelResult& L = r.levels[k];
+    o += fmt::format(
+        "    {{\"G\": {}, \"target_g_per_s\": {}, \"sweep_rate_g_per_s\": {}, \"sweep_aor_deg\": "
+        "{}, "
+        "\"f_adh\": {}, \"f_adh_unc\": {}, \"F_N\": {}, \"F_unc_N\": {}, \"F_real_bead_N\": {}, "
+        "\"eq5_F_N\": {}, \"validation_rate_g_per_s\": {}, \"validation_aor_deg\": {}, "
+        "\"coarse_grain\": {}",
+        j(L.G), j(L.target), j(L.sweep_rate), j(L.sweep_aor), j(L.f_adh), j(L.f_unc), j(L.F),
+        j(L.F_unc), j(L.F_real), j(L.eq5_F), j(L.val_rate), j(L.val_aor), j(L.coarse_grain));
+    o += ", \"stages\": [";
+    for (size_t s = 0; s < L.stages.size(); ++s) {
+      const StageLevel& S = L.stages[s];
+      o += fmt::format(
+          "{}{{\"status\": {}, \"x\": {}, \"x_unc\": {}, \"rate\": {}, \"rate_sem\": {}, "
+          "\"runs\": {}, \"message\": {}}}",
+          s ? ", " : "", q(finder_status_name(S.finder.status)), j(S.finder.x), j(S.finder.x_unc),
+          j(S.rate), j(S.rate_sem), S.finder.runs, q(S.finder.message));
+    }
+    o += fmt::format("]}}{}\n", k + 1 < r.levels.size() ? "," : "");
+  }
+  o += "  ],\n";
+  o += fmt::format(
+      "  \"centrifuge\": {{\"run\": {}, \"level\": {}, \"radius_m\": {}, "
+      "\"uniform_rate_g_per_s\": {}, \"centrifuge_rate_g_per_s\": {}, "
+      "\"rate_difference_percent\": {}, \"uniform_aor_deg\": {}, "
+      "\"centrifuge_aor_deg\": {}, \"note\": {}}},\n",
+      r.has_centrifuge ? "true" : "false", j(r.cf_level), j(r.cf_radius), j(r.cf_uniform_rate),
+      j(r.cf_centrifuge_rate),
+      j(100.0 * (r.cf_centrifuge_rate - r.cf_uniform_rate) / r.cf_uniform_rate),
+      j(r.cf_uniform_aor), j(r.cf_centrifuge_aor), q(r.cf_message));
+  o += "  \"reductions\": [";
+  for (size_t k = 0; k < d.reductions.size(); ++k) o += (k ? ", " : "") + q(d.reductions[k]);
+  o += "],\n";
+  o += fmt::format("  \"runs\": {}, \"runs_made\": {}, \"runs_reused\": {}, \"runs_failed\": {},\n",
+                   r.runs.size(), r.runs_made, r.runs_reused, r.runs_failed);
+  o += fmt::format("  \"workers\": {}, \"ranks\": {},\n  \"wall_seconds\": {}\n}}\n", r.workers,
+                   r.ranks, j(r.wall_seconds));
+  return o;
+}
+
+// Find a python3 with matplotlib and draw the figures.
+ReportFiles draw(const std::string& out) {
+  ReportFiles rf;
+  const std::string script = out + "/plot_study.py";
+  write(script, plot_script_text());
+  const char* env = std::getenv("SANDGLASS_PYTHON");
+  std::vector<std::string> pythons;
+  if (env && *env) {  // only this one
+    pythons.push_back(env);
+  } else {
+    pythons.push_back("/usr/bin/python3");
+    pythons.push_back("python3");
+  }
+  auto quote = [](const std::string& s) {
+    std::string o = "'";
+    for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return o + "'";
+  };
+  for (const std::string& py : pythons) {
+    if (py.find('/') != std::string::npos && !fs::exists(py)) continue;
+    const std::string cmd = quote(py) + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) continue;
+    const std::string run =
+        quote(py) + " " + quote(script) + " " + quote(out) + " 2>" + quote(out + "/plot_study.log");
+    if (std::system(run.c_str()) == 0) {
+      rf.figures = true;
+      return rf;
+    }
+    rf.figure_message = "the plotting script failed (see " + out + "/plot_study.log)";
+    return rf;
+  }
+  rf.figure_message =
+      "no python3 with matplotlib found (install python3-matplotlib, or set SANDGLASS_PYTHON); "
+      "the numbers are in levels.csv and study.json";
+  return rf;
+}
+
+std::string img(const std::string& out, const char* file, const char* alt) {
+  const std::string path = out + "/" + file;
+  if (!fs::exists(path)) return fmt::format("<p class=\"missing\">figure {} not drawn</p>", file);
+  return fmt::format(
+      "<figure><img src=\"data:image/png;base64,{}\" alt=\"{}\"><figcaption>{}"
+      "</figcaption></figure>",
+      base64(read_bytes(path)), alt, alt);
+}
+
+std::string row(std::initializer_list<std::string> cells, bool head = false) {
+  std::string o = "<tr>";
+  for (const std::string& c : cells) o += (head ? "<th>" : "<td>") + c + (head ? "</th>" : "</td>");
+  return o + "</tr>\n";
+}
+
+std::string html(const StudyResults& r, const std::string& out, const ReportFiles& rf) {
+  const StudyDef& d = r.def;
+  const LineFit& f = r.force_fit;
+  const double cg3 = std::pow(cg_of(r), 3.0);
+  std::string o = R"(<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>)" +
+                  h(d.name) + R"(</title>
+<style>
+body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:1em 0;font-size:0.9em}
+td,th{border:1px solid #bbb;padding:3px 7px;text-align:right}
+th{background:#eee} td.l,th.l{text-align:left}
+figure{display:inline-block;margin:0.5em;width:46%;vertical-align:top}
+figure img{width:100%} figcaption{font-size:0.85em;color:#555}
+.missing,.failed{color:#a00} code{background:#f4f4f4;padding:0 3px}
+</style></head><body>
+)";
+  o += "<h1>" + h(d.name) + "</h1>\n";
+  o += fmt::format(
+      "<p>sandglass {} &middot; {} levels &middot; {} runs ({} made now, {} reused, {} "
+      "failed) &middot; wall time {:.1f} s on {} worker(s) x {} rank(s)</p>\n",
+      h(r.version), r.levels.size(), r.runs.size(), r.runs_made, r.runs_reused, r.runs_failed,
+      r.wall_seconds, r.workers, r.ranks);
+  o += "<h2>Results beside the paper</h2>\n<table>\n";
+  o += row({"quantity", "this study", "paper", "meaning"}, true);
+  auto fmtv = [](double v, int dig = 4) {
+    return std::isfinite(v) ? fmt::format("{:.{}g}", v, dig) : std::string("&ndash;");
+  };
+  o += row({"alpha (g/s)", fmtv(r.cal_law.ok ? r.cal_law.alpha : NAN), "15.41",
+            "Eq. 3 fitted to the calibrated rates"});
+  o += row({"beta (-)", fmtv(r.cal_law.ok ? r.cal_law.beta : NAN), "0.0836",
+            "Eq. 3 exponent beyond 1/2"});
+  o += row({"alpha, uncalibrated (g/s)", fmtv(r.sweep_law.ok ? r.sweep_law.alpha : NAN), "",
+            "Eq. 3 fitted to the sweep (case's adhesion)"});
+  o += row({"beta, uncalibrated", fmtv(r.sweep_law.ok ? r.sweep_law.beta : NAN), "", ""});
+  o += row({"alpha, fitted-law validation (g/s)", fmtv(r.val_law.ok ? r.val_law.alpha : NAN), "",
+            "Eq. 3 fitted to the validation runs"});
+  o += row({"beta, fitted-law validation", fmtv(r.val_law.ok ? r.val_law.beta : NAN), "", ""});
+  o += row({"a (uN)", fmtv(f.ok ? f.a * 1e6 : NAN), "7.31", "Eq. 4 slope, simulated pair"});
+  o += row({"b (uN)", fmtv(f.ok ? f.b * 1e6 : NAN), "0.09", "Eq. 4 intercept"});
+  o += row({"R^2", fmtv(f.ok ? f.r2 : NAN), "0.980", "of the Eq. 4 fit"});
+  o += row({"a, real 222 um bead (uN)", fmtv(f.ok ? f.a / cg3 * 1e6 : NAN), "",
+            "same f_adh (same adhesion/weight ratio), F / k^3"});
+  o += row({"b, real 222 um bead (uN)", fmtv(f.ok ? f.b / cg3 * 1e6 : NAN), "", ""});
+  o += "</table>\n";
+  o += "<p>Pair that F refers to: " + h(pair_text(r)) +
+       ". F = f_adh G g0 min(m1, m2) (Eq. 1 with the local gravity G g0).</p>\n";
+  if (d.target_scale != 1.0)
+    o += fmt::format("<p>Target rates are the paper's law times {:.4g}: {}.</p>\n", d.target_scale,
+                     h(d.target_scale_reason));
+  o += "<h2>Figures</h2>\n";
+  if (!rf.figures)
+    o += "<p class=\"missing\">Figures not drawn: " + h(rf.figure_message) + "</p>\n";
+  o += img(out, "fig_rate.png",
+           "Mass flow rate against G: target law, uncalibrated sweep, calibrated per level, and "
+           "the validation with the fitted law F = aG + b");
+  o += img(out, "fig_aor.png", "Angle of repose against G (sweep, calibrated, validation)");
+  o += img(out, "fig_force.png",
+           "Calibrated adhesive force F against G with the fit F = aG + b and its R^2, beside the "
+           "paper's line");
+  o += img(out, "fig_fadh.png",
+           "Calibrated adhesion coefficient f_adh against G, with the search range");
+  o += "<h2>Per level</h2>\n<table>\n";
+  o += row({"G", "target v_m (g/s)", "sweep v_m (g/s)", "sweep AoR (deg)", "calibration", "f_adh",
+            "calibrated v_m (g/s)", "F (uN)", "Eq. 5 F (uN)", "validation v_m (g/s)",
+            "validation AoR (deg)"},
+           true);
+  for (const LevelResult& L : r.levels) {
+    const StageLevel* S = r.force_stage >= 0 ? &L.stages[r.force_stage] : nullptr;
+    const std::string st = S ? finder_status_name(S->finder.status) : "none";
+    const std::string stc = S ? "<span title=\"" + h(S->finder.message) + "\"" +
+                                    (S->finder.status == FinderStatus::unreachable ||
+                                             S->finder.status == FinderStatus::failed
+                                         ? " class=failed"
+                                         : "") +
+                                    ">" + st + " (" + std::to_string(S->finder.runs) +
+                                    " runs)</span>"
+                              : st;
+    o += row(
+        {fmtv(L.G), fmtv(L.target),
+         fmtv(L.sweep_rate) + (L.sweep_rate_sd > 0 ? " &plusmn; " + fmtv(L.sweep_rate_sd, 2) : ""),
+         fmtv(L.sweep_aor), stc,
+         fmtv(L.f_adh) +
+             (std::isfinite(L.f_unc) && L.f_unc > 0 ? " &plusmn; " + fmtv(L.f_unc, 2) : ""),
+         S ? fmtv(S->rate) : "", fmtv(L.F * 1e6), fmtv(L.eq5_F * 1e6), fmtv(L.val_rate),
+         fmtv(L.val_aor)});
+  }
+  o += "</table>\n";
+  for (const LevelResult& L : r.levels)
+    for (size_t s = 0; s < L.stages.size(); ++s)
+      if (!L.stages[s].finder.message.empty())
+        o += fmt::format("<p>G = {}, stage {} ({}): {}</p>\n", fmtv(L.G), s,
+                         h(d.stages[s].parameter), h(L.stages[s].finder.message));
+  if (r.has_centrifuge) {
+    o += "<h2>Uniform gravity against the centrifuge frame</h2>\n<table>\n";
+    o += row({"", "uniform", "centrifuge", "difference"}, true);
+    o += row(
+        {"v_m (g/s)", fmtv(r.cf_uniform_rate), fmtv(r.cf_centrifuge_rate),
+         fmtv(100.0 * (r.cf_centrifuge_rate - r.cf_uniform_rate) / r.cf_uniform_rate, 3) + " %"});
+    o += row({"AoR (deg)", fmtv(r.cf_uniform_aor), fmtv(r.cf_centrifuge_aor),
+              fmtv(r.cf_centrifuge_aor - r.cf_uniform_aor, 3) + " deg"});
+    o += "</table>\n";
+    o += fmt::format("<p>G = {} at the particle's mean position, centrifuge radius {} m; {}.</p>\n",
+                     fmtv(r.cf_level), fmtv(r.cf_radius), h(r.cf_message));
+  }
+  o += "<h2>Inputs, assumptions and reductions</h2>\n<ul>\n";
+  o += "<li>Study file: <code>" + h(d.file) + "</code>; scenario case: <code>" +
+       h(d.case_path.empty() ? "built-in" : d.case_path) + "</code></li>\n";
+  for (const Override& s : d.set)
+    o += "<li>every run: <code>--set " + h(s.path + "=" + s.value) + "</code></li>\n";
+  o += fmt::format("<li>levels: {}</li>\n", [&] {
+    std::string s;
+    for (double G : d.levels) s += (s.empty() ? "" : ", ") + fmtv(G) + " G";
+    return s;
+  }());
+  if (d.rate_points.empty())
+    o += fmt::format("<li>target: v_m = {} G^({} + 0.5) g/s (paper's Eq. 3) x {}</li>\n",
+                     fmtv(d.alpha), fmtv(d.beta), fmtv(d.target_scale));
+  else
+    o += "<li>target: measured points (G, v_m, uncertainty) of the study file</li>\n";
+  for (size_t s = 0; s < d.stages.size(); ++s) {
+    const CalibrationStage& st = d.stages[s];
+    o += fmt::format(
+        "<li>calibration stage {}: <code>{}</code> in [{}, {}] ({} space) to match "
+        "<code>{}</code> within {} % of the target; at most {} runs per level, {} "
+        "seeds at an accepted value, {} at any value. Illinois false position; a "
+        "value within the noise is replicated before it moves the bracket; the "
+        "uncertainty of f_adh is the standard error of the matched rate over the "
+        "local slope.</li>\n",
+        s, h(st.parameter), fmtv(st.lo), fmtv(st.hi), st.log_space ? "log" : "linear", h(st.match),
+        fmtv(100.0 * st.tolerance), st.max_runs, st.replicates, st.max_seeds);
+  }
+  o += "<li>validation: every level once with <code>adhesion: {model: linear_gravity, a, b, "
+       "reference_mass: m_min}</code> (F = (a G + b) min(m1, m2) / m_min, the same force as the "
+       "calibrated constant model gives every pair when f_adh follows the fit); no per-level "
+       "tuning</li>\n";
+  for (const std::string& s : d.reductions) o += "<li>" + h(s) + "</li>\n";
+  o += "</ul>\n<h2>Every run</h2>\n<table>\n";
+  o += row({"phase", "G", "seed", "parameter", "key", "status", "v_m (g/s)", "AoR (deg)",
+            "particles", "wall (s)", "message"},
+           true);
+  for (const RunRecord& rr : r.runs) {
+    const RunResult& x = rr.result;
+    o += row({rr.phase, fmtv(rr.G), std::to_string(rr.seed), fmtv(rr.param),
+              "<code>" + h(x.key) + "</code>",
+              x.ok() ? x.status : "<span class=failed>" + h(x.status) + "</span>",
+              fmtv(x.get(d.rate_key).value_or(NAN)), fmtv(x.get(d.aor_key).value_or(NAN)),
+              fmtv(x.get("n_particles").value_or(NAN), 7), fmtv(x.wall_seconds, 3),
+              h(x.message) + (x.reused ? " (reused)" : "")});
+  }
+  o += "</table>\n<p>Raw data: <code>results.csv</code>, <code>levels.csv</code>, "
+       "<code>study.json</code>; each run's case and outputs in <code>runs/KEY/</code>.</p>\n";
+  o += R"(<script>
+window.addEventListener('load', function () {
+  var imgs = document.images, ok = 0;
+  for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
+  document.body.setAttribute('data-images', ok + '/' + imgs.length);
+  document.body.setAttribute('data-tables', String(document.getElementsByTagName('table').length));
+  document.body.setAttribute('data-ready', 'yes');
+});
+</script>
+</body></html>
+)";
+  return o;
+}
+
+}  // namespace
+
+const char* plot_script_text() {
+  return kPlotStudyPy;
+}
+
+std::string base64(const std::string& s) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string o;
+  o.reserve((s.size() + 2) / 3 * 4);
+  size_t k = 0;
+  for (; k + 2 < s.size(); k += 3) {
+    const unsigned v = (static_cast<unsigned char>(s[k]) << 16) |
+                       (static_cast<unsigned char>(s[k + 1]) << 8) |
+                       static_cast<unsigned char>(s[k + 2]);
+    o += t[(v >> 18) & 63];
+    o += t[(v >> 12) & 63];
+    o += t[(v >> 6) & 63];
+    o += t[v & 63];
+  }
+  if (k + 1 == s.size()) {
+    const unsigned v = static_cast<unsigned char>(s[k]) << 16;
+    o += t[(v >> 18) & 63];
+    o += t[(v >> 12) & 63];
+    o += "==";
+  } else if (k + 2 == s.size()) {
+    const unsigned v =
+        (static_cast<unsigned char>(s[k]) << 16) | (static_cast<unsigned char>(s[k + 1]) << 8);
+    o += t[(v >> 18) & 63];
+    o += t[(v >> 12) & 63];
+    o += t[(v >> 6) & 63];
+    o += '=';
+  }
+  return o;
+}
+
+ReportFiles write_report(const StudyResults& r, const std::string& out, bool figures) {
+  fs::create_directories(out);
+  write(out + "/results.csv", results_csv(r));
+  write(out + "/levels.csv", levels_csv(r));
+  write(out + "/study.json", study_json(r));
+  ReportFiles rf;
+  if (figures)
+    rf = draw(out);
+  else
+    rf.figure_message = "figures not requested";
+  write(out + "/report.html", html(r, out, rf));
+  return rf;
+}
+
+std::string summary_text(const StudyResults& r, const std::string& out) {
+  const LineFit& f = r.force_fit;
+  auto v = [](double x, int d = 4) {
+    return std::isfinite(x) ? fmt::format("{:.{}g}", x, d) : std::string("-");
+  };
+  std::string o = fmt::format("\n{}\n", r.def.name);
+  o += fmt::format("  {:>6} {:>9} {:>9} {:>8} {:>12} {:>10} {:>9} {:>9}\n", "G", "target", "sweep",
+                   "AoR", "calibration", "f_adh", "F (uN)", "valid.");
+  for (const LevelResult& L : r.levels) {
+    const std::string st =
+        r.force_stage >= 0 ? finder_status_name(L.stages[r.force_stage].finder.status) : "-";
+    o += fmt::format("  {:>6} {:>9} {:>9} {:>8} {:>12} {:>10} {:>9} {:>9}\n", v(L.G), v(L.target),
+                     v(L.sweep_rate), v(L.sweep_aor, 3), st, v(L.f_adh, 3), v(L.F * 1e6, 3),
+                     v(L.val_rate));
+  }
+  o += fmt::format("  rates in g/s; AoR in deg. F for {}\n", pair_text(r));
+  o += fmt::format("  Eq. 3 (calibrated): alpha = {} g/s, beta = {}   (paper 15.41 g/s, 0.0836)\n",
+                   v(r.cal_law.ok ? r.cal_law.alpha : NAN), v(r.cal_law.ok ? r.cal_law.beta : NAN));
+  o += fmt::format(
+      "  Eq. 3 (uncalibrated): alpha = {} g/s, beta = {};  (fitted law): alpha = {} "
+      "g/s, beta = {}\n",
+      v(r.sweep_law.ok ? r.sweep_law.alpha : NAN), v(r.sweep_law.ok ? r.sweep_law.beta : NAN),
+      v(r.val_law.ok ? r.val_law.alpha : NAN), v(r.val_law.ok ? r.val_law.beta : NAN));
+  o += fmt::format("  Eq. 4: a = {} uN, b = {} uN, R^2 = {}   (paper 7.31 uN, 0.09 uN, 0.980)\n",
+                   v(f.ok ? f.a * 1e6 : NAN), v(f.ok ? f.b * 1e6 : NAN), v(f.ok ? f.r2 : NAN));
+  if (r.has_centrifuge)
+    o += fmt::format("  centrifuge at {} G, r = {} m: v_m {} g/s against {} g/s uniform ({} %)\n",
+                     v(r.cf_level), v(r.cf_radius), v(r.cf_centrifuge_rate), v(r.cf_uniform_rate),
+                     v(100.0 * (r.cf_centrifuge_rate - r.cf_uniform_rate) / r.cf_uniform_rate, 3));
+  o += fmt::format("  {} runs ({} made, {} reused, {} failed), wall time {:.1f} s\n", r.runs.size(),
+                   r.runs_made, r.runs_reused, r.runs_failed, r.wall_seconds);
+  o += fmt::format("  report: {}/report.html\n", out);
+  return o;
+}
+
+}  // namespace sg::study

@@ -1,0 +1,30 @@
+#pragma once
+// Outputs of a study in OUT: results.csv (every run), levels.csv (per level), study.json (every
+// number; keys include alpha, beta, a, b, r2), fig_*.png (drawn by scripts/plot_study.py, which
+// is compiled in and written to OUT/plot_study.py), and report.html, self-contained (figures as
+// base64 data URIs). io-like: writes, never runs physics.
+#include <string>
+
+#include "sandglass/study/study.hpp"
+
+namespace sg::study {
+
+struct ReportFiles {
+  bool figures = false;        // the PNGs were drawn
+  std::string figure_message;  // why not, when not
+};
+
+// Write every output; returns whether the figures could be drawn (python3 + matplotlib).
+// figures = false leaves the PNGs out (tests of the numbers).
+ReportFiles write_report(const StudyResults& r, const std::string& out_dir, bool figures = true);
+
+// The plain-text summary printed at the end of a study.
+std::string summary_text(const StudyResults& r, const std::string& out_dir);
+
+// Base64 of bytes (RFC 4648, with padding).
+std::string base64(const std::string& bytes);
+
+// The plotting script's text (scripts/plot_study.py, compiled in).
+const char* plot_script_text();
+
+}  // namespace sg::study

@@ -1,0 +1,378 @@
+#include "sandglass/study/study.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "sandglass/version.hpp"
+
+namespace sg::study {
+namespace {
+
+std::string num(double v) {
+  return fmt::format("{:.6g}", v);
+}
+
+double nan() {
+  return std::nan("");
+}
+
+struct Stats {
+  double mean = nan(), sd = 0.0;
+  int n = 0;
+};
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  std::vector<double> ok;
+  for (double x : v)
+    if (std::isfinite(x)) ok.push_back(x);
+  s.n = static_cast<int>(ok.size());
+  if (ok.empty()) return s;
+  double sum = 0.0;
+  for (double x : ok) sum += x;
+  s.mean = sum / s.n;
+  if (s.n > 1) {
+    double ss = 0.0;
+    for (double x : ok) ss += (x - s.mean) * (x - s.mean);
+    s.sd = std::sqrt(ss / (s.n - 1));
+  }
+  return s;
+}
+
+class Study {
+ public:
+  Study(const StudyDef& d, Executor& e) : d_(d), ex_(e) {
+    r_.def = d;
+    for (double G : d.levels) {
+      LevelResult L;
+      L.G = G;
+      L.target = d.target_rate(G);
+      L.target_unc = d.target_rate_uncertainty(G);
+      L.stages.resize(d.stages.size());
+      r_.levels.push_back(L);
+    }
+    for (size_t s = 0; s < d.stages.size(); ++s)
+      if (r_.force_stage < 0 && !adhesion_block_of(d.stages[s].parameter).empty())
+        r_.force_stage = static_cast<int>(s);
+  }
+
+  StudyResults run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    ex_.set_expected_total(expected_runs(d_));
+    sweep();
+    for (size_t s = 0; s < d_.stages.size(); ++s) calibrate(static_cast<int>(s));
+    forces();
+    validate();
+    centrifuge();
+    r_.sweep_law = law([](const LevelResult& L) { return L.sweep_rate; });
+    r_.cal_law = law([&](const LevelResult& L) {
+      return r_.force_stage >= 0 && L.calibrated ? L.stages[r_.force_stage].rate : nan();
+    });
+    r_.val_law = law([](const LevelResult& L) { return L.val_rate; });
+    r_.version = software_version();
+    r_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r_.runs_made = ex_.runs_made();
+    r_.runs_reused = ex_.runs_reused();
+    for (const RunRecord& rr : r_.runs)
+      if (!rr.result.ok()) ++r_.runs_failed;
+    return r_;
+  }
+
+ private:
+  std::vector<Override> level_sets(double G, int seed) const {
+    return {{d_.level_key, num(G)}, {d_.seed_key, std::to_string(d_.seed + seed)}};
+  }
+
+  // the calibrated values of the stages before `stage` at level k
+  std::vector<Override> previous(size_t k, int stage) const {
+    std::vector<Override> o;
+    for (int s = 0; s < stage; ++s) {
+      const FinderResult& f = r_.levels[k].stages[s].finder;
+      if (f.status == FinderStatus::converged || f.status == FinderStatus::max_runs)
+        o.push_back({d_.stages[s].parameter, num(f.x)});
+    }
+    return o;
+  }
+
+  std::vector<RunResult> run_batch(std::vector<RunRecord>& recs,
+                                   const std::vector<RunRequest>& reqs) {
+    std::vector<RunResult> res = ex_.execute(reqs);
+    for (size_t i = 0; i < res.size(); ++i) {
+      recs[i].result = res[i];
+      r_.runs.push_back(recs[i]);
+    }
+    return res;
+  }
+
+  void sweep() {
+    std::vector<RunRequest> reqs;
+    std::vector<RunRecord> recs;
+    for (const LevelResult& L : r_.levels)
+      for (int s = 0; s < d_.sweep_seeds; ++s) {
+        reqs.push_back({level_sets(L.G, s), fmt::format("sweep G={} seed {}", num(L.G), s)});
+        recs.push_back({"sweep", L.G, s, -1, nan(), {}});
+      }
+    const auto res = run_batch(recs, reqs);
+    size_t i = 0;
+    for (LevelResult& L : r_.levels) {
+      std::vector<double> rate, aor;
+      for (int s = 0; s < d_.sweep_seeds; ++s, ++i) {
+        rate.push_back(res[i].get(d_.rate_key).value_or(nan()));
+        aor.push_back(res[i].get(d_.aor_key).value_or(nan()));
+        if (auto cg = res[i].get("coarse_grain")) L.coarse_grain = *cg;
+      }
+      const Stats a = stats(rate), b = stats(aor);
+      L.sweep_rate = a.mean;
+      L.sweep_rate_sd = a.sd;
+      L.sweep_aor = b.mean;
+      L.sweep_aor_sd = b.sd;
+    }
+  }
+
+  double stage_target(const CalibrationStage& st, const LevelResult& L) const {
+    if (st.match == d_.rate_key) return L.target;
+    for (const TargetPoint& p : d_.aor_points)
+      if (st.match == d_.aor_key && std::fabs(p.g - L.G) <= 1e-9) return p.value;
+    return nan();
+  }
+
+  void calibrate(int s) {
+    const CalibrationStage& st = d_.stages[s];
+    std::vector<RootFinder> finders;
+    std::vector<bool> active;
+    for (LevelResult& L : r_.levels) {
+      FinderConfig c;
+      c.target = stage_target(st, L);
+      c.tolerance = st.tolerance * std::fabs(c.target);
+      c.x_lo = st.lo;
+      c.x_hi = st.hi;
+      c.log_space = st.log_space;
+      c.max_runs = st.max_runs;
+      c.replicates = st.replicates;
+      c.max_seeds = st.max_seeds;
+      finders.emplace_back(c);
+      active.push_back(std::isfinite(c.target));
+      if (!active.back()) {
+        L.stages[s].finder.status = FinderStatus::failed;
+        L.stages[s].finder.message = "no target at this level";
+      }
+    }
+    for (;;) {
+      std::vector<RunRequest> reqs;
+      std::vector<RunRecord> recs;
+      std::vector<std::pair<size_t, FinderRequest>> who;
+      for (size_t k = 0; k < finders.size(); ++k) {
+        if (!active[k]) continue;
+        for (const FinderRequest& q : finders[k].requests()) {
+          std::vector<Override> sets = level_sets(r_.levels[k].G, q.seed);
+          const auto prev = previous(k, s);
+          sets.insert(sets.end(), prev.begin(), prev.end());
+          sets.push_back({st.parameter, num(q.x)});
+          reqs.push_back({sets, fmt::format("cal G={} {}={} seed {}", num(r_.levels[k].G),
+                                            short_name(st.parameter), num(q.x), q.seed)});
+          recs.push_back({"calibration", r_.levels[k].G, q.seed, s, q.x, {}});
+          who.emplace_back(k, q);
+        }
+      }
+      if (reqs.empty()) break;
+      const auto res = run_batch(recs, reqs);
+      for (size_t i = 0; i < res.size(); ++i) {
+        const auto v = res[i].ok() ? res[i].get(st.match) : std::nullopt;
+        finders[who[i].first].add(who[i].second, v,
+                                  res[i].ok() ? "no " + st.match + " in its summary"
+                                              : res[i].message + " (run " + res[i].key + ")");
+      }
+    }
+    // interpolated roots have no run at x: confirm them with one run (seed 0)
+    std::vector<RunRequest> reqs;
+    std::vector<RunRecord> recs;
+    std::vector<size_t> which;
+    for (size_t k = 0; k < finders.size(); ++k) {
+      StageLevel& SL = r_.levels[k].stages[s];
+      if (!active[k]) continue;
+      SL.finder = finders[k].result();
+      SL.points = finders[k].points();
+      SL.rate = SL.finder.value;
+      SL.rate_sem = SL.finder.value_sem;
+      const bool found =
+          SL.finder.status == FinderStatus::converged || SL.finder.status == FinderStatus::max_runs;
+      if (found && !std::isfinite(SL.finder.value)) {
+        std::vector<Override> sets = level_sets(r_.levels[k].G, 0);
+        const auto prev = previous(k, s);
+        sets.insert(sets.end(), prev.begin(), prev.end());
+        sets.push_back({st.parameter, num(SL.finder.x)});
+        reqs.push_back({sets, fmt::format("confirm G={} {}={}", num(r_.levels[k].G),
+                                          short_name(st.parameter), num(SL.finder.x))});
+        recs.push_back({"confirm", r_.levels[k].G, 0, s, SL.finder.x, {}});
+        which.push_back(k);
+      }
+    }
+    if (!reqs.empty()) {
+      const auto res = run_batch(recs, reqs);
+      for (size_t i = 0; i < res.size(); ++i)
+        r_.levels[which[i]].stages[s].rate = res[i].get(st.match).value_or(nan());
+    }
+    // the AoR at the calibrated value: from the run(s) at x
+    for (size_t k = 0; k < r_.levels.size(); ++k) {
+      std::vector<double> aor;
+      for (const RunRecord& rr : r_.runs)
+        if ((rr.phase == "calibration" || rr.phase == "confirm") && rr.stage == s &&
+            rr.G == r_.levels[k].G && rr.param == r_.levels[k].stages[s].finder.x)
+          aor.push_back(rr.result.get(d_.aor_key).value_or(nan()));
+      if (s == r_.force_stage) r_.levels[k].cal_aor = stats(aor).mean;
+    }
+  }
+
+  static std::string short_name(const std::string& path) {
+    const size_t dot = path.rfind('.');
+    return dot == std::string::npos ? path : path.substr(dot + 1);
+  }
+
+  void forces() {
+    if (r_.force_stage < 0) return;
+    std::vector<double> G, F;
+    for (LevelResult& L : r_.levels) {
+      const FinderResult& f = L.stages[r_.force_stage].finder;
+      L.m_min = sphere_mass(d_.density, d_.diameter * L.coarse_grain);
+      L.calibrated = f.status == FinderStatus::converged || f.status == FinderStatus::max_runs;
+      if (!L.calibrated) {
+        L.f_adh = L.f_unc = L.F = L.F_unc = L.F_real = nan();
+        continue;
+      }
+      L.f_adh = f.x;
+      L.f_unc = f.x_unc;
+      L.F = f.x * L.G * kG0 * L.m_min;
+      L.F_unc = f.x_unc * L.G * kG0 * L.m_min;
+      L.F_real = f.x * L.G * kG0 * sphere_mass(d_.density, d_.diameter);
+      G.push_back(L.G);
+      F.push_back(L.F);
+    }
+    r_.force_fit = fit_line(G, F);
+    // Eq. 5 with the fitted a, the target law's alpha (scaled) and beta and the calibrated rate:
+    // equals a G where the calibrated rate meets the law exactly
+    for (LevelResult& L : r_.levels) {
+      const double v = L.stages[r_.force_stage].rate;
+      L.eq5_F = L.calibrated && r_.force_fit.ok && std::isfinite(v)
+                    ? eq5_force(r_.force_fit.a, d_.alpha * d_.target_scale, d_.beta, v, L.G)
+                    : nan();
+    }
+  }
+
+  template <class Get>
+  PowerFit law(Get get) const {
+    std::vector<double> G, v;
+    for (const LevelResult& L : r_.levels) {
+      const double x = get(L);
+      if (std::isfinite(x) && x > 0.0) {
+        G.push_back(L.G);
+        v.push_back(x);
+      }
+    }
+    return fit_power_law(G, v);
+  }
+
+  // the sets that put the fitted law into a run
+  std::vector<Override> law_sets() const {
+    const std::string block = adhesion_block_of(d_.stages[r_.force_stage].parameter);
+    // reference mass: the pair F refers to, so the constant model's f G g0 min(m1, m2) and the
+    // law give the same force for every pair (the law scales with min(m1, m2) / m_ref)
+    const double m_ref = r_.levels.empty() ? 0.0 : r_.levels.front().m_min;
+    return {{block, linear_gravity_value(r_.force_fit.a, r_.force_fit.b, m_ref)}};
+  }
+
+  void validate() {
+    for (LevelResult& L : r_.levels) L.val_rate = L.val_aor = nan();
+    if (!d_.validation || r_.force_stage < 0 || !r_.force_fit.ok) return;
+    std::vector<RunRequest> reqs;
+    std::vector<RunRecord> recs;
+    for (const LevelResult& L : r_.levels) {
+      std::vector<Override> sets = level_sets(L.G, 0);
+      const auto law = law_sets();
+      sets.insert(sets.end(), law.begin(), law.end());
+      reqs.push_back({sets, fmt::format("validation G={}", num(L.G))});
+      recs.push_back({"validation", L.G, 0, -1, nan(), {}});
+    }
+    const auto res = run_batch(recs, reqs);
+    for (size_t k = 0; k < res.size(); ++k) {
+      r_.levels[k].val_rate = res[k].get(d_.rate_key).value_or(nan());
+      r_.levels[k].val_aor = res[k].get(d_.aor_key).value_or(nan());
+    }
+  }
+
+  void centrifuge() {
+    if (!d_.centrifuge) return;
+    r_.has_centrifuge = true;
+    r_.cf_level = d_.centrifuge_level;
+    r_.cf_radius = d_.centrifuge_radius;
+    std::vector<Override> base = level_sets(d_.centrifuge_level, 0);
+    std::string what = "the case's own adhesion";
+    if (d_.validation && r_.force_stage >= 0 && r_.force_fit.ok) {
+      const auto law = law_sets();
+      base.insert(base.end(), law.begin(), law.end());
+      what = "the fitted linear_gravity law";
+    }
+    std::vector<Override> cf = base;
+    cf.push_back({d_.mode_key, "centrifuge"});
+    cf.push_back({d_.radius_key, num(d_.centrifuge_radius)});
+    std::vector<RunRecord> recs{{"centrifuge", d_.centrifuge_level, 0, -1, nan(), {}},
+                                {"centrifuge", d_.centrifuge_level, 0, -1, nan(), {}}};
+    const auto res =
+        run_batch(recs, {{base, fmt::format("uniform G={}", num(d_.centrifuge_level))},
+                         {cf, fmt::format("centrifuge G={} r={}", num(d_.centrifuge_level),
+                                          num(d_.centrifuge_radius))}});
+    r_.runs[r_.runs.size() - 2].phase = "uniform";
+    r_.cf_uniform_rate = res[0].get(d_.rate_key).value_or(nan());
+    r_.cf_centrifuge_rate = res[1].get(d_.rate_key).value_or(nan());
+    r_.cf_uniform_aor = res[0].get(d_.aor_key).value_or(nan());
+    r_.cf_centrifuge_aor = res[1].get(d_.aor_key).value_or(nan());
+    r_.cf_message = fmt::format("both with {}, seed {}", what, d_.seed);
+    if (!res[0].ok()) r_.cf_message += "; uniform run failed: " + res[0].message;
+    if (!res[1].ok()) r_.cf_message += "; centrifuge run failed: " + res[1].message;
+  }
+
+  const StudyDef& d_;
+  Executor& ex_;
+  StudyResults r_;
+};
+
+}  // namespace
+
+std::string software_version() {
+  return kVersion;
+}
+
+double sphere_mass(double density, double diameter) {
+  return density * std::numbers::pi / 6.0 * diameter * diameter * diameter;
+}
+
+std::string adhesion_block_of(const std::string& parameter) {
+  const std::string tail = ".adhesion.fraction";
+  if (parameter.size() > tail.size() &&
+      parameter.compare(parameter.size() - tail.size(), tail.size(), tail) == 0)
+    return parameter.substr(0, parameter.size() - std::string(".fraction").size());
+  return "";
+}
+
+std::string linear_gravity_value(double a, double b, double reference_mass) {
+  std::string v = fmt::format("{{model: linear_gravity, a: {:.9g}, b: {:.9g}", a, b);
+  if (reference_mass > 0.0) v += fmt::format(", reference_mass: {:.9g}", reference_mass);
+  return v + "}";
+}
+
+int expected_runs(const StudyDef& d) {
+  const int L = static_cast<int>(d.levels.size());
+  int n = L * d.sweep_seeds;
+  for (const CalibrationStage& s : d.stages) n += L * std::min(s.max_runs, 6);
+  if (d.validation) n += L;
+  if (d.centrifuge) n += 1;
+  return n;
+}
+
+StudyResults run_study(const StudyDef& def, Executor& exec) {
+  return Study(def, exec).run();
+}
+
+}  // namespace sg::study

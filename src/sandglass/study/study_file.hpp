@@ -1,0 +1,76 @@
+#pragma once
+// A study file (YAML): which scenario case to run, at which gravity levels, against which
+// targets, and which parameters to calibrate. Format in docs/study.md. Every unknown key and every
+// bad value throws InputError naming the file, line and key, like the case parser.
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sg::study {
+
+// One `--set PATH=VALUE` override (VALUE is YAML text).
+struct Override {
+  std::string path, value;
+};
+
+struct TargetPoint {
+  double g = 0.0, value = 0.0, uncertainty = 0.0;
+};
+
+struct CalibrationStage {
+  std::string parameter = "interactions[0].adhesion.fraction";  // --set path
+  double lo = 0.015, hi = 1.0;                                  // allowed range
+  std::string match = "mass_flow_rate_g_per_s";                 // summary key to match
+  double tolerance = 0.05;                                      // relative to the target
+  int max_runs = 8;    // runs per level, replicates included
+  int replicates = 2;  // seeds at an accepted value
+  int max_seeds = 3;   // seeds at any one value
+  bool log_space = true;
+};
+
+struct StudyDef {
+  std::string file;      // as given, for messages ("<built-in default study>" when none)
+  std::string base_dir;  // folder that `case` is relative to
+  std::string name = "Gravity dependency of adhesion (hourglass)";
+  std::string case_path;  // scenario case file; empty: the built-in hourglass study case
+  std::vector<Override> set;
+  std::vector<double> levels{0.063, 0.17, 0.38, 0.50, 0.75, 1.0};
+  std::string level_key = "scenario.g_level";
+  std::string seed_key = "scenario.seed";
+  int seed = 1;
+  int sweep_seeds = 1;
+  // targets: the law v = alpha G^(beta + 0.5) (g/s), or measured points
+  double alpha = 15.41, beta = 0.0836;
+  std::vector<TargetPoint> rate_points;  // non-empty: used instead of the law
+  std::vector<TargetPoint> aor_points;   // measured angles of repose (deg), for the figure
+  double target_scale = 1.0;             // every target rate times this (reduced geometry)
+  std::string target_scale_reason;
+  std::vector<CalibrationStage> stages{CalibrationStage{}};
+  std::string rate_key = "mass_flow_rate_g_per_s";
+  std::string aor_key = "angle_of_repose_deg";
+  // the pair F refers to: F = f_adh G g0 min(m1, m2), the smallest bead at the simulated size
+  double density = 3827.0;     // kg/m^3
+  double diameter = 222.0e-6;  // smallest real bead (m); times the run's coarse_grain
+  bool validation = true;
+  bool centrifuge = true;
+  double centrifuge_level = 0.38;
+  double centrifuge_radius = 0.5;  // m
+  std::string mode_key = "scenario.gravity_mode";
+  std::string radius_key = "scenario.radius";
+  std::vector<std::string> reductions;  // stated in the report
+
+  // Target rate at level G (g/s), scaled; NaN when measured points do not cover G.
+  double target_rate(double G) const;
+  double target_rate_uncertainty(double G) const;
+};
+
+StudyDef load_study_file(const std::string& path);
+StudyDef load_study_text(const std::string& text, const std::string& name,
+                         const std::string& base_dir);
+
+// The built-in default study (examples/study/study.yaml) and its case (examples/study/
+// hourglass.yaml), compiled in.
+const std::string& default_study_text();
+const std::string& default_study_case_text();
+
+}  // namespace sg::study

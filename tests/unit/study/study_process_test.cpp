@@ -1,0 +1,215 @@
+// `sandglass study` as a user runs it, with child processes, on a fake engine
+// (support/fake_engine.cpp: the synthetic hourglass instead of DEM, so a study takes a second):
+// resume after kill -9 (same results, finished runs not repeated), a failed level, the MPI split
+// (same results as one process), and the report in a headless browser.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int count_lines(const std::string& p) {
+  std::ifstream in(p);
+  std::string l;
+  int n = 0;
+  while (std::getline(in, l)) ++n;
+  return n;
+}
+
+struct Fixture {
+  std::string dir;
+  Fixture(const std::string& name) {
+    dir = testing::TempDir() + "/study_proc_" + name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir + "/case.yaml") << "scenario: {type: fake}\n";
+    std::ofstream(dir + "/study.yaml")
+        << "name: fake study\ncase: case.yaml\nlevels: [0.17, 0.5, 1.0]\n"
+           "calibration:\n  - {tolerance: 0.01, max_runs: 8, replicates: 1}\n"
+           "centrifuge: {level: 0.5, radius: 0.4 m}\n";
+  }
+  // the shell command of a study into out (env first)
+  std::string cmd(const std::string& out, const std::string& env, const std::string& prefix = "",
+                  int workers = 2) const {
+    return env + " SANDGLASS_PYTHON=/nonexistent FAKE_ENGINE_LOG=" + out + ".log " + prefix +
+           " " SANDGLASS_CLI " study " + dir + "/study.yaml --out " + out + " --engine " +
+           FAKE_ENGINE + " --workers " + std::to_string(workers) + " --quiet > " + out +
+           ".stdout 2> " + out + ".stderr";
+  }
+};
+
+// the numbers of study.json that must agree between two studies of the same inputs
+std::string numbers(const std::string& out) {
+  const std::string j = slurp(out + "/study.json");
+  std::string s;
+  for (const char* k : {"alpha", "beta", "a", "b", "r2", "alpha_validation", "beta_validation"}) {
+    std::smatch m;
+    if (std::regex_search(j, m, std::regex(std::string("\"") + k + "\": ([^,\\n]+)")))
+      s += std::string(k) + "=" + m[1].str() + " ";
+  }
+  return s;
+}
+
+TEST(StudyProcess, RunsAndReusesEveryFinishedRun) {
+  Fixture fx("reuse");
+  const std::string out = fx.dir + "/a";
+  ASSERT_EQ(std::system(fx.cmd(out, "").c_str()), 0) << slurp(out + ".stderr");
+  const int runs = count_lines(out + ".log");
+  EXPECT_GT(runs, 8);
+  const std::string first = numbers(out);
+  EXPECT_NE(first.find("a="), std::string::npos) << first;
+  EXPECT_NE(slurp(out + ".stdout").find("Eq. 4: a ="), std::string::npos);
+  // figures fail soft without python: a clear message, the report without images
+  EXPECT_NE(slurp(out + ".stderr").find("figures not drawn"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out + "/report.html"));
+  // again: nothing is run, the numbers are the same
+  ASSERT_EQ(std::system(fx.cmd(out, "").c_str()), 0);
+  EXPECT_EQ(count_lines(out + ".log"), runs);
+  EXPECT_EQ(numbers(out), first);
+  // every run directory holds its case and summary
+  int dirs = 0;
+  for (const auto& e : fs::directory_iterator(out + "/runs")) {
+    EXPECT_TRUE(fs::exists(e.path() / "case.yaml"));
+    EXPECT_TRUE(fs::exists(e.path() / "summary.json"));
+    ++dirs;
+  }
+  EXPECT_EQ(dirs, runs);  // one directory per distinct run: nothing ran twice
+}
+
+TEST(StudyProcess, ResumesAfterKill9LosingNothingFinished) {
+  Fixture fx("kill");
+  const std::string clean = fx.dir + "/clean", cut = fx.dir + "/cut";
+  ASSERT_EQ(std::system(fx.cmd(clean, "").c_str()), 0) << slurp(clean + ".stderr");
+  const int clean_runs = count_lines(clean + ".log");
+  // start a slow study (80 ms per run), kill -9 it mid-way
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec env " + fx.cmd(cut, "FAKE_ENGINE_SLEEP_MS=80")).c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // kill it once a few runs have started (polling the engine's log), well before the end
+  for (int k = 0; k < 400 && count_lines(cut + ".log") < 4; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // children see their parent die
+  const int before = count_lines(cut + ".log");
+  ASSERT_GT(before, 0);
+  ASSERT_LT(before, clean_runs) << "the study finished before it was killed";
+  int finished = 0;
+  for (const auto& e : fs::directory_iterator(cut + "/runs"))
+    if (slurp((e.path() / "summary.json").string()).find("completed") != std::string::npos)
+      ++finished;
+  // resume
+  ASSERT_EQ(std::system(fx.cmd(cut, "").c_str()), 0) << slurp(cut + ".stderr");
+  EXPECT_EQ(numbers(cut), numbers(clean));
+  // finished runs were not repeated: only the (at most 2) runs in flight at the kill ran again
+  const int total = count_lines(cut + ".log");
+  EXPECT_LE(total, clean_runs + 2);
+  EXPECT_EQ(total - before, clean_runs - finished);
+}
+
+TEST(StudyProcess, AFailedLevelIsReportedAndTheStudyGoesOn) {
+  Fixture fx("fail");
+  const std::string out = fx.dir + "/f";
+  ASSERT_EQ(std::system(fx.cmd(out, "FAKE_ENGINE_FAIL_G=0.17").c_str()), 0)
+      << slurp(out + ".stderr");
+  const std::string html = slurp(out + "/report.html");
+  EXPECT_NE(html.find("fake overlap guard"), std::string::npos);
+  EXPECT_NE(slurp(out + "/levels.csv").find("failed"), std::string::npos);
+  // the other two levels still give a fit
+  EXPECT_NE(numbers(out).find("a="), std::string::npos);
+}
+
+TEST(StudyProcess, BadSetInTheStudyFileIsAnInputError) {
+  Fixture fx("bad");
+  std::ofstream(fx.dir + "/study.yaml") << "case: case.yaml\nset: {bad.key: 1}\n";
+  const std::string out = fx.dir + "/b";
+  const int rc = std::system(fx.cmd(out, "").c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_NE(slurp(out + ".stderr").find("bad"), std::string::npos);
+}
+
+TEST(StudyProcess, MpiRanksShareTheRunsAndAgreeWithOneProcess) {
+#ifndef SANDGLASS_TEST_MPI
+  GTEST_SKIP() << "built without MPI (install libopenmpi-dev and reconfigure)";
+#else
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  Fixture fx("mpi");
+  const std::string one = fx.dir + "/one", two = fx.dir + "/two";
+  ASSERT_EQ(std::system(fx.cmd(one, "", "", 1).c_str()), 0) << slurp(one + ".stderr");
+  const std::string mpirun =
+      "mpirun -n 2 --allow-run-as-root --oversubscribe --mca btl self,tcp -x FAKE_ENGINE_LOG "
+      "-x SANDGLASS_PYTHON";
+  ASSERT_EQ(std::system(fx.cmd(two, "", mpirun, 1).c_str()), 0) << slurp(two + ".stderr");
+  EXPECT_EQ(numbers(two), numbers(one));
+  EXPECT_NE(numbers(one).find("a="), std::string::npos);
+  const std::string log = slurp(two + ".log");
+  EXPECT_NE(log.find(" 0\n"), std::string::npos) << log;            // runs made by rank 0
+  EXPECT_NE(log.find(" 1\n"), std::string::npos) << log;            // and by rank 1
+  EXPECT_EQ(count_lines(two + ".log"), count_lines(one + ".log"));  // no run made twice
+#endif
+}
+
+TEST(StudyProcess, ReportOpensInAHeadlessBrowserWithEveryFigure) {
+  const char* browsers[] = {"/usr/bin/chromium", "/usr/bin/chromium-browser",
+                            "/usr/bin/google-chrome"};
+  std::string browser;
+  for (const char* b : browsers)
+    if (fs::exists(b)) browser = b;
+  if (browser.empty()) GTEST_SKIP() << "no chromium (apt-get install chromium)";
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no python3-matplotlib";
+  Fixture fx("browser");
+  const std::string out = fx.dir + "/r";
+  std::string c = fx.cmd(out, "");
+  c = std::regex_replace(c, std::regex("SANDGLASS_PYTHON=/nonexistent"),
+                         "SANDGLASS_PYTHON=/usr/bin/python3");
+  ASSERT_EQ(std::system(c.c_str()), 0) << slurp(out + ".stderr");
+  for (const char* f : {"fig_rate.png", "fig_aor.png", "fig_force.png", "fig_fadh.png"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  const std::string profile = fx.dir + "/chromium-profile";
+  fs::create_directories(profile);
+  const std::string cmd =
+      "timeout 60 " + browser +
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--user-data-dir=" +
+      profile +
+      " --enable-logging=stderr --v=0 --virtual-time-budget=5000 "
+      "--dump-dom file://" +
+      fs::absolute(out + "/report.html").string() + " > " + out + ".dom 2> " + out + ".console";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(out + ".console");
+  const std::string dom = slurp(out + ".dom");
+  EXPECT_NE(dom.find("data-ready=\"yes\""), std::string::npos) << dom.substr(0, 400);
+  EXPECT_NE(dom.find("data-images=\"4/4\""), std::string::npos);  // all 4 decoded
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-tables=\"(\\d+)\"")));
+  EXPECT_GE(std::stoi(m[1]), 4);  // results, per level, centrifuge, every run
+  const std::string console = slurp(out + ".console");
+  EXPECT_EQ(console.find("CONSOLE"), std::string::npos) << console;  // no console message
+  EXPECT_EQ(console.find("Uncaught"), std::string::npos) << console;
+}
+
+}  // namespace

@@ -1,0 +1,223 @@
+// The whole study (sweep, calibration, fits, validation, centrifuge comparison, report) against
+// a synthetic hourglass whose answer is known: the paper's a, b, alpha and beta.
+#include "sandglass/study/study.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/study/report.hpp"
+#include "support/synthetic_hourglass.hpp"
+
+namespace sg::study {
+namespace {
+
+// Executes requests in process with the synthetic hourglass; the sets carry G, seed, the
+// adhesion fraction or a linear_gravity law, the gravity mode.
+class SyntheticExecutor : public Executor {
+ public:
+  explicit SyntheticExecutor(test::SyntheticHourglass s) : s_(s) {}
+  std::vector<RunResult> execute(const std::vector<RunRequest>& batch) override {
+    std::vector<RunResult> out;
+    for (const RunRequest& q : batch) {
+      double G = 1.0, f = 0.015, la = NAN, lb = NAN, mref = 0.0;
+      int seed = 1;
+      bool centrifuge = false;
+      std::string id;
+      for (const Override& o : q.sets) {
+        id += o.path + "=" + o.value + ";";
+        if (o.path == "scenario.g_level") G = std::stod(o.value);
+        if (o.path == "scenario.seed") seed = std::stoi(o.value);
+        if (o.path == "interactions[0].adhesion.fraction") f = std::stod(o.value);
+        if (o.path == "scenario.gravity_mode") centrifuge = o.value == "centrifuge";
+        if (o.path == "interactions[0].adhesion") {
+          std::smatch m;
+          if (std::regex_search(o.value, m, std::regex(R"(a: ([^,}]+))"))) la = std::stod(m[1]);
+          if (std::regex_search(o.value, m, std::regex(R"(b: ([^,}]+))"))) lb = std::stod(m[1]);
+          if (std::regex_search(o.value, m, std::regex(R"(reference_mass: ([^,}]+))")))
+            mref = std::stod(m[1]);
+        }
+      }
+      RunResult r;
+      r.key = run_key(id);
+      r.status = "completed";
+      if (fail_at > 0 && std::fabs(G - fail_at) < 1e-12) {
+        r.status = "failed";
+        r.message = "synthetic failure";
+      }
+      const double v =
+          std::isfinite(la) ? s_.rate_linear(G, la, lb, mref, seed) : s_.rate(G, f, seed);
+      r.values["mass_flow_rate_g_per_s"] = v * (centrifuge ? 0.97 : 1.0);
+      r.values["angle_of_repose_deg"] = 24.0 + 2.0 * G;
+      r.values["coarse_grain"] = s_.coarse_grain;
+      ++runs_;
+      out.push_back(r);
+    }
+    return out;
+  }
+  int runs_made() const override { return runs_; }
+  double fail_at = 0.0;
+
+ private:
+  test::SyntheticHourglass s_;
+  int runs_ = 0;
+};
+
+StudyDef tight_study() {
+  StudyDef d = load_study_text(
+      "calibration:\n  - {tolerance: 0.002, max_runs: 12, replicates: 1}\n"
+      "centrifuge: {level: 0.38, radius: 0.5 m}\n",
+      "test.yaml", ".");
+  return d;
+}
+
+TEST(Study, RecoversThePapersLawsFromTheSyntheticHourglass) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  const StudyResults r = run_study(tight_study(), ex);
+  ASSERT_EQ(r.levels.size(), 6u);
+  for (const LevelResult& L : r.levels) {
+    EXPECT_TRUE(L.calibrated) << L.G << ": " << L.stages[0].finder.message;
+    // |v/target - 1| <= 0.2 % -> |ln f/f*| <= ln(1.002)/0.3 = 0.67 %
+    EXPECT_NEAR(L.f_adh / s.f_star(L.G), 1.0, 0.0067) << "G = " << L.G;
+  }
+  ASSERT_TRUE(r.force_fit.ok);
+  // forces within 0.67 % each: a within that of 7.31 uN, b within 0.67 % of the largest force
+  EXPECT_NEAR(r.force_fit.a, 7.31e-6, 0.0067 * 7.4e-6);
+  EXPECT_NEAR(r.force_fit.b, 0.09e-6, 0.0067 * 7.4e-6);
+  EXPECT_GT(r.force_fit.r2, 0.999);
+  ASSERT_TRUE(r.cal_law.ok);
+  EXPECT_NEAR(r.cal_law.alpha, 15.41, 15.41 * 0.004);
+  EXPECT_NEAR(r.cal_law.beta, 0.0836, 0.004);
+  // validation with the fitted law, no per-level tuning, lands on the target within the
+  // calibration tolerance and the fit's residual (forces within 0.67 %: rates within 0.2 % x 2)
+  for (const LevelResult& L : r.levels) EXPECT_NEAR(L.val_rate / L.target, 1.0, 0.006);
+  // uncalibrated sweep (f = 0.015) is much faster than the law
+  for (const LevelResult& L : r.levels) EXPECT_GT(L.sweep_rate, 1.5 * L.target);
+  EXPECT_TRUE(r.has_centrifuge);
+  EXPECT_NEAR(r.cf_centrifuge_rate / r.cf_uniform_rate, 0.97, 1e-12);
+}
+
+TEST(Study, RunsNothingTwice) {
+  // the lower end of the calibration range is the case's own fraction, the sweep's run
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  const StudyResults r = run_study(tight_study(), ex);
+  std::set<std::string> keys;
+  for (const RunRecord& rr : r.runs) keys.insert(rr.result.key);
+  // requests repeat (sweep = calibration's lower end; validation at 0.38 = the uniform run of
+  // the centrifuge comparison) and a caching executor runs each key once
+  EXPECT_LT(keys.size(), r.runs.size());
+}
+
+TEST(Study, UnreachableAndFailedLevelsAreReportedAndDoNotStopTheStudy) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  ex.fail_at = 0.17;
+  StudyDef d = tight_study();
+  d.stages[0].hi = 0.1;  // f* is 0.16..0.19: unreachable everywhere but where it fails
+  const StudyResults r = run_study(d, ex);
+  for (const LevelResult& L : r.levels) {
+    const FinderStatus st = L.stages[0].finder.status;
+    if (L.G == 0.17) {
+      EXPECT_EQ(st, FinderStatus::failed);
+      EXPECT_NE(L.stages[0].finder.message.find("synthetic failure"), std::string::npos);
+    } else {
+      EXPECT_EQ(st, FinderStatus::unreachable) << L.stages[0].finder.message;
+    }
+  }
+  EXPECT_FALSE(r.force_fit.ok);
+  EXPECT_GT(r.runs_failed, 0);
+  // the report is still written, and says so
+  const std::string out = testing::TempDir() + "/study_unreachable";
+  std::filesystem::remove_all(out);
+  write_report(r, out, false);
+  std::ifstream in(out + "/report.html");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("not reachable in the range"), std::string::npos);
+  EXPECT_NE(ss.str().find("synthetic failure"), std::string::npos);
+}
+
+TEST(Study, ReportFilesHoldTheNumbers) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  const StudyResults r = run_study(tight_study(), ex);
+  const std::string out = testing::TempDir() + "/study_report";
+  std::filesystem::remove_all(out);
+  write_report(r, out, false);
+  for (const char* f : {"results.csv", "levels.csv", "study.json", "report.html"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  std::ifstream in(out + "/study.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string j = ss.str();
+  for (const char* k : {"\"alpha\":", "\"beta\":", "\"a\":", "\"b\":", "\"r2\":"})
+    EXPECT_NE(j.find(k), std::string::npos) << k;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(j, m, std::regex(R"("a": ([0-9.eE+-]+))")));
+  EXPECT_NEAR(std::stod(m[1]), r.force_fit.a, 1e-9 * r.force_fit.a);
+}
+
+TEST(StudyFile, DefaultsAreThePapers) {
+  const StudyDef d = load_study_text("", "x.yaml", ".");
+  EXPECT_EQ(d.levels, (std::vector<double>{0.063, 0.17, 0.38, 0.50, 0.75, 1.0}));
+  EXPECT_DOUBLE_EQ(d.alpha, 15.41);
+  EXPECT_DOUBLE_EQ(d.beta, 0.0836);
+  ASSERT_EQ(d.stages.size(), 1u);
+  EXPECT_EQ(d.stages[0].parameter, "interactions[0].adhesion.fraction");
+  EXPECT_EQ(d.stages[0].match, "mass_flow_rate_g_per_s");
+  EXPECT_GE(d.stages[0].hi, 0.2);
+  EXPECT_NEAR(d.target_rate(1.0), 15.41, 1e-12);
+}
+
+TEST(StudyFile, BadKeysNameFileLineAndKey) {
+  auto err = [](const std::string& text) {
+    try {
+      load_study_text(text, "s.yaml", ".");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(err("levels: [0.1]\nlevelz: 3\n").find("s.yaml:2: key 'levelz': unknown key"),
+            std::string::npos);
+  EXPECT_NE(err("calibration:\n  - {range: [1, 0.5]}\n").find("calibration[0].range"),
+            std::string::npos);
+  EXPECT_NE(err("levels: [0.1, -1]\n").find("'levels'"), std::string::npos);
+  EXPECT_NE(err("targets:\n  law: {alpha: 1}\n  points: [[1, 2, 3]]\n").find("targets.points"),
+            std::string::npos);
+  EXPECT_NE(err("calibration:\n  - {tolerance: 5}\n").find("calibration[0].tolerance"),
+            std::string::npos);
+  EXPECT_NE(err("set: {\"a b\": 1}\n").find("set.a b"), std::string::npos);
+}
+
+TEST(StudyFile, MeasuredPointsReplaceTheLaw) {
+  const StudyDef d = load_study_text(
+      "levels: [0.5, 1.0]\ntargets:\n  points: [[0.5, 9.0, 0.4], {g: 1.0, value: 15.0}]\n"
+      "  scale: 0.5\n  scale_reason: thinner slab\nset: {scenario.mass: 1 g}\n",
+      "m.yaml", ".");
+  EXPECT_DOUBLE_EQ(d.target_rate(0.5), 4.5);
+  EXPECT_DOUBLE_EQ(d.target_rate_uncertainty(0.5), 0.2);
+  EXPECT_DOUBLE_EQ(d.target_rate(1.0), 7.5);
+  EXPECT_TRUE(std::isnan(d.target_rate(0.3)));
+  ASSERT_EQ(d.set.size(), 1u);
+  EXPECT_EQ(d.set[0].path, "scenario.mass");
+  EXPECT_EQ(d.set[0].value, "1 g");
+}
+
+TEST(StudyReport, Base64OfKnownStrings) {
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+}
+
+}  // namespace
+}  // namespace sg::study
