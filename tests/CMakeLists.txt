@@ -34,6 +34,7 @@ sandglass_test(physics_friction_tests physics
 )
 sandglass_test(physics_adhesion_tests physics
   physics/adhesion_test.cpp
+  physics/linear_gravity_adhesion_test.cpp
 )
 add_dependencies(unit_tests sandglass-cli)
 sandglass_test(motion_tests unit
@@ -73,3 +74,6 @@ if(SANDGLASS_MPI_FOUND)
   target_compile_definitions(study_process_tests PRIVATE SANDGLASS_TEST_MPI=1)
 endif()
 add_dependencies(study_process_tests sandglass-cli fake_engine)
+sandglass_test(study_browser_tests long unit/study/study_browser_test.cpp)
+target_compile_definitions(study_browser_tests PRIVATE FAKE_ENGINE="$<TARGET_FILE:fake_engine>")
+add_dependencies(study_browser_tests sandglass-cli fake_engine)

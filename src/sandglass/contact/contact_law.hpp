@@ -22,11 +22,13 @@ struct PairParams {
   double mu_r = 0.0;   // rolling resistance coefficient (-)
   double eta_r = 0.3;  // Type C viscous damping ratio (-)
   AdhesionModel adhesion = AdhesionModel::none;
-  double f_adh = 0.0;        // adhesion force over weight (-)
-  double delta_adh = 0.0;    // largest gap with adhesion (m)
-  double g_adh = 0.0;        // g of Eq. (1) (m/s^2)
-  int g_adh_local = 0;       // 1: g is the local artificial gravity at the contact (centrifuge)
-  double restitution = 1.0;  // input e, kept for reports
+  double f_adh = 0.0;      // adhesion force over weight (-)
+  double delta_adh = 0.0;  // largest gap with adhesion (m)
+  double g_adh = 0.0;      // g of Eq. (1) (m/s^2)
+  int g_adh_local = 0;     // 1: g is the local artificial gravity at the contact (centrifuge)
+  double a_adh = 0.0, b_adh = 0.0;  // linear_gravity: F = a G + b (N)
+  double m_ref_adh = 0.0;           // linear_gravity reference mass (kg); 0: none
+  double restitution = 1.0;         // input e, kept for reports
 };
 
 // Geometry and kinematics of one contact, built by the caller.
@@ -79,6 +81,9 @@ SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactIn
   double F_adh = 0.0;
   if (p.adhesion == AdhesionModel::constant)
     F_adh = adhesion_constant(p.f_adh, c.g_adh, c.m_min, p.delta_adh, c.delta);
+  else if (p.adhesion == AdhesionModel::linear_gravity)
+    F_adh = adhesion_linear_gravity(p.a_adh, p.b_adh, p.m_ref_adh, c.g_adh, c.m_min, p.delta_adh,
+                                    c.delta);
   const double e_before = h.e_spring;
   if (c.delta <= 0.0) {
     h = ContactHistory{};

@@ -526,13 +526,17 @@ Energies energies(const Model& model, const State& state) {
     // adhesion potential of one contact with overlap delta and normal n (the law's force is
     // constant over delta >= -delta_adh, so its potential is linear there)
     const auto adhesion = [&](double delta, Vec3 n) {
-      if (pp.adhesion != contact::AdhesionModel::constant || delta < -pp.delta_adh) return 0.0;
+      if (pp.adhesion == contact::AdhesionModel::none || delta < -pp.delta_adh) return 0.0;
       const double m_min = j >= 0 ? std::min(p.mass[i], p.mass[j]) : p.mass[i];
       const double g = pp.g_adh_local ? motion::artificial_gravity_magnitude(
                                             model.frame, state.time,
                                             p.x[i] - (p.radius[i] - 0.5 * delta) * n, g_lab)
                                       : pp.g_adh;
-      return -pp.f_adh * g * m_min * (delta + pp.delta_adh);
+      const double F = pp.adhesion == contact::AdhesionModel::constant
+                           ? pp.f_adh * g * m_min
+                           : contact::adhesion_linear_gravity(pp.a_adh, pp.b_adh, pp.m_ref_adh, g,
+                                                              m_min, pp.delta_adh, delta);
+      return -F * (delta + pp.delta_adh);
     };
     double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
     Vec3 n;

@@ -89,12 +89,33 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
     }
     if (const YAML::Node a = it["adhesion"]; a.IsDefined()) {
       const std::string ap = path + ".adhesion";
-      rd.check_keys(a, ap, {"model", "fraction", "distance", "gravity"});
+      rd.check_keys(a, ap,
+                    {"model", "fraction", "distance", "gravity", "a", "b", "reference_mass"});
       d.adhesion = rd.choice<contact::AdhesionModel>(
           a, ap, "model", "adhesion model",
-          {{"none", contact::AdhesionModel::none}, {"constant", contact::AdhesionModel::constant}});
+          {{"none", contact::AdhesionModel::none},
+           {"constant", contact::AdhesionModel::constant},
+           {"linear_gravity", contact::AdhesionModel::linear_gravity}});
       if (d.adhesion == contact::AdhesionModel::none && a.size() > 1)
         rd.fail(a, ap, "model none takes no other keys");
+      if (d.adhesion == contact::AdhesionModel::linear_gravity) {
+        // F = a G + b (N), G the local gravity in g0 (docs/case-format.md)
+        for (const char* key : {"fraction", "gravity"})
+          if (a[key].IsDefined())
+            rd.fail(a[key], ap + "." + key,
+                    "not a key of model linear_gravity (a, b, distance, reference_mass)");
+        d.adhesion_a = rd.number(a, ap, "a", Dim::force);
+        d.adhesion_b = rd.number_or(a, ap, "b", Dim::force, 0.0);
+        d.adhesion_reference_mass = rd.number_or(a, ap, "reference_mass", Dim::mass, 0.0);
+        require(rd, d.adhesion_reference_mass >= 0.0, a["reference_mass"], ap + ".reference_mass",
+                "must be >= 0");
+        d.adhesion_distance = rd.number_or(a, ap, "distance", Dim::length, 1.0e-8);
+        require(rd, d.adhesion_distance >= 0.0, a["distance"], ap + ".distance", "must be >= 0");
+      } else {
+        for (const char* key : {"a", "b", "reference_mass"})
+          if (a[key].IsDefined())
+            rd.fail(a[key], ap + "." + key, "only model linear_gravity takes this key");
+      }
       if (d.adhesion == contact::AdhesionModel::constant) {
         d.adhesion_fraction = rd.number(a, ap, "fraction", Dim::none);
         require(rd, d.adhesion_fraction >= 0.0, a["fraction"], ap + ".fraction", "must be >= 0");

@@ -32,6 +32,9 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
     p.eta_r = d.rolling_damping;
     p.adhesion = d.adhesion;
     p.f_adh = d.adhesion_fraction;
+    p.a_adh = d.adhesion_a;
+    p.b_adh = d.adhesion_b;
+    p.m_ref_adh = d.adhesion_reference_mass;
     p.delta_adh = d.adhesion == contact::AdhesionModel::none ? 0.0 : d.adhesion_distance;
     p.g_adh = d.adhesion_gravity_earth ? kEarthGravity : norm(model.gravity);
     // in a centrifuge, `case` means the local centrifugal plus lab gravity at the contact

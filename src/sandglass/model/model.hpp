@@ -33,6 +33,8 @@ struct InteractionDef {
   double adhesion_fraction = 0.0;
   double adhesion_distance = 0.0;
   bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
+  double adhesion_a = 0.0, adhesion_b = 0.0;  // linear_gravity (N)
+  double adhesion_reference_mass = 0.0;       // linear_gravity (kg); 0: none
 };
 
 constexpr double kEarthGravity = 9.80665;  // m/s^2

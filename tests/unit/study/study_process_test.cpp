@@ -172,44 +172,4 @@ TEST(StudyProcess, MpiRanksShareTheRunsAndAgreeWithOneProcess) {
 #endif
 }
 
-TEST(StudyProcess, ReportOpensInAHeadlessBrowserWithEveryFigure) {
-  const char* browsers[] = {"/usr/bin/chromium", "/usr/bin/chromium-browser",
-                            "/usr/bin/google-chrome"};
-  std::string browser;
-  for (const char* b : browsers)
-    if (fs::exists(b)) browser = b;
-  if (browser.empty()) GTEST_SKIP() << "no chromium (apt-get install chromium)";
-  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "no python3-matplotlib";
-  Fixture fx("browser");
-  const std::string out = fx.dir + "/r";
-  std::string c = fx.cmd(out, "");
-  c = std::regex_replace(c, std::regex("SANDGLASS_PYTHON=/nonexistent"),
-                         "SANDGLASS_PYTHON=/usr/bin/python3");
-  ASSERT_EQ(std::system(c.c_str()), 0) << slurp(out + ".stderr");
-  for (const char* f : {"fig_rate.png", "fig_aor.png", "fig_force.png", "fig_fadh.png"})
-    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
-  const std::string profile = fx.dir + "/chromium-profile";
-  fs::create_directories(profile);
-  const std::string cmd =
-      "timeout 60 " + browser +
-      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-      "--disable-background-networking --disable-component-update --disable-sync "
-      "--user-data-dir=" +
-      profile +
-      " --enable-logging=stderr --v=0 --virtual-time-budget=5000 "
-      "--dump-dom file://" +
-      fs::absolute(out + "/report.html").string() + " > " + out + ".dom 2> " + out + ".console";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(out + ".console");
-  const std::string dom = slurp(out + ".dom");
-  EXPECT_NE(dom.find("data-ready=\"yes\""), std::string::npos) << dom.substr(0, 400);
-  EXPECT_NE(dom.find("data-images=\"4/4\""), std::string::npos);  // all 4 decoded
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-tables=\"(\\d+)\"")));
-  EXPECT_GE(std::stoi(m[1]), 4);  // results, per level, centrifuge, every run
-  const std::string console = slurp(out + ".console");
-  EXPECT_EQ(console.find("CONSOLE"), std::string::npos) << console;  // no console message
-  EXPECT_EQ(console.find("Uncaught"), std::string::npos) << console;
-}
-
 }  // namespace
