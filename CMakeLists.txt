@@ -45,12 +45,6 @@ if(SANDGLASS_NATIVE)
   add_compile_options(-march=native)
 endif()
 
-# sqrt without the errno branch (the engine never reads errno): an inlined instruction
-add_compile_options(-fno-math-errno)
-if(SANDGLASS_NATIVE)
-  add_compile_options(-march=native)
-endif()
-
 add_library(sandglass_warnings INTERFACE)
 target_compile_options(sandglass_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${SANDGLASS_WERROR}>:-Werror>)
