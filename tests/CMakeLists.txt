@@ -64,3 +64,6 @@ sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
+sandglass_test(scenario_tests unit unit/scenario/overrides_test.cpp unit/scenario/fit_test.cpp
+  unit/scenario/scenario_test.cpp)
+add_dependencies(scenario_tests sandglass-cli)

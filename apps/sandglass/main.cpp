@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_file.hpp"
@@ -50,6 +51,18 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   CLI::App* check = app.add_subcommand("check", "Read and validate a case file, run nothing");
   check->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  CLI::App* expand =
+      app.add_subcommand("expand",
+                         "Print the complete plain case (YAML) that run would run: --set applied, "
+                         "scenario expanded");
+  expand->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  std::vector<std::string> sets;
+  for (CLI::App* sub : {run, check, expand})
+    sub->add_option("--set", sets,
+                    "Override a key: PATH=VALUE, PATH dotted with list indices "
+                    "(interactions[0].adhesion.fraction=0.5), VALUE as YAML; repeatable")
+        ->take_all()
+        ->allow_extra_args(false);
   std::string stl_dir = "walls_stl";
   CLI::App* walls = app.add_subcommand("export-walls", "Write each wall of a case as STL (t = 0)");
   walls->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
@@ -69,14 +82,20 @@ int main(int argc, char** argv) {
                    "its own directory)\n");
       return 2;
     }
+    std::vector<sg::Override> overrides;
+    for (const std::string& a : sets) overrides.push_back(sg::parse_override(a));
+    if (expand->parsed()) {
+      std::fputs(sg::expand_case_file(case_path, overrides).c_str(), stdout);
+      return 0;
+    }
     if (!resume_dir.empty()) {
       dir = resume_dir;
       std::fprintf(stderr, "sandglass: resuming the run in %s\n", dir.c_str());
-      s = sg::resume_run(resume_dir, case_path, options);
+      s = sg::resume_run(resume_dir, case_path, options, overrides);
     } else {
-      sg::Case c = case_path.empty()
-                       ? sg::load_case_text(sg::default_case_text(), "<built-in default case>", ".")
-                       : sg::load_case_file(case_path);
+      sg::Case c = case_path.empty() ? sg::load_case_text(sg::default_case_text(),
+                                                          "<built-in default case>", ".", overrides)
+                                     : sg::load_case_file(case_path, overrides);
       if (case_path.empty() && options.out_dir.empty()) options.out_dir = "out/default";
       if (walls->parsed()) {
         sg::write_walls_stl(c.model, c.state, stl_dir);

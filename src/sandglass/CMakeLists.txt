@@ -21,6 +21,7 @@ add_library(sandglass
   io/case_probes.cpp
   io/output.cpp
   io/checkpoint.cpp
+  io/overrides.cpp
   run/runner.cpp
   run/start_check.cpp
   wall/wall.cpp
@@ -35,7 +36,14 @@ add_library(sandglass
   geometry/hourglass.cpp
   insert/insert.cpp
   insert/pour.cpp
+  scenario/scenario.cpp
+  scenario/registry.cpp
+  scenario/fit.cpp
+  scenario/hourglass.cpp
 )
+# plotting scripts of the scenarios' analyses (run with python3 after a run)
+set_source_files_properties(scenario/scenario.cpp PROPERTIES COMPILE_DEFINITIONS
+                            SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 add_library(sandglass::sandglass ALIAS sandglass)
 target_compile_features(sandglass PUBLIC cxx_std_20)
 target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src

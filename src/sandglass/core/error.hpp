@@ -1,5 +1,6 @@
 #pragma once
 // Errors that reach the user. InputError names the file, line and key of a bad case-file entry;
+// (line 0: no line, e.g. a `--set PATH` override or a binary file; the message then omits it).
 // RunError carries a diagnosis of a run that had to stop.
 #include <stdexcept>
 #include <string>
@@ -9,7 +10,7 @@ namespace sg {
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, std::string key, std::string reason)
-      : std::runtime_error(file + ":" + std::to_string(line) + ": key '" + key + "': " + reason),
+      : std::runtime_error(message(file, line, key, reason)),
         file_(std::move(file)),
         line_(line),
         key_(std::move(key)),
@@ -20,6 +21,13 @@ class InputError : public std::runtime_error {
   const std::string& reason() const { return reason_; }
 
  private:
+  static std::string message(const std::string& file, int line, const std::string& key,
+                             const std::string& reason) {
+    std::string m = file;
+    if (line > 0) m.append(":").append(std::to_string(line));
+    m.append(": key '").append(key).append("': ").append(reason);
+    return m;
+  }
   std::string file_;
   int line_;
   std::string key_;

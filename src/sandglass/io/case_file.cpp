@@ -10,6 +10,7 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_sections.hpp"
 #include "sandglass/io/default_case.hpp"
+#include "sandglass/scenario/scenario.hpp"
 
 namespace sg {
 namespace {
@@ -29,9 +30,8 @@ CaseLines locate_sections(const YAML::Node& root) {
   return l;
 }
 
-Case parse(const YAML::Node& root, const std::string& file, const std::string& base_dir,
-           int64_t max_particles) {
-  Reader rd(file);
+Case parse(const Reader& rd, const YAML::Node& root, const std::string& file,
+           const std::string& base_dir, int64_t max_particles) {
   Case c;
   c.file = file;
   c.base_dir = base_dir;
@@ -40,7 +40,8 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   rd.check_keys(
       root, "",
       {"time", "gravity", "materials", "interactions", "particles", "fill", "walls", "output",
-       "domain", "neighbor", "guards", "checkpoint", "frame", "insert", "phases", "probes"});
+       "domain", "neighbor", "guards", "checkpoint", "frame", "insert", "phases", "probes",
+       "analysis"});
 
   read_materials(rd, root, model);
   model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
@@ -88,6 +89,8 @@ Case parse(const YAML::Node& root, const std::string& file, const std::string& b
   c.output.probes_csv = !c.probes.empty();
   for (probe::ProbeDef& d : c.probes)
     if (d.interval <= 0.0) d.interval = c.output.interval;
+  scenario::check_analysis(rd, root);
+  if (root["analysis"].IsDefined()) c.analysis = root["analysis"];
   c.lines = locate_sections(root);
   return c;
 }
@@ -100,22 +103,80 @@ YAML::Node load_yaml(const std::string& text, const std::string& name) {
   }
 }
 
+// The case tree after overrides and scenario expansion, with the reader that names their origin.
+struct Prepared {
+  YAML::Node root;
+  Reader rd;
+  bool changed = false;  // overrides or a scenario: the text to keep is the emitted tree
+};
+
+Prepared prepare(const std::string& text, const std::string& name,
+                 const std::vector<Override>& overrides) {
+  YAML::Node root = load_yaml(text, name);
+  std::vector<OverrideOrigin> origins;
+  if (!overrides.empty()) {
+    if (!is_map(root)) Reader(name).fail(root, "(top level)", "a case file is a mapping of keys");
+    origins = apply_overrides(root, overrides);
+  }
+  Prepared p{root, Reader(name, std::move(origins)), !overrides.empty()};
+  if (is_map(p.root) && p.root["scenario"].IsDefined()) {
+    scenario::expand_scenario(p.rd, p.root);
+    p.changed = true;
+  }
+  return p;
+}
+
 }  // namespace
 
+std::string emit_case_yaml(const YAML::Node& root) {
+  YAML::Emitter out;
+  out.SetIndent(2);
+  out << root;
+  std::string s = out.c_str();
+  if (s.empty() || s.back() != '\n') s += '\n';
+  return s;
+}
+
 Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
-                    int64_t max_particles) {
-  Case c = parse(load_yaml(text, name), name, base_dir, max_particles);
-  c.text = text;
+                    const std::vector<Override>& overrides, int64_t max_particles) {
+  Prepared p = prepare(text, name, overrides);
+  Case c = parse(p.rd, p.root, name, base_dir, max_particles);
+  c.text = p.changed ? emit_case_yaml(p.root) : text;
   return c;
 }
 
-Case load_case_file(const std::string& path) {
+Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
+                    int64_t max_particles) {
+  return load_case_text(text, name, base_dir, std::vector<Override>{}, max_particles);
+}
+
+namespace {
+std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "(file)", "cannot open the case file");
   std::stringstream ss;
   ss << in.rdbuf();
+  return ss.str();
+}
+std::string folder_of(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  return load_case_text(ss.str(), path, parent.empty() ? "." : parent.string());
+  return parent.empty() ? "." : parent.string();
+}
+}  // namespace
+
+Case load_case_file(const std::string& path, const std::vector<Override>& overrides) {
+  return load_case_text(read_text(path), path, folder_of(path), overrides);
+}
+
+std::string expand_case_text(const std::string& text, const std::string& name,
+                             const std::string& base_dir, const std::vector<Override>& overrides) {
+  Prepared p = prepare(text, name, overrides);
+  parse(p.rd, p.root, name, base_dir, kMaxParticles);  // every key checked as a run would
+  return emit_case_yaml(p.root);
+}
+
+std::string expand_case_file(const std::string& path, const std::vector<Override>& overrides) {
+  return expand_case_text(read_text(path), path, folder_of(path), overrides);
 }
 
 const std::string& default_case_text() {

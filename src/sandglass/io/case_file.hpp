@@ -2,9 +2,13 @@
 // Case files (YAML, SI units or "VALUE UNIT" strings) -> Model + initial State + output settings.
 // The format is documented in docs/case-format.md. Every unknown key and every bad value throws
 // InputError naming the file, line, key and reason.
+#include <yaml-cpp/yaml.h>
+
 #include <string>
+#include <vector>
 
 #include "sandglass/insert/insert.hpp"
+#include "sandglass/io/overrides.hpp"
 #include "sandglass/model/model.hpp"
 #include "sandglass/phase/phase.hpp"
 #include "sandglass/probe/probe.hpp"
@@ -38,16 +42,20 @@ struct Case {
   // optional cap (infinite when time.end is not given)
   std::vector<phase::PhaseDef> phases;
   std::vector<probe::ProbeDef> probes;  // -> probes.csv, every probe's interval
-  std::string text;                     // the YAML text, kept for checkpoints
+  // the YAML text, kept for checkpoints: the plain case as run (after --set overrides and
+  // scenario expansion; the file's own text if none)
+  std::string text;
   std::string file;                     // as given, for messages
   std::string base_dir;                 // folder that relative paths start from
   CaseLines lines;
   insert::Pours pours;                   // insert blocks placed during the run
   std::vector<insert::Placed> inserted;  // insert blocks placed at t = 0
+  YAML::Node analysis;  // the `analysis:` block (checked), undefined if none; run after the run
 };
 
-// Load a case from a file.
-Case load_case_file(const std::string& path);
+// Load a case from a file, with `--set PATH=VALUE` overrides applied before a `scenario:` block
+// is expanded (scenario/) and the case is parsed.
+Case load_case_file(const std::string& path, const std::vector<Override>& overrides = {});
 
 // Largest number of particles a case may create (fill blocks are refused beyond it).
 inline constexpr int64_t kMaxParticles = 50'000'000;
@@ -55,6 +63,19 @@ inline constexpr int64_t kMaxParticles = 50'000'000;
 // Load a case from YAML text; `name` is used in messages, `base_dir` for relative paths.
 Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
                     int64_t max_particles = kMaxParticles);
+Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
+                    const std::vector<Override>& overrides, int64_t max_particles = kMaxParticles);
+
+// The complete plain case (YAML text) that the case runs: overrides applied, scenario expanded,
+// every key checked as load_case_* does (without the start-overlap check of the run). A case
+// without scenario and overrides comes back normalised (same keys and values, comments dropped).
+std::string expand_case_text(const std::string& text, const std::string& name,
+                             const std::string& base_dir,
+                             const std::vector<Override>& overrides = {});
+std::string expand_case_file(const std::string& path, const std::vector<Override>& overrides = {});
+
+// The YAML text of a case tree (block style, flow style kept where the tree has it).
+std::string emit_case_yaml(const YAML::Node& root);
 
 // The built-in default case (examples/pour/pour.yaml, compiled in).
 const std::string& default_case_text();

@@ -9,9 +9,11 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/core/vec3.hpp"
+#include "sandglass/io/overrides.hpp"
 #include "sandglass/io/units.hpp"
 
 namespace sg::caseio {
@@ -30,10 +32,14 @@ inline bool is_scalar(const YAML::Node& n) {
 // Reads one YAML document with file/line/key context for every error.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  explicit Reader(std::string file, std::vector<OverrideOrigin> origins = {})
+      : file_(std::move(file)), origins_(std::move(origins)) {}
 
+  // An error at a node that came from a `--set PATH=VALUE` names that `--set` instead of a line.
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
                          const std::string& why) const {
+    if (const OverrideOrigin* o = override_origin(origins_, at))
+      throw InputError(o->label, 0, key, why);
     const int line = at.IsDefined() ? at.Mark().line + 1 : 0;
     throw InputError(file_, line, key, why);
   }
@@ -134,6 +140,7 @@ class Reader {
   }
 
   const std::string& file() const { return file_; }
+  const std::vector<OverrideOrigin>& origins() const { return origins_; }
 
   // A keyword from a fixed table (a sub-model, a profile): its value, or an error listing them.
   template <class E>
@@ -151,6 +158,7 @@ class Reader {
 
  private:
   std::string file_;
+  std::vector<OverrideOrigin> origins_;
 };
 
 // range checks with the rule in the message

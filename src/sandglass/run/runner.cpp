@@ -18,6 +18,7 @@
 #include "sandglass/io/checkpoint.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 #include "sandglass/run/start_check.hpp"
+#include "sandglass/scenario/scenario.hpp"
 #include "sandglass/state/workspace.hpp"
 #ifdef _OPENMP
 #include <omp.h>
@@ -324,6 +325,10 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
       throw RunError(msg);
     }
   }
+  else {
+    summary.phases = phase_records(c, pr);
+    scenario::run_analysis(c, writer.directory(), summary);  // the case's analysis: block
+  }
   finish("completed", "");
   return summary;
 }
@@ -342,7 +347,7 @@ RunSummary run_case(Case& c, const RunOptions& options) {
 }
 
 RunSummary resume_run(const std::string& dir, const std::string& case_file,
-                      const RunOptions& options) {
+                      const RunOptions& options, const std::vector<Override>& overrides) {
   const std::string path = dir + "/" + kCheckpointFile;
   Checkpoint k = read_checkpoint(path);
   Case c = load_case_text(k.case_text, k.case_name, k.base_dir);
@@ -350,7 +355,8 @@ RunSummary resume_run(const std::string& dir, const std::string& case_file,
     std::ifstream in(case_file, std::ios::binary);
     std::stringstream ss;
     ss << in.rdbuf();
-    if (ss.str() != k.case_text)
+    // the checkpoint holds the file's text, or the plain case it expanded to (scenario, --set)
+    if (ss.str() != k.case_text && expand_case_file(case_file, overrides) != k.case_text)
       throw RunError(path + ": checkpoint belongs to another case (" + k.case_name + "), not to " +
                      case_file);
   }

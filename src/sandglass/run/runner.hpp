@@ -31,9 +31,10 @@ inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 RunSummary run_case(Case& c, const RunOptions& options);
 
 // Continue the run whose outputs are in directory dir from its checkpoint. If case_file is not
-// empty, it must be the case the checkpoint was made from.
+// empty, it must be the case the checkpoint was made from (its text, or its expansion with the
+// given --set overrides).
 RunSummary resume_run(const std::string& dir, const std::string& case_file,
-                      const RunOptions& options);
+                      const RunOptions& options, const std::vector<Override>& overrides = {});
 
 // Output directory of a case: options.out_dir, else output.directory relative to the case folder.
 std::string output_directory(const Case& c, const RunOptions& options);

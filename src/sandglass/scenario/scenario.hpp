@@ -1,0 +1,88 @@
+#pragma once
+// Scenarios: lab tests as one-block cases.
+//
+// A case with `scenario: {type: T, ...}` is an ordinary case whose missing parts the scenario
+// writes: expansion is a YAML -> YAML transform (after the --set overrides, before parsing) that
+// adds walls, insert, phases, probes, time and output defaults and an `analysis:` block, keeps
+// every core key the user gave, and removes `scenario:`. `sandglass expand` prints the result,
+// which is a plain case that runs the same way.
+//
+// After a completed run, an `analysis: {type: T, ...}` block (from the expansion, or written by
+// hand) calls the type's analysis: it reads the run's outputs (probes.csv, the phases, the final
+// state), adds named results to summary.json (RunSummary::results) and writes its CSV and PNG.
+//
+// One file per scenario in this folder; the table of types is in registry.cpp.
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "sandglass/core/vec3.hpp"
+#include "sandglass/io/yaml_reader.hpp"
+
+namespace sg {
+struct Case;
+struct RunSummary;
+}  // namespace sg
+
+namespace sg::scenario {
+
+struct ScenarioType {
+  const char* name = "";
+  // Complete root (a mapping: the user's keys, `scenario` among them) into a plain case. `scen`
+  // is root["scenario"], a mapping with `type`; check its keys with rd (file:line:key errors).
+  // The caller removes `scenario` afterwards. nullptr: the type has no scenario block.
+  void (*expand)(const caseio::Reader& rd, YAML::Node& root, const YAML::Node& scen) = nullptr;
+  // Check an `analysis:` block of this type at load time. nullptr: no analysis.
+  void (*check_analysis)(const caseio::Reader& rd, const YAML::Node& analysis) = nullptr;
+  // After a completed run: results into s, the type's CSV (and PNG) into dir. Errors thrown here
+  // become warnings of the run (the run itself is done).
+  void (*analyze)(const YAML::Node& analysis, const Case& c, const std::string& dir,
+                  RunSummary& s) = nullptr;
+};
+
+// The table of scenario types (registry.cpp). Mutable so that tests can add a type.
+std::vector<ScenarioType>& scenario_types();
+const ScenarioType* find_type(const std::string& name);
+
+// Expand root["scenario"] in place (InputError for a bad block, naming file, line and key).
+void expand_scenario(const caseio::Reader& rd, YAML::Node& root);
+
+// Check root["analysis"] if present (type known, its keys valid).
+void check_analysis(const caseio::Reader& rd, const YAML::Node& root);
+
+// The analysis of a completed run of c (no-op without `analysis:`), results into s.
+void run_analysis(const Case& c, const std::string& dir, RunSummary& s);
+
+// ---- helpers for the scenarios' expansions and analyses
+
+// A number as YAML text that reads back to the same double (shortest round trip), in SI.
+YAML::Node number_node(double v);
+// [x, y, z] in flow style.
+YAML::Node vec3_node(Vec3 v);
+YAML::Node list_node(const std::vector<double>& v);
+// A mapping in flow style ({a: 1, b: 2}), for short generated entries.
+YAML::Node flow_map();
+
+// Refuse a user's key that the scenario writes itself: InputError at root[key] saying why.
+void refuse_key(const caseio::Reader& rd, const YAML::Node& root, const char* key,
+                const std::string& type, const std::string& why);
+
+// Run scripts/<script> with python3 on dir (a plotting script); on failure (python3 or
+// matplotlib missing, a script error) add a warning to s and go on.
+// args: more arguments after dir (numbers, say).
+void run_plot_script(const std::string& script, const std::string& dir, RunSummary& s,
+                     const std::vector<std::string>& args = {});
+
+// probes.csv (time,probe,value) of a run: the time series of one probe, in file order.
+struct Series {
+  std::vector<double> t, v;
+};
+// All rows of the probe named `name` (probes.csv, or probes.csv.part of an unfinished run); empty
+// if the file or the probe is missing.
+Series read_probe(const std::string& dir, const std::string& name);
+
+// Start and end (s) of the phase called name, from the run's phases.csv; false if not found.
+bool read_phase(const std::string& dir, const std::string& name, double& start, double& end);
+
+}  // namespace sg::scenario
