@@ -1,6 +1,6 @@
 #pragma once
 // Errors that reach the user. InputError names the file, line and key of a bad case-file entry;
-// (line 0: no line, e.g. a `--set PATH` override or a binary file; the message then omits it).
+// (a `--set PATH` override has no line: line 0, and the message omits it).
 // RunError carries a diagnosis of a run that had to stop.
 #include <stdexcept>
 #include <string>
@@ -24,7 +24,7 @@ class InputError : public std::runtime_error {
   static std::string message(const std::string& file, int line, const std::string& key,
                              const std::string& reason) {
     std::string m = file;
-    if (line > 0) m.append(":").append(std::to_string(line));
+    if (line > 0 || file.rfind("--set ", 0) != 0) m.append(":").append(std::to_string(line));
     m.append(": key '").append(key).append("': ").append(reason);
     return m;
   }

@@ -50,7 +50,7 @@ struct Case {
   CaseLines lines;
   insert::Pours pours;                   // insert blocks placed during the run
   std::vector<insert::Placed> inserted;  // insert blocks placed at t = 0
-  YAML::Node analysis;  // the `analysis:` block (checked), undefined if none; run after the run
+  YAML::Node analysis;  // the `analysis:` block (checked), a null node if none; run after the run
 };
 
 // Load a case from a file, with `--set PATH=VALUE` overrides applied before a `scenario:` block

@@ -68,7 +68,7 @@ void check_analysis(const caseio::Reader& rd, const YAML::Node& root) {
 }
 
 void run_analysis(const Case& c, const std::string& dir, RunSummary& s) {
-  if (!c.analysis.IsDefined()) return;
+  if (!c.analysis.IsDefined() || !c.analysis.IsMap()) return;
   const std::string type = c.analysis["type"].Scalar();
   const ScenarioType* t = find_type(type);
   if (!t || !t->analyze) return;  // refused when the case was read

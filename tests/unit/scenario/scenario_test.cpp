@@ -353,9 +353,11 @@ TEST(HourglassAnalysis, SyntheticRunGivesExactResults) {
     return 0.0;
   };
   EXPECT_NEAR(result("t0_s"), 0.35, 1e-12);
-  // down to one bead (m_bead left) at 0.36 + 0.1 (1 - m_bead / total): the first sample there
+  // down to one bead (m_bead left) at 0.36 + 0.1 (1 - m_bead / total)
   const double t_one = 0.36 + 0.1 * (1.0 - 1e3 * m_bead / total_g);
-  const double te = std::ceil(t_one / 0.002 - 1e-9) * 0.002;
+  // te: the first sample from which the upper mass stays within half a bead of its final value
+  const double t_tol = t_one - 0.5 * m_bead / (total_g * 1e-3 / 0.1);
+  const double te = std::ceil(t_tol / 0.002 - 1e-9) * 0.002;
   EXPECT_NEAR(result("te_s"), te, 1e-9);
   EXPECT_NEAR(result("mass_flow_rate_g_per_s"), total_g / (te - 0.35), 1e-6);
   EXPECT_NEAR(result("steady_mass_flow_rate_g_per_s"), total_g / 0.1, 1e-6);
