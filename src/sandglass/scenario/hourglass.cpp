@@ -373,6 +373,7 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
   a["coarse_grain"] = number_node(k);
   a["seed"] = seed;
   a["stop_window"] = number_node(stop_window);
+  a["plot"] = rd.flag_or(s, P, "plot", true);
   root["analysis"] = a;
 }
 
