@@ -57,7 +57,7 @@ void write_geometry(YAML::Node& to, const geometry::HourglassDef& d) {
   to["chamber_width"] = number_node(d.chamber_width);
   to["thickness"] = number_node(d.thickness);
   to["total_length"] = number_node(d.total_length);
-  to["hopper_half_angle"] = fmt::format("{} deg", d.hopper_half_angle_deg);
+  to["hopper_half_angle"] = fmt::format("{:.15g} deg", d.hopper_half_angle_deg);
   to["throat_width"] = number_node(d.throat_width);
   to["throat_length"] = number_node(d.throat_length);
 }
