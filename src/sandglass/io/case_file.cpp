@@ -37,10 +37,11 @@ Case parse(const Reader& rd, const YAML::Node& root, const std::string& file,
   c.base_dir = base_dir;
   Model& model = c.model;
   if (!is_map(root)) rd.fail(root, "(top level)", "a case file is a mapping of keys");
-  rd.check_keys(root, "",
-                {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
-                 "output", "domain", "neighbor", "guards", "checkpoint", "frame", "insert",
-                 "phases", "probes", "analysis"});
+  rd.check_keys(
+      root, "",
+      {"time", "gravity", "materials", "interactions", "particles", "fill", "walls", "output",
+       "domain", "neighbor", "guards", "checkpoint", "frame", "insert", "phases", "probes",
+       "analysis"});
 
   read_materials(rd, root, model);
   model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});

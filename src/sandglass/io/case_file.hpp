@@ -42,10 +42,11 @@ struct Case {
   // optional cap (infinite when time.end is not given)
   std::vector<phase::PhaseDef> phases;
   std::vector<probe::ProbeDef> probes;  // -> probes.csv, every probe's interval
-  std::string text;  // the YAML text, kept for checkpoints: the plain case as run (after
-                     // --set overrides and scenario expansion; the file's own text if none)
-  std::string file;      // as given, for messages
-  std::string base_dir;  // folder that relative paths start from
+  // the YAML text, kept for checkpoints: the plain case as run (after --set overrides and
+  // scenario expansion; the file's own text if none)
+  std::string text;
+  std::string file;                     // as given, for messages
+  std::string base_dir;                 // folder that relative paths start from
   CaseLines lines;
   insert::Pours pours;                   // insert blocks placed during the run
   std::vector<insert::Placed> inserted;  // insert blocks placed at t = 0

@@ -337,6 +337,10 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
     finish("failed", msg);
     throw RunError(msg);
   }
+  else {
+    summary.phases = phase_records(c, pr);
+    scenario::run_analysis(c, writer.directory(), summary);  // the case's analysis: block
+  }
   finish("completed", "");
   return summary;
 }

@@ -57,7 +57,7 @@ void write_geometry(YAML::Node& to, const geometry::HourglassDef& d) {
   to["chamber_width"] = number_node(d.chamber_width);
   to["thickness"] = number_node(d.thickness);
   to["total_length"] = number_node(d.total_length);
-  to["hopper_half_angle"] = fmt::format("{} deg", d.hopper_half_angle_deg);
+  to["hopper_half_angle"] = fmt::format("{:.15g} deg", d.hopper_half_angle_deg);
   to["throat_width"] = number_node(d.throat_width);
   to["throat_length"] = number_node(d.throat_length);
 }
@@ -514,8 +514,17 @@ void analyze(const YAML::Node& a, const Case& c, const std::string& dir, RunSumm
   const Series up = read_probe(dir, p.upper), low = read_probe(dir, p.lower);
   if (up.t.empty()) throw std::runtime_error("no rows of probe '" + p.upper + "' in probes.csv");
   double fs = p.flip_start, fe = p.flip_end;
-  if (!p.flip_phase.empty() && !read_phase(dir, p.flip_phase, fs, fe))
-    throw std::runtime_error("phase '" + p.flip_phase + "' not found in phases.csv");
+  if (!p.flip_phase.empty()) {
+    bool found = false;  // the run's phases (RunSummary), else phases.csv of an earlier run
+    for (const PhaseRecord& ph : s.phases)
+      if (ph.name == p.flip_phase && ph.ended) {
+        fs = ph.start_s;
+        fe = ph.end_s;
+        found = true;
+      }
+    if (!found && !read_phase(dir, p.flip_phase, fs, fe))
+      throw std::runtime_error("phase '" + p.flip_phase + "' did not run to its end");
+  }
 
   // inputs of the run
   const Particles& pt = c.state.particles;
