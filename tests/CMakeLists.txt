@@ -64,3 +64,6 @@ sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
+sandglass_test(scenario_tests unit unit/scenario/shear_analysis_test.cpp
+  unit/scenario/direct_shear_keys_test.cpp)
+sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)

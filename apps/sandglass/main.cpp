@@ -9,6 +9,7 @@
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/run/start_check.hpp"
+#include "sandglass/scenario/direct_shear.hpp"
 
 namespace {
 // The only global: a signal handler can reach nothing else.
@@ -73,6 +74,23 @@ int main(int argc, char** argv) {
       dir = resume_dir;
       std::fprintf(stderr, "sandglass: resuming the run in %s\n", dir.c_str());
       s = sg::resume_run(resume_dir, case_path, options);
+    } else if (!case_path.empty() && sg::scenario::is_direct_shear_file(case_path)) {
+      // a multi-run scenario: its own driver (scenario/direct_shear.cpp)
+      const YAML::Node root = sg::scenario::load_yaml_file(case_path);
+      if (check->parsed()) {
+        sg::scenario::check_direct_shear(root, case_path);
+        std::printf("%s: ok (direct_shear scenario)\n", case_path.c_str());
+        return 0;
+      }
+      if (walls->parsed())
+        throw sg::InputError(case_path, 0, "scenario", "export-walls takes a plain case");
+      dir = options.out_dir.empty() ? sg::scenario::direct_shear_out_dir(root, case_path)
+                                    : options.out_dir;
+      const auto r = sg::scenario::run_direct_shear(root, case_path, dir, options);
+      std::fprintf(stderr, "sandglass: direct shear %s in %.1f s; summary in %s/summary.json\n",
+                   r.status.c_str(), r.wall_seconds, dir.c_str());
+      if (r.status == "interrupted") return 128 + static_cast<int>(g_stop);
+      return r.status == "completed" ? 0 : 3;
     } else {
       sg::Case c = case_path.empty()
                        ? sg::load_case_text(sg::default_case_text(), "<built-in default case>", ".")

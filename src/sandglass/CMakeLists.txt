@@ -35,8 +35,13 @@ add_library(sandglass
   geometry/hourglass.cpp
   insert/insert.cpp
   insert/pour.cpp
+  scenario/shear_analysis.cpp
+  scenario/direct_shear.cpp
 )
 add_library(sandglass::sandglass ALIAS sandglass)
+# the plotting scripts the direct_shear scenario calls (failing soft without python3-matplotlib)
+set_source_files_properties(scenario/direct_shear.cpp PROPERTIES COMPILE_DEFINITIONS
+                            SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_compile_features(sandglass PUBLIC cxx_std_20)
 target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,0 +1,859 @@
+#include "sandglass/scenario/direct_shear.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "sandglass/core/error.hpp"
+#include "sandglass/io/case_file.hpp"
+#include "sandglass/io/output.hpp"
+#include "sandglass/io/yaml_reader.hpp"
+#include "sandglass/model/model.hpp"
+#include "sandglass/scenario/shear_analysis.hpp"
+
+namespace sg::scenario {
+
+using caseio::Reader;
+using caseio::require;
+
+const char* packing_name(Packing p) {
+  return p == Packing::dense ? "dense" : "loose";
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// numbers for the generated YAML: SI, the shortest text that reads back to the same double
+std::string num(double x) {
+  char b[40];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, x);
+    if (std::strtod(b, nullptr) == x) break;
+  }
+  return b;
+}
+YAML::Node vec(double x, double y, double z) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  n.push_back(num(x));
+  n.push_back(num(y));
+  n.push_back(num(z));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+// a scalar or a list of them, each read by f(node, key)
+template <class F>
+void one_or_list(const Reader& rd, const YAML::Node& v, const std::string& key, F&& f) {
+  if (caseio::is_seq(v)) {
+    if (v.size() == 0) rd.fail(v, key, "expected at least one value");
+    for (size_t q = 0; q < v.size(); ++q) f(v[q], key + "[" + std::to_string(q) + "]");
+  } else {
+    f(v, key);
+  }
+}
+
+}  // namespace
+
+DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& file) {
+  Reader rd(file);
+  DirectShearSpec s;
+  s.file = file;
+  const YAML::Node sc = root["scenario"];
+  const std::string P = "scenario";
+  rd.check_keys(sc, P,
+                {"type",
+                 "packing",
+                 "normal_stress",
+                 "g_level",
+                 "preparation_g_level",
+                 "coarse_grain",
+                 "seed",
+                 "diameters",
+                 "mass_fractions",
+                 "box_length",
+                 "box_width",
+                 "lower_depth",
+                 "height",
+                 "gap",
+                 "packing_estimate",
+                 "shear_speed",
+                 "inertial_number",
+                 "band_thickness",
+                 "shear_displacement",
+                 "settle_time",
+                 "consolidation_time",
+                 "lid_max_speed",
+                 "samples",
+                 "residual_fraction",
+                 "smoothing",
+                 "material",
+                 "wall_material"});
+  if (rd.text(sc, P, "type") != "direct_shear")
+    rd.fail(sc["type"], "scenario.type", "expected direct_shear");
+  // the scenario builds these itself
+  for (const char* k : {"particles", "fill", "walls", "insert", "phases", "probes", "analysis"})
+    if (root[k].IsDefined())
+      rd.fail(root[k], k, "the direct_shear scenario makes its own; remove this key");
+  if (root["frame"].IsDefined())
+    rd.fail(root["frame"], "frame", "the direct_shear scenario runs in the laboratory frame");
+  if (root["domain"].IsDefined())
+    rd.fail(root["domain"], "domain", "the direct_shear scenario sets its own domain");
+  if (caseio::is_map(root["time"]) && root["time"]["end"].IsDefined())
+    rd.fail(root["time"]["end"], "time.end",
+            "set by the direct_shear scenario (scenario.settle_time, consolidation_time, "
+            "shear_displacement and shear_speed)");
+
+  if (sc["packing"].IsDefined()) {
+    s.packings.clear();
+    one_or_list(rd, sc["packing"], P + ".packing", [&](const YAML::Node& v, const std::string& k) {
+      if (!caseio::is_scalar(v) || (v.Scalar() != "loose" && v.Scalar() != "dense"))
+        rd.fail(v, k, "expected loose or dense");
+      const Packing p = v.Scalar() == "dense" ? Packing::dense : Packing::loose;
+      if (std::find(s.packings.begin(), s.packings.end(), p) != s.packings.end())
+        rd.fail(v, k, "packing given twice");
+      s.packings.push_back(p);
+    });
+  }
+  if (sc["normal_stress"].IsDefined()) {
+    s.normal_stresses.clear();
+    one_or_list(rd, sc["normal_stress"], P + ".normal_stress",
+                [&](const YAML::Node& v, const std::string& k) {
+                  const double x = rd.scalar(v, k, Dim::pressure);
+                  require(rd, x > 0.0, v, k, "must be > 0");
+                  for (double y : s.normal_stresses)
+                    require(rd, std::fabs(x - y) > 1e-9 * x, v, k, "normal stress given twice");
+                  s.normal_stresses.push_back(x);
+                });
+  }
+
+  // gravity: scenario.g_level or the case's own vertical gravity, not both
+  if (root["gravity"].IsDefined()) {
+    if (sc["g_level"].IsDefined())
+      rd.fail(sc["g_level"], "scenario.g_level",
+              "the case also sets gravity; give one of the two (gravity would be overridden)");
+    const Vec3 g = rd.vec3(root["gravity"], "gravity", Dim::acceleration);
+    require(rd, g.x == 0.0 && g.y == 0.0 && g.z < 0.0, root["gravity"], "gravity",
+            "the direct_shear scenario needs gravity along -z ([0, 0, -g], g > 0)");
+    s.g_level = -g.z / kEarthGravity;
+    s.user_gravity = true;
+  }
+  s.g_level = rd.number_or(sc, P, "g_level", Dim::none, s.g_level);
+  require(rd, s.g_level > 0.0, sc["g_level"], "scenario.g_level", "must be > 0");
+  s.preparation_g_level = rd.number_or(sc, P, "preparation_g_level", Dim::none, s.g_level);
+  require(rd, s.preparation_g_level > 0.0, sc["preparation_g_level"],
+          "scenario.preparation_g_level", "must be > 0 (the packing is made by deposition)");
+
+  const int64_t k = rd.integer_or(sc, P, "coarse_grain", 1);
+  require(rd, k >= 1 && k <= 1000, sc["coarse_grain"], "scenario.coarse_grain",
+          "must be a whole number in [1, 1000]");
+  s.coarse_grain = static_cast<int>(k);
+  s.seed = rd.integer_or(sc, P, "seed", 1);
+
+  if (sc["diameters"].IsDefined()) {
+    rd.expect_seq(sc["diameters"], "scenario.diameters");
+    s.diameters.clear();
+    for (size_t q = 0; q < sc["diameters"].size(); ++q) {
+      const std::string key = "scenario.diameters[" + std::to_string(q) + "]";
+      const double d = rd.scalar(sc["diameters"][q], key, Dim::length);
+      require(rd, d > 0.0, sc["diameters"][q], key, "must be > 0");
+      s.diameters.push_back(d);
+    }
+    require(rd, !s.diameters.empty(), sc["diameters"], "scenario.diameters",
+            "expected at least one diameter");
+    if (!sc["mass_fractions"].IsDefined())
+      rd.fail(sc, "scenario.mass_fractions", "missing required key (with diameters)");
+  }
+  if (sc["mass_fractions"].IsDefined()) {
+    rd.expect_seq(sc["mass_fractions"], "scenario.mass_fractions");
+    s.mass_fractions.clear();
+    double sum = 0.0;
+    for (size_t q = 0; q < sc["mass_fractions"].size(); ++q) {
+      const std::string key = "scenario.mass_fractions[" + std::to_string(q) + "]";
+      const double w = rd.scalar(sc["mass_fractions"][q], key, Dim::none);
+      require(rd, w >= 0.0, sc["mass_fractions"][q], key, "must be >= 0");
+      s.mass_fractions.push_back(w);
+      sum += w;
+    }
+    require(rd, s.mass_fractions.size() == s.diameters.size(), sc["mass_fractions"],
+            "scenario.mass_fractions", "expected one fraction per diameter");
+    require(rd, std::fabs(sum - 1.0) <= 1e-6, sc["mass_fractions"], "scenario.mass_fractions",
+            "must sum to 1 (they sum to " + caseio::fmt_num(sum) + ")");
+  }
+  s.d_mean = 0.0;
+  for (size_t q = 0; q < s.diameters.size(); ++q)
+    s.d_mean += s.mass_fractions[q] * s.diameters[q] * s.coarse_grain;
+  const double d = s.d_mean;
+
+  auto length = [&](const char* key, double fallback, bool zero_ok) {
+    const double v = rd.number_or(sc, P, key, Dim::length, fallback);
+    require(rd, zero_ok ? v >= 0.0 : v > 0.0, sc[key], P + "." + key,
+            zero_ok ? "must be >= 0" : "must be > 0");
+    return v;
+  };
+  s.length = length("box_length", 30.0 * d, false);
+  s.width = length("box_width", 20.0 * d, false);
+  s.height = length("height", 16.0 * d, false);
+  s.lower_depth = length("lower_depth", 0.5 * s.height, false);
+  s.gap = length("gap", 0.0, true);
+  const double d_min = *std::min_element(s.diameters.begin(), s.diameters.end()) * s.coarse_grain;
+  const double d_max = *std::max_element(s.diameters.begin(), s.diameters.end()) * s.coarse_grain;
+  require(rd, s.gap < 0.5 * d_min, sc["gap"], "scenario.gap",
+          "must be below half the smallest diameter (" + caseio::fmt_num(0.5 * d_min) +
+              " m), or particles leak between the halves");
+  require(rd, s.length >= 5.0 * d_max && s.width >= 5.0 * d_max,
+          sc[s.length < 5.0 * d_max ? "box_length" : "box_width"],
+          s.length < 5.0 * d_max ? "scenario.box_length" : "scenario.box_width",
+          "must be at least 5 of the largest diameters (" + caseio::fmt_num(5.0 * d_max) + " m)");
+  require(rd, s.lower_depth >= 2.0 * d_max && s.lower_depth <= s.height - 2.0 * d_max,
+          sc["lower_depth"], "scenario.lower_depth",
+          "the shear plane must lie at least 2 largest diameters inside the specimen height " +
+              caseio::fmt_num(s.height) + " m");
+  s.packing_estimate = rd.number_or(sc, P, "packing_estimate", Dim::none, 0.6);
+  require(rd, s.packing_estimate > 0.3 && s.packing_estimate < 0.75, sc["packing_estimate"],
+          "scenario.packing_estimate", "must be in (0.3, 0.75)");
+
+  // materials: the particles' and the walls' (contract: first and second material)
+  const YAML::Node mats = root["materials"];
+  if (!caseio::is_map(mats) || mats.size() == 0)
+    rd.fail(root, "materials", "missing required key (the particle material)");
+  std::vector<std::string> names;
+  for (const auto& kv : mats) names.push_back(kv.first.Scalar());
+  s.material = sc["material"].IsDefined() ? rd.text(sc, P, "material") : names[0];
+  s.wall_material = sc["wall_material"].IsDefined() ? rd.text(sc, P, "wall_material")
+                    : names.size() > 1              ? names[1]
+                                                    : names[0];
+  for (const char* key : {"material", "wall_material"}) {
+    const std::string& v = key[0] == 'm' ? s.material : s.wall_material;
+    if (std::find(names.begin(), names.end(), v) == names.end())
+      rd.fail(sc[key], P + "." + key, "unknown material '" + v + "'");
+  }
+  const double rho =
+      rd.number(mats[s.material], "materials." + s.material, "density", Dim::density);
+
+  const double sigma_min = *std::min_element(s.normal_stresses.begin(), s.normal_stresses.end());
+  s.band_thickness = length("band_thickness", 10.0 * d, false);
+  s.inertial_number = rd.number_or(sc, P, "inertial_number", Dim::none, 1e-3);
+  require(rd, s.inertial_number > 0.0 && s.inertial_number <= 0.1, sc["inertial_number"],
+          "scenario.inertial_number", "must be in (0, 0.1] (quasi-static shearing)");
+  if (sc["shear_speed"].IsDefined() && sc["inertial_number"].IsDefined())
+    rd.fail(sc["shear_speed"], "scenario.shear_speed",
+            "give shear_speed or inertial_number, not both");
+  s.shear_speed =
+      rd.number_or(sc, P, "shear_speed", Dim::velocity,
+                   s.inertial_number * s.band_thickness / d * std::sqrt(sigma_min / rho));
+  require(rd, s.shear_speed > 0.0, sc["shear_speed"], "scenario.shear_speed", "must be > 0");
+  s.shear_displacement = length("shear_displacement", 0.2 * s.length, false);
+  require(rd, s.shear_displacement <= 0.5 * s.length, sc["shear_displacement"],
+          "scenario.shear_displacement", "must be at most half the box length");
+  auto duration = [&](const char* key, double fallback) {
+    const double v = rd.number_or(sc, P, key, Dim::time, fallback);
+    require(rd, v > 0.0, sc[key], P + "." + key, "must be > 0");
+    return v;
+  };
+  // deposition: the lattice falls about its own height (estimated below in preparation_case:
+  // about 2.2 x the specimen height); twice the free-fall time plus 0.1 s to come to rest
+  const double g_prep = s.preparation_g_level * kEarthGravity;
+  s.settle_time = duration("settle_time", 2.0 * std::sqrt(2.0 * 2.2 * s.height / g_prep) + 0.1);
+  s.consolidation_time = duration("consolidation_time", 0.05);
+  s.lid_max_speed = rd.number_or(sc, P, "lid_max_speed", Dim::velocity, 0.05);
+  require(rd, s.lid_max_speed > 0.0, sc["lid_max_speed"], "scenario.lid_max_speed", "must be > 0");
+  const int64_t n = rd.integer_or(sc, P, "samples", 200);
+  require(rd, n >= 10 && n <= 100000, sc["samples"], "scenario.samples", "must be in [10, 100000]");
+  s.samples = static_cast<int>(n);
+  s.residual_fraction = rd.number_or(sc, P, "residual_fraction", Dim::none, 0.25);
+  require(rd, s.residual_fraction > 0.0 && s.residual_fraction <= 0.5, sc["residual_fraction"],
+          "scenario.residual_fraction", "must be in (0, 0.5]");
+  s.smoothing = length("smoothing", 0.5 * d, true);
+  return s;
+}
+
+namespace {
+
+// The user's case without the scenario block: materials, interactions, time settings, neighbor,
+// guards, output flags stay theirs.
+YAML::Node base_case(const YAML::Node& root) {
+  YAML::Node c = YAML::Clone(root);
+  c.remove("scenario");
+  return c;
+}
+
+// walls 0-2: lower box (open top), upper box (open bottom; its closed top far above the
+// specimen, never reached), lip (a plate beyond x = L at the shear plane, so that the part of
+// the upper half that moves past the lower box keeps a floor)
+YAML::Node box_walls(const DirectShearSpec& s, double upper_top, double shear_start,
+                     double shear_end) {
+  const double L = s.length, W = s.width, H = s.lower_depth, d = s.d_mean;
+  YAML::Node walls(YAML::NodeType::Sequence);
+  YAML::Node lower;
+  lower["type"] = "box";
+  lower["material"] = s.wall_material;
+  lower["min"] = vec(0, 0, 0);
+  lower["max"] = vec(L, W, H);
+  lower["open_top"] = true;
+  walls.push_back(lower);
+  YAML::Node upper;
+  upper["type"] = "box";
+  upper["material"] = s.wall_material;
+  // built as [0, L] x [-W, 0] x [-h, 0] open at z = 0, turned over about x
+  const double z0 = H + s.gap;
+  upper["min"] = vec(0, -W, -(upper_top - z0));
+  upper["max"] = vec(L, 0, 0);
+  upper["open_top"] = true;
+  YAML::Node tr;
+  tr["rotate"]["axis"] = vec(1, 0, 0);
+  tr["rotate"]["angle"] = "180 deg";
+  tr["translate"] = vec(0, 0, z0);
+  upper["transform"] = tr;
+  if (shear_end > shear_start) {
+    YAML::Node seg;
+    seg["type"] = "translate";
+    seg["start"] = num(shear_start);
+    seg["end"] = num(shear_end);
+    seg["velocity"] = vec(s.shear_speed, 0, 0);
+    seg["frame"] = "world";
+    upper["motion"].push_back(seg);
+  }
+  walls.push_back(upper);
+  YAML::Node lip;
+  lip["type"] = "box";
+  lip["material"] = s.wall_material;
+  lip["min"] = vec(L + 0.05 * d, 0, H - 0.5 * d);
+  lip["max"] = vec(L + s.shear_displacement + 2.0 * d, W, H);
+  walls.push_back(lip);
+  return walls;
+}
+
+// number-mean particle volume of the size distribution (after coarse graining)
+double mean_volume(const DirectShearSpec& s) {
+  double inv = 0.0;
+  for (size_t q = 0; q < s.diameters.size(); ++q) {
+    const double dk = s.diameters[q] * s.coarse_grain;
+    inv += s.mass_fractions[q] / (kPi / 6.0 * dk * dk * dk);
+  }
+  return 1.0 / inv;
+}
+
+struct Lattice {
+  double spacing = 0.0, top = 0.0;
+  int64_t count = 0;
+};
+Lattice lattice(const DirectShearSpec& s) {
+  Lattice l;
+  const double r_max =
+      0.5 * s.coarse_grain * *std::max_element(s.diameters.begin(), s.diameters.end());
+  l.spacing = 2.2 * r_max;
+  const double jitter = 0.05 * r_max;
+  l.count = static_cast<int64_t>(
+      std::llround(s.packing_estimate * s.length * s.width * s.height / mean_volume(s)));
+  const double e = 0.02 * r_max;  // clearance from the walls
+  const auto per_axis = [&](double span) {
+    return static_cast<int64_t>(
+               std::floor((span - 2.0 * e - 2.0 * r_max - 2.0 * jitter) / l.spacing)) +
+           1;
+  };
+  const int64_t per_layer = per_axis(s.length) * per_axis(s.width);
+  const int64_t layers = (l.count + per_layer - 1) / per_layer;
+  l.top = e + 2.0 * (r_max + jitter) + static_cast<double>(layers - 1) * l.spacing + e;
+  return l;
+}
+
+double upper_top(const DirectShearSpec& s) {
+  return std::max(lattice(s).top, s.height) + 2.0 * s.d_mean;
+}
+
+void output_block(YAML::Node& c, double interval, bool vtk) {
+  YAML::Node o = c["output"].IsDefined() ? c["output"] : YAML::Node(YAML::NodeType::Map);
+  o.remove("directory");  // the driver gives every sub-run its own directory
+  o["interval"] = num(interval);
+  if (!o["particles_csv"].IsDefined()) o["particles_csv"] = false;
+  if (!o["contacts_csv"].IsDefined()) o["contacts_csv"] = false;
+  o["walls_csv"] = true;
+  if (!vtk) o["vtk"] = false;
+  c["output"] = o;
+  c["checkpoint"]["enabled"] = false;
+}
+
+void domain_block(YAML::Node& c, const DirectShearSpec& s) {
+  // particles that leave the box (they should not) are taken out and counted in `removed`
+  const double m = 4.0 * s.d_mean;
+  c["domain"]["min"] = vec(-m, -m, -m);
+  c["domain"]["max"] = vec(s.length + s.shear_displacement + m, s.width + m, upper_top(s) + m);
+  c["domain"]["outside"] = "remove";
+}
+
+}  // namespace
+
+YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p) {
+  YAML::Node c = base_case(root);
+  c["time"]["end"] = num(s.settle_time);
+  c["gravity"] = vec(0, 0, -s.preparation_g_level * kEarthGravity);
+  if (p == Packing::dense) {
+    // dense: deposited without friction and rolling resistance (the particles slide into the
+    // voids), then sheared with the case's own interactions
+    YAML::Node inter = c["interactions"];
+    for (size_t q = 0; q < inter.size(); ++q) {
+      YAML::Node e = inter[q];
+      e["static_friction"] = 0;
+      e["dynamic_friction"] = 0;
+      e.remove("rolling");
+    }
+  }
+  const Lattice l = lattice(s);
+  const double r_max =
+      0.5 * s.coarse_grain * *std::max_element(s.diameters.begin(), s.diameters.end());
+  const double e = 0.02 * r_max;
+  YAML::Node f;
+  f["material"] = s.material;
+  for (double dk : s.diameters) f["radii"].push_back(num(0.5 * dk * s.coarse_grain));
+  for (double w : s.mass_fractions) f["mass_fractions"].push_back(num(w));
+  f["radii"].SetStyle(YAML::EmitterStyle::Flow);
+  f["mass_fractions"].SetStyle(YAML::EmitterStyle::Flow);
+  f["min"] = vec(e, e, e);
+  f["max"] = vec(s.length - e, s.width - e, l.top);
+  f["spacing"] = num(l.spacing);
+  f["jitter"] = num(0.05 * r_max);
+  f["seed"] = s.seed;
+  f["count"] = l.count;
+  c["fill"].push_back(f);
+  c["walls"] = box_walls(s, upper_top(s), 0.0, 0.0);
+  domain_block(c, s);
+  output_block(c, s.settle_time / 10.0, true);
+  return c;
+}
+
+YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double sigma, double lid_z,
+                      double dt) {
+  YAML::Node c = base_case(root);
+  const double t_shear = s.shear_displacement / s.shear_speed;
+  const double t0 = s.consolidation_time, t1 = t0 + t_shear;
+  c["time"]["end"] = num(t1);
+  c["time"]["step"] = num(dt);
+  c["time"].remove("rayleigh_fraction");
+  c["gravity"] = vec(0, 0, -s.g_level * kEarthGravity);
+  // the motion runs a little past the end, so that the last step still moves
+  YAML::Node walls = box_walls(s, upper_top(s), t0, t1 + 10.0 * dt);
+  YAML::Node lid;
+  lid["type"] = "plane";
+  lid["material"] = s.wall_material;
+  lid["point"] = vec(0.5 * s.length, 0.5 * s.width, lid_z);
+  lid["normal"] = vec(0, 0, -1);
+  lid["servo"]["stress"] = num(sigma);
+  lid["servo"]["area"] = num(s.length * s.width);
+  lid["servo"]["max_speed"] = num(s.lid_max_speed);
+  lid["motion"] = walls[1]["motion"];  // the lid rides with the upper half
+  walls.push_back(lid);
+  c["walls"] = walls;
+  domain_block(c, s);
+  if (!(caseio::is_map(c["neighbor"]) && c["neighbor"]["skin"].IsDefined()))
+    c["neighbor"]["skin"] =
+        num(0.4 * 0.5 * s.coarse_grain * *std::max_element(s.diameters.begin(), s.diameters.end()));
+  output_block(c, t_shear / s.samples, false);
+  return c;
+}
+
+std::string expand_direct_shear(const YAML::Node& root, const std::string& file) {
+  const DirectShearSpec s = read_direct_shear(root, file);
+  std::ostringstream os;
+  for (Packing p : s.packings) {
+    YAML::Emitter e;
+    e << preparation_case(root, s, p);
+    os << "# preparation of the " << packing_name(p) << " packing (sub-directory prep_"
+       << packing_name(p) << "/)\n"
+       << e.c_str() << "\n";
+    for (double sigma : s.normal_stresses) {
+      YAML::Emitter e2;
+      e2 << shear_case(root, s, sigma, -1.0, -1.0);
+      os << "---\n# shear run " << packing_name(p) << " at " << sigma
+         << " Pa: starts from the final state of prep_" << packing_name(p)
+         << " (particles and contact springs); the lid height (walls[3].point) and time.step "
+            "(the preparation's) are set at run time\n"
+         << e2.c_str() << "\n";
+    }
+    if (p != s.packings.back()) os << "---\n";
+  }
+  return os.str();
+}
+
+bool is_direct_shear_file(const std::string& path) {
+  try {
+    const YAML::Node r = YAML::LoadFile(path);
+    return caseio::is_map(r) && caseio::is_map(r["scenario"]) &&
+           caseio::is_scalar(r["scenario"]["type"]) &&
+           r["scenario"]["type"].Scalar() == "direct_shear";
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+YAML::Node load_yaml_file(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "(syntax)", e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, 0, "(file)", e.what());
+  }
+}
+
+namespace {
+std::string folder_of(const std::string& file) {
+  const auto parent = std::filesystem::path(file).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+}  // namespace
+
+void check_direct_shear(const YAML::Node& root, const std::string& file) {
+  const DirectShearSpec s = read_direct_shear(root, file);
+  for (Packing p : s.packings) {
+    YAML::Emitter e;
+    e << preparation_case(root, s, p);
+    Case a = load_case_text(e.c_str(), file + " (preparation, " + packing_name(p) + ")",
+                            folder_of(file));
+    for (double sigma : s.normal_stresses) {
+      YAML::Emitter e2;
+      e2 << shear_case(root, s, sigma, s.height, a.model.dt);
+      load_case_text(e2.c_str(), file + " (shear run)", folder_of(file));
+    }
+  }
+}
+
+std::string direct_shear_out_dir(const YAML::Node& root, const std::string& file) {
+  std::string d = "out";
+  if (caseio::is_map(root["output"]) && caseio::is_scalar(root["output"]["directory"]))
+    d = root["output"]["directory"].Scalar();
+  const std::filesystem::path p(d);
+  return p.is_absolute() ? d : (std::filesystem::path(folder_of(file)) / p).string();
+}
+
+// ------------------------------------------------------------------ outputs -> results
+
+std::vector<ShearBoxRecord> read_shear_box_walls(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RunError("cannot read " + path);
+  std::string line;
+  std::getline(in, line);  // time,wall,fx,fy,fz,tx,ty,tz,x,y,z
+  std::vector<ShearBoxRecord> out;
+  while (std::getline(in, line)) {
+    double v[11];
+    std::istringstream ls(line);
+    std::string cell;
+    int q = 0;
+    while (q < 11 && std::getline(ls, cell, ',')) v[q++] = std::strtod(cell.c_str(), nullptr);
+    if (q < 11) continue;
+    if (out.empty() || out.back().time != v[0]) {
+      out.emplace_back();
+      out.back().time = v[0];
+    }
+    ShearBoxRecord& r = out.back();
+    const int w = static_cast<int>(v[1]);
+    if (w == 1) {
+      r.upper_fx = v[2];
+      r.upper_fz = v[4];
+      r.upper_x = v[8];
+    } else if (w == 3) {
+      r.lid_fx = v[2];
+      r.lid_fz = v[4];
+      r.lid_z = v[10];
+    }
+  }
+  return out;
+}
+
+namespace {
+
+struct RunResult {
+  Packing packing = Packing::dense;
+  double sigma_target = 0.0;
+  std::string dir;
+  std::string status;
+  ShearStrength strength;
+  double inertial = 0.0;
+  double packing_fraction_start = 0.0, packing_fraction_end = 0.0;
+  double dilation = 0.0;
+  double wall_seconds = 0.0;
+  size_t n_removed = 0;
+};
+
+std::string json_num(double x) {
+  if (!std::isfinite(x)) return "null";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", x);
+  return b;
+}
+std::string json_str(const std::string& t) {
+  std::string o = "\"";
+  for (char ch : t) {
+    if (ch == '"' || ch == '\\') o += '\\';
+    if (ch == '\n') {
+      o += "\\n";
+      continue;
+    }
+    o += ch;
+  }
+  return o + "\"";
+}
+
+std::string sigma_tag(double sigma) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%gkPa", sigma / 1000.0);
+  return b;
+}
+
+// soft: a missing python3 or matplotlib gives a warning, not an error
+void plot(const std::string& dir, std::vector<std::string>& warnings) {
+#ifdef SANDGLASS_SCRIPTS_DIR
+  const std::string script = std::string(SANDGLASS_SCRIPTS_DIR) + "/plot_shear.py";
+#else
+  const std::string script = "scripts/plot_shear.py";
+#endif
+  if (!std::filesystem::exists(script)) {
+    warnings.push_back("no shear.png: " + script + " not found");
+    return;
+  }
+  const std::string cmd = "python3 '" + script + "' '" + dir + "' > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    warnings.push_back("no shear.png: " + script + " failed (python3 with matplotlib needed)");
+}
+
+}  // namespace
+
+DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& file,
+                                    const std::string& out_dir, const RunOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const DirectShearSpec s = read_direct_shear(root, file);
+  const std::string base_dir = folder_of(file);
+  std::filesystem::create_directories(out_dir);
+  const double area = s.length * s.width;
+  const double rho = [&] {
+    Reader rd(file);
+    return rd.number(root["materials"][s.material], "materials." + s.material, "density",
+                     Dim::density);
+  }();
+  std::vector<RunResult> runs;
+  std::vector<std::string> warnings;
+  size_t n_particles = 0;
+  double total_mass = 0.0;
+  DirectShearOutcome outcome;
+  std::map<Packing, double> prep_fraction;
+
+  for (Packing p : s.packings) {
+    const std::string prep_dir = out_dir + "/prep_" + packing_name(p);
+    std::filesystem::create_directories(prep_dir);
+    YAML::Emitter e;
+    e << preparation_case(root, s, p);
+    const std::string prep_text = std::string(e.c_str()) + "\n";
+    write_file_atomic(prep_dir + "/case.yaml", prep_text);
+    Case a = load_case_text(prep_text, prep_dir + "/case.yaml", base_dir);
+    RunOptions o = options;
+    o.out_dir = prep_dir;
+    std::fprintf(stderr, "sandglass: direct shear: preparing the %s packing (%zu particles)\n",
+                 packing_name(p), a.state.particles.size());
+    const RunSummary ps = run_case(a, o);
+    const Particles& pp = a.state.particles;
+    double ke = 0.0, mass = 0.0, z_top = 0.0, vol = 0.0;
+    for (size_t q = 0; q < pp.size(); ++q) {
+      ke += 0.5 * pp.mass[q] * norm2(pp.v[q]);
+      mass += pp.mass[q];
+      vol += 4.0 / 3.0 * kPi * pp.radius[q] * pp.radius[q] * pp.radius[q];
+      z_top = std::max(z_top, pp.x[q].z + pp.radius[q]);
+    }
+    n_particles = pp.size();
+    total_mass = mass;
+    prep_fraction[p] = vol / (area * z_top);
+    if (ps.n_removed > 0)
+      warnings.push_back(std::string(packing_name(p)) + " preparation: " +
+                         std::to_string(ps.n_removed) + " particles left the box");
+    const double ke_per = pp.size() ? ke / static_cast<double>(pp.size()) : 0.0;
+    // at rest: kinetic energy per particle below 1e-6 of m g d (the energy of a fall by 1e-6 d)
+    const double scale = mass / static_cast<double>(std::max<size_t>(pp.size(), 1)) *
+                         s.preparation_g_level * kEarthGravity * s.d_mean;
+    if (ke_per > 1e-6 * scale)
+      warnings.push_back(std::string(packing_name(p)) +
+                         " preparation ends with a kinetic energy of " + json_num(ke_per) +
+                         " J per particle (" + json_num(ke_per / scale) +
+                         " m g d): raise scenario.settle_time");
+    if (z_top > upper_top(s) - s.d_mean || z_top < s.lower_depth + 2.0 * s.d_mean)
+      warnings.push_back(std::string(packing_name(p)) + " bed top at " + json_num(z_top) +
+                         " m is far from the specimen height " + json_num(s.height) + " m");
+
+    for (double sigma : s.normal_stresses) {
+      RunResult r;
+      r.packing = p;
+      r.sigma_target = sigma;
+      r.dir = out_dir + "/" + packing_name(p) + "_" + sigma_tag(sigma);
+      std::filesystem::create_directories(r.dir);
+      const double lid_z = z_top + 0.25 * s.d_mean;
+      YAML::Emitter e2;
+      e2 << shear_case(root, s, sigma, lid_z, a.model.dt);
+      const std::string text = std::string(e2.c_str()) + "\n";
+      write_file_atomic(r.dir + "/case.yaml",
+                        "# shear run: starts from the final state of ../prep_" +
+                            std::string(packing_name(p)) + " (particles and contact springs)\n" +
+                            text);
+      Case b = load_case_text(text, r.dir + "/case.yaml", base_dir);
+      b.state = a.state;  // the prepared packing, springs included; walls 0-2 are the same
+      b.state.time = 0.0;
+      b.state.step = 0;
+      b.state.wall_offset.clear();
+      b.state.wall_offset_rate.clear();
+      // weight above the shear plane and particle volume, at the start of the run
+      double w_up = 0.0, v_all = 0.0;
+      for (size_t q = 0; q < b.state.particles.size(); ++q) {
+        const double rq = b.state.particles.radius[q];
+        v_all += 4.0 / 3.0 * kPi * rq * rq * rq;
+        if (b.state.particles.x[q].z > s.lower_depth + 0.5 * s.gap)
+          w_up += b.state.particles.mass[q] * s.g_level * kEarthGravity;
+      }
+      o.out_dir = r.dir;
+      std::fprintf(stderr, "sandglass: direct shear: %s packing at %g Pa\n", packing_name(p),
+                   sigma);
+      RunSummary bs;
+      try {
+        bs = run_case(b, o);
+      } catch (const RunError& err) {
+        r.status = "failed";
+        warnings.push_back(r.dir + ": " + err.what());
+        runs.push_back(r);
+        outcome.status = "failed";
+        continue;
+      }
+      {  // VTK of particles and walls at the end of the shear (the preparation has its series)
+        OutputDef def;
+        def.particles_csv = def.contacts_csv = def.walls_csv = false;
+        def.vtk = true;
+        OutputWriter snap(r.dir + "/vtk_end", def, nullptr);
+        snap.record(b.model, b.state, {});
+        snap.finish();
+      }
+      r.status = bs.status;
+      r.wall_seconds = bs.wall_seconds;
+      r.n_removed = static_cast<size_t>(bs.n_removed);
+      for (const std::string& w : bs.warnings) warnings.push_back(r.dir + ": " + w);
+      if (bs.status != "completed") {
+        outcome.status = bs.status;
+        runs.push_back(r);
+        break;
+      }
+      ShearBoxConstants k;
+      k.area = area;
+      k.upper_weight = w_up;
+      k.particle_volume = v_all;
+      k.floor_z = 0.0;
+      k.shear_start_time = s.consolidation_time;
+      const std::vector<ShearSample> curve =
+          shear_curve(read_shear_box_walls(r.dir + "/walls.csv"), k);
+      write_file_atomic(r.dir + "/shear.csv", shear_csv(curve));
+      r.strength = shear_strength(curve, s.smoothing, s.residual_fraction);
+      r.inertial = inertial_number(s.shear_speed, s.band_thickness, s.d_mean, rho,
+                                   r.strength.residual_normal_stress);
+      r.packing_fraction_start = curve.front().packing_fraction;
+      r.packing_fraction_end = curve.back().packing_fraction;
+      r.dilation = curve.back().vertical_displacement;
+      plot(r.dir, warnings);
+      runs.push_back(r);
+    }
+    if (outcome.status == "interrupted") break;
+  }
+
+  if (runs.size() > 1) plot(out_dir, warnings);
+  // the Mohr-Coulomb lines, per packing
+  std::ostringstream fits;
+  std::string flat;
+  bool first_fit = true;
+  for (Packing p : s.packings) {
+    std::vector<double> sp, tp, sr, tr;
+    for (const RunResult& r : runs)
+      if (r.packing == p && r.status == "completed") {
+        sp.push_back(r.strength.peak_normal_stress);
+        tp.push_back(r.strength.peak);
+        sr.push_back(r.strength.residual_normal_stress);
+        tr.push_back(r.strength.residual);
+      }
+    if (sp.size() < 2) continue;
+    const MohrCoulomb fp = mohr_coulomb_fit(sp, tp), fr = mohr_coulomb_fit(sr, tr);
+    const std::string n = packing_name(p);
+    const double deg = 180.0 / kPi;
+    auto add = [&](const std::string& key, double v) {
+      flat += ",\n  " + json_str(key) + ": " + json_num(v);
+    };
+    if (first_fit) {  // the contract's names: the first packing listed
+      add("peak_friction_angle_deg", fp.friction_angle * deg);
+      add("residual_friction_angle_deg", fr.friction_angle * deg);
+      add("cohesion_pa", fp.cohesion);
+      add("residual_cohesion_pa", fr.cohesion);
+      first_fit = false;
+    }
+    add(n + "_peak_friction_angle_deg", fp.friction_angle * deg);
+    add(n + "_residual_friction_angle_deg", fr.friction_angle * deg);
+    add(n + "_cohesion_pa", fp.cohesion);
+    add(n + "_residual_cohesion_pa", fr.cohesion);
+    add(n + "_peak_fit_r2", fp.r2);
+    add(n + "_residual_fit_r2", fr.r2);
+  }
+  if (first_fit) warnings.push_back("no Mohr-Coulomb fit: it needs two normal stresses or more");
+
+  outcome.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  std::ostringstream js;
+  js << "{\n  \"scenario\": \"direct_shear\",\n  \"status\": " << json_str(outcome.status)
+     << ",\n  \"wall_seconds\": " << json_num(outcome.wall_seconds)
+     << ",\n  \"g_level\": " << json_num(s.g_level)
+     << ",\n  \"preparation_g_level\": " << json_num(s.preparation_g_level)
+     << ",\n  \"coarse_grain\": " << s.coarse_grain << ",\n  \"seed\": " << s.seed
+     << ",\n  \"n_particles\": " << n_particles
+     << ",\n  \"total_mass_g\": " << json_num(total_mass * 1e3)
+     << ",\n  \"mean_diameter_m\": " << json_num(s.d_mean)
+     << ",\n  \"box_length_m\": " << json_num(s.length)
+     << ",\n  \"box_width_m\": " << json_num(s.width)
+     << ",\n  \"lower_depth_m\": " << json_num(s.lower_depth)
+     << ",\n  \"shear_speed_m_per_s\": " << json_num(s.shear_speed)
+     << ",\n  \"shear_displacement_m\": " << json_num(s.shear_displacement)
+     << ",\n  \"band_thickness_m\": " << json_num(s.band_thickness)
+     << ",\n  \"residual_fraction\": " << json_num(s.residual_fraction);
+  if (runs.size() >= 1 && runs[0].status == "completed") {
+    js << ",\n  \"peak_shear_strength_pa\": " << json_num(runs[0].strength.peak)
+       << ",\n  \"residual_shear_strength_pa\": " << json_num(runs[0].strength.residual);
+    double i_max = 0.0;
+    for (const RunResult& r : runs) i_max = std::max(i_max, r.inertial);
+    js << ",\n  \"inertial_number\": " << json_num(i_max);
+  }
+  for (const auto& [p, phi] : prep_fraction)
+    js << ",\n  " << json_str(std::string(packing_name(p)) + "_prepared_packing_fraction") << ": "
+       << json_num(phi);
+  js << flat << ",\n  \"runs\": [";
+  for (size_t q = 0; q < runs.size(); ++q) {
+    const RunResult& r = runs[q];
+    js << (q ? "," : "") << "\n    {\"packing\": " << json_str(packing_name(r.packing))
+       << ", \"normal_stress_target_pa\": " << json_num(r.sigma_target)
+       << ", \"directory\": " << json_str(std::filesystem::path(r.dir).filename().string())
+       << ", \"status\": " << json_str(r.status);
+    if (r.status == "completed")
+      js << ", \"peak_shear_strength_pa\": " << json_num(r.strength.peak)
+         << ", \"peak_normal_stress_pa\": " << json_num(r.strength.peak_normal_stress)
+         << ", \"peak_displacement_m\": " << json_num(r.strength.peak_displacement)
+         << ", \"residual_shear_strength_pa\": " << json_num(r.strength.residual)
+         << ", \"residual_normal_stress_pa\": " << json_num(r.strength.residual_normal_stress)
+         << ", \"residual_std_pa\": " << json_num(r.strength.residual_std)
+         << ", \"inertial_number\": " << json_num(r.inertial)
+         << ", \"packing_fraction_start\": " << json_num(r.packing_fraction_start)
+         << ", \"packing_fraction_end\": " << json_num(r.packing_fraction_end)
+         << ", \"dilation_m\": " << json_num(r.dilation)
+         << ", \"wall_seconds\": " << json_num(r.wall_seconds) << ", \"removed\": " << r.n_removed;
+    js << "}";
+  }
+  js << "\n  ],\n  \"warnings\": [";
+  for (size_t q = 0; q < warnings.size(); ++q) js << (q ? ", " : "") << json_str(warnings[q]);
+  js << "]\n}\n";
+  write_file_atomic(out_dir + "/summary.json", js.str());
+  for (const std::string& w : warnings) std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
+  return outcome;
+}
+
+}  // namespace sg::scenario

@@ -1,0 +1,90 @@
+#pragma once
+// The direct shear scenario (`scenario: {type: direct_shear, ...}`, docs/scenarios.md): a split
+// box, a packing prepared loose or dense, a servo lid holding the normal stress, the upper half
+// driven along x at a constant speed; peak and residual strength per run and the Mohr-Coulomb
+// line over the normal stresses.
+//
+// Steps (one room each): read_direct_shear (the scenario keys, file:line:key errors) ->
+// preparation_case / shear_case (YAML -> YAML, plain cases) -> run_direct_shear (the sub-runs:
+// one preparation per packing, one shear run per packing and normal stress, each in its own
+// sub-directory) -> shear_analysis.hpp (outputs -> results, summary.json, shear.csv).
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "sandglass/run/runner.hpp"
+#include "sandglass/scenario/shear_analysis.hpp"
+
+namespace sg::scenario {
+
+enum class Packing { loose, dense };
+const char* packing_name(Packing p);
+
+struct DirectShearSpec {
+  std::string file;  // for messages
+  std::vector<Packing> packings{Packing::dense};
+  std::vector<double> normal_stresses{10e3};  // Pa
+  double g_level = 1.0;                       // shear stage gravity, in G along -z
+  double preparation_g_level = 1.0;           // deposition gravity, in G along -z
+  int coarse_grain = 1;
+  int64_t seed = 1;
+  std::vector<double> diameters{222e-6, 258e-6, 294e-6};  // before coarse graining
+  std::vector<double> mass_fractions{0.274, 0.452, 0.274};
+  double d_mean = 0.0;  // mass-weighted mean diameter x coarse_grain (m)
+  // box (m); defaults scaled to d_mean
+  double length = 0.0, width = 0.0, lower_depth = 0.0, height = 0.0, gap = 0.0;
+  double packing_estimate = 0.6;  // sizes the amount of material from `height`
+  // shearing
+  double shear_speed = 0.0;         // m/s; default from `inertial_number`
+  double inertial_number = 1e-3;    // target at the smallest normal stress
+  double band_thickness = 0.0;      // m, for I (default 10 d_mean)
+  double shear_displacement = 0.0;  // m (default 0.2 length)
+  double settle_time = 0.0;         // s, deposition (default from the fall height)
+  double consolidation_time = 0.0;  // s, lid loading before the shear (default 0.05 s)
+  double lid_max_speed = 0.05;      // m/s
+  int samples = 200;                // walls.csv records over the shear
+  double residual_fraction = 0.25;  // residual: mean over this last part of the displacement
+  double smoothing = 0.0;           // m, moving average for the peak (default 0.5 d_mean)
+  std::string material, wall_material;
+  bool user_gravity = false;  // the case's own `gravity` sets g_level (along -z)
+};
+
+// Reads and checks the `scenario` block of a case (its type is direct_shear) against the case's
+// materials; every error names file, line and key (`scenario.normal_stress[1]`).
+DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& file);
+
+// The plain case that deposits the packing (walls 0-2: lower box, upper box, lip; no lid).
+YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p);
+
+// The plain case of one shear run, started from the preparation's final state (walls 0-2 as in
+// the preparation, wall 3 the servo lid at lid_z); dt is the preparation's step.
+YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double sigma, double lid_z,
+                      double dt);
+
+// `sandglass expand`: the preparation cases and a shear case per run (lid height and step as
+// placeholders computed at run time), as a YAML stream of documents.
+std::string expand_direct_shear(const YAML::Node& root, const std::string& file);
+
+// Runs every sub-run into out_dir/<prep_PACKING | PACKING_SIGMAkPa>/ and writes out_dir/
+// summary.json (the combined results) and out_dir/shear_runs.csv. Returns the combined status.
+struct DirectShearOutcome {
+  std::string status = "completed";
+  double wall_seconds = 0.0;
+};
+DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& file,
+                                    const std::string& out_dir, const RunOptions& options);
+
+// CLI helpers until the scenario framework dispatches: is the file a direct_shear case (false
+// when it is not YAML: the plain parser then reports the syntax error); the YAML of a file
+// (InputError on a syntax error); check (every sub-case parses); the output directory
+// (output.directory relative to the case folder, default out).
+bool is_direct_shear_file(const std::string& path);
+YAML::Node load_yaml_file(const std::string& path);
+void check_direct_shear(const YAML::Node& root, const std::string& file);
+std::string direct_shear_out_dir(const YAML::Node& root, const std::string& file);
+
+// Reads a run's walls.csv into shear-box records (walls: 1 upper box, 3 lid).
+std::vector<ShearBoxRecord> read_shear_box_walls(const std::string& walls_csv);
+
+}  // namespace sg::scenario

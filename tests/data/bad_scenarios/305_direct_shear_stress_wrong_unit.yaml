@@ -1,0 +1,10 @@
+# expect: 4: key 'scenario.normal_stress': unit 'mm' is of length, expected pressure
+scenario:
+  type: direct_shear
+  normal_stress: 10 mm
+materials:
+  alumina: {density: 3827 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
+  steel: {density: 7800 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
+interactions:
+  - {materials: [alumina, alumina], restitution: 0.38, static_friction: 0.34}
+  - {materials: [alumina, steel], restitution: 0.3, static_friction: 0.33}

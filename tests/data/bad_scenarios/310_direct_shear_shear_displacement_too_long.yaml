@@ -1,0 +1,11 @@
+# expect: 5: key 'scenario.shear_displacement': must be at most half the box length
+scenario:
+  type: direct_shear
+  box_length: 10 mm
+  shear_displacement: 6 mm
+materials:
+  alumina: {density: 3827 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
+  steel: {density: 7800 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
+interactions:
+  - {materials: [alumina, alumina], restitution: 0.38, static_friction: 0.34}
+  - {materials: [alumina, steel], restitution: 0.3, static_friction: 0.33}
