@@ -7,7 +7,7 @@
 scenario:
   type: direct_shear
   packing: [dense, loose]
-  normal_stress: [5 kPa, 10 kPa, 20 kPa]
+  normal_stress: [2.5 kPa, 5 kPa, 10 kPa]
   coarse_grain: 6            # diameters 222, 258, 294 um x 6 (the scenario's default sizes)
   seed: 1
   g_level: 1.0

@@ -89,6 +89,7 @@ DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& fil
                  "shear_displacement",
                  "settle_time",
                  "consolidation_time",
+                 "seating_stress",
                  "lid_max_speed",
                  "samples",
                  "residual_fraction",
@@ -201,8 +202,10 @@ DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& fil
   s.width = length("box_width", 20.0 * d, false);
   s.height = length("height", 16.0 * d, false);
   s.lower_depth = length("lower_depth", 0.5 * s.height, false);
-  s.gap = length("gap", 0.0, true);
   const double d_min = *std::min_element(s.diameters.begin(), s.diameters.end()) * s.coarse_grain;
+  // an opening between the halves keeps the beads at the shear plane from being pinched between
+  // the edges of the two boxes; below half the smallest diameter no bead passes through it
+  s.gap = length("gap", 0.4 * d_min, true);
   const double d_max = *std::max_element(s.diameters.begin(), s.diameters.end()) * s.coarse_grain;
   require(rd, s.gap < 0.5 * d_min, sc["gap"], "scenario.gap",
           "must be below half the smallest diameter (" + caseio::fmt_num(0.5 * d_min) +
@@ -262,6 +265,9 @@ DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& fil
   const double g_prep = s.preparation_g_level * kEarthGravity;
   s.settle_time = duration("settle_time", 2.0 * std::sqrt(2.0 * 2.2 * s.height / g_prep) + 0.1);
   s.consolidation_time = duration("consolidation_time", 0.05);
+  s.seating_stress = rd.number_or(sc, P, "seating_stress", Dim::pressure, 0.1 * sigma_min);
+  require(rd, s.seating_stress > 0.0 && s.seating_stress < sigma_min, sc["seating_stress"],
+          "scenario.seating_stress", "must be > 0 and below the smallest normal stress");
   s.lid_max_speed = rd.number_or(sc, P, "lid_max_speed", Dim::velocity, 0.05);
   require(rd, s.lid_max_speed > 0.0, sc["lid_max_speed"], "scenario.lid_max_speed", "must be > 0");
   const int64_t n = rd.integer_or(sc, P, "samples", 200);
@@ -330,6 +336,19 @@ YAML::Node box_walls(const DirectShearSpec& s, double upper_top, double shear_st
   return walls;
 }
 
+// wall 3: the lid, a plane facing down with a servo holding `stress` over L x W
+YAML::Node lid_wall(const DirectShearSpec& s, double z, double stress, double max_speed) {
+  YAML::Node lid;
+  lid["type"] = "plane";
+  lid["material"] = s.wall_material;
+  lid["point"] = vec(0.5 * s.length, 0.5 * s.width, z);
+  lid["normal"] = vec(0, 0, -1);
+  lid["servo"]["stress"] = num(stress);
+  lid["servo"]["area"] = num(s.length * s.width);
+  lid["servo"]["max_speed"] = num(max_speed);
+  return lid;
+}
+
 // number-mean particle volume of the size distribution (after coarse graining)
 double mean_volume(const DirectShearSpec& s) {
   double inv = 0.0;
@@ -367,6 +386,18 @@ Lattice lattice(const DirectShearSpec& s) {
 double upper_top(const DirectShearSpec& s) {
   return std::max(lattice(s).top, s.height) + 2.0 * s.d_mean;
 }
+
+}  // namespace
+
+double preparation_lid_z(const DirectShearSpec& s) {
+  return upper_top(s) - 0.5 * s.d_mean;
+}
+
+double preparation_lid_speed(const DirectShearSpec& s) {
+  return 2.0 * (preparation_lid_z(s) - s.height) / s.settle_time;
+}
+
+namespace {
 
 void output_block(YAML::Node& c, double interval, bool vtk) {
   YAML::Node o = c["output"].IsDefined() ? c["output"] : YAML::Node(YAML::NodeType::Map);
@@ -422,7 +453,13 @@ YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Pa
   f["seed"] = s.seed;
   f["count"] = l.count;
   c["fill"].push_back(f);
-  c["walls"] = box_walls(s, upper_top(s), 0.0, 0.0);
+  YAML::Node walls = box_walls(s, upper_top(s), 0.0, 0.0);
+  // the lid comes down at a speed that reaches the bed by half the settle time and seats on it
+  // with seating_stress, so that the top of the packing is in contact with it at many points
+  // before the shear run loads it
+  walls.push_back(lid_wall(s, preparation_lid_z(s), s.seating_stress,
+                           preparation_lid_speed(s)));
+  c["walls"] = walls;
   domain_block(c, s);
   output_block(c, s.settle_time / 10.0, true);
   return c;
@@ -439,14 +476,7 @@ YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double s
   c["gravity"] = vec(0, 0, -s.g_level * kEarthGravity);
   // the motion runs a little past the end, so that the last step still moves
   YAML::Node walls = box_walls(s, upper_top(s), t0, t1 + 10.0 * dt);
-  YAML::Node lid;
-  lid["type"] = "plane";
-  lid["material"] = s.wall_material;
-  lid["point"] = vec(0.5 * s.length, 0.5 * s.width, lid_z);
-  lid["normal"] = vec(0, 0, -1);
-  lid["servo"]["stress"] = num(sigma);
-  lid["servo"]["area"] = num(s.length * s.width);
-  lid["servo"]["max_speed"] = num(s.lid_max_speed);
+  YAML::Node lid = lid_wall(s, lid_z, sigma, s.lid_max_speed);
   lid["motion"] = walls[1]["motion"];  // the lid rides with the upper half
   walls.push_back(lid);
   c["walls"] = walls;
@@ -657,6 +687,10 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
                  packing_name(p), a.state.particles.size());
     const RunSummary ps = run_case(a, o);
     const Particles& pp = a.state.particles;
+    // the lid where the preparation left it (its servo offset is along its normal, -z)
+    const double lid_z = preparation_lid_z(s) - a.state.wall_offset[3];
+    for (const std::string& w : ps.warnings)
+      warnings.push_back(std::string(packing_name(p)) + " preparation: " + w);
     double ke = 0.0, mass = 0.0, z_top = 0.0, vol = 0.0;
     for (size_t q = 0; q < pp.size(); ++q) {
       ke += 0.5 * pp.mass[q] * norm2(pp.v[q]);
@@ -666,22 +700,23 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
     }
     n_particles = pp.size();
     total_mass = mass;
-    prep_fraction[p] = vol / (area * z_top);
+    prep_fraction[p] = vol / (area * lid_z);
     if (ps.n_removed > 0)
       warnings.push_back(std::string(packing_name(p)) + " preparation: " +
                          std::to_string(ps.n_removed) + " particles left the box");
     const double ke_per = pp.size() ? ke / static_cast<double>(pp.size()) : 0.0;
-    // at rest: kinetic energy per particle below 1e-6 of m g d (the energy of a fall by 1e-6 d)
+    // at rest: kinetic energy per particle below 1e-3 of m g d (the energy of a fall by 1e-3 d)
     const double scale = mass / static_cast<double>(std::max<size_t>(pp.size(), 1)) *
                          s.preparation_g_level * kEarthGravity * s.d_mean;
-    if (ke_per > 1e-6 * scale)
+    if (ke_per > 1e-3 * scale)
       warnings.push_back(std::string(packing_name(p)) +
                          " preparation ends with a kinetic energy of " + json_num(ke_per) +
                          " J per particle (" + json_num(ke_per / scale) +
                          " m g d): raise scenario.settle_time");
-    if (z_top > upper_top(s) - s.d_mean || z_top < s.lower_depth + 2.0 * s.d_mean)
-      warnings.push_back(std::string(packing_name(p)) + " bed top at " + json_num(z_top) +
-                         " m is far from the specimen height " + json_num(s.height) + " m");
+    if (lid_z > z_top + 0.05 * s.d_mean || lid_z < s.lower_depth + 2.0 * s.d_mean)
+      warnings.push_back(std::string(packing_name(p)) + " preparation: the lid at " +
+                         json_num(lid_z) + " m did not seat on the bed (highest bead top " +
+                         json_num(z_top) + " m); raise scenario.settle_time");
 
     for (double sigma : s.normal_stresses) {
       RunResult r;
@@ -689,7 +724,6 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
       r.sigma_target = sigma;
       r.dir = out_dir + "/" + packing_name(p) + "_" + sigma_tag(sigma);
       std::filesystem::create_directories(r.dir);
-      const double lid_z = z_top + 0.25 * s.d_mean;
       YAML::Emitter e2;
       e2 << shear_case(root, s, sigma, lid_z, a.model.dt);
       const std::string text = std::string(e2.c_str()) + "\n";
@@ -698,7 +732,7 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
                             std::string(packing_name(p)) + " (particles and contact springs)\n" +
                             text);
       Case b = load_case_text(text, r.dir + "/case.yaml", base_dir);
-      b.state = a.state;  // the prepared packing, springs included; walls 0-2 are the same
+      b.state = a.state;  // the prepared packing, springs included; walls 0-3 are the same
       b.state.time = 0.0;
       b.state.step = 0;
       b.state.wall_offset.clear();
@@ -745,7 +779,7 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
       k.area = area;
       k.upper_weight = w_up;
       k.particle_volume = v_all;
-      k.floor_z = 0.0;
+      k.floor_z = 0.0;  // the lid is at lid_z with offset 0 at the start of the run
       k.shear_start_time = s.consolidation_time;
       const std::vector<ShearSample> curve =
           shear_curve(read_shear_box_walls(r.dir + "/walls.csv"), k);

@@ -43,6 +43,7 @@ struct DirectShearSpec {
   double settle_time = 0.0;         // s, deposition (default from the fall height)
   double consolidation_time = 0.0;  // s, lid loading before the shear (default 0.05 s)
   double lid_max_speed = 0.05;      // m/s
+  double seating_stress = 0.0;      // Pa, the lid on the bed during the preparation
   int samples = 200;                // walls.csv records over the shear
   double residual_fraction = 0.25;  // residual: mean over this last part of the displacement
   double smoothing = 0.0;           // m, moving average for the peak (default 0.5 d_mean)
@@ -54,11 +55,16 @@ struct DirectShearSpec {
 // materials; every error names file, line and key (`scenario.normal_stress[1]`).
 DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& file);
 
-// The plain case that deposits the packing (walls 0-2: lower box, upper box, lip; no lid).
+// The plain case that deposits the packing (walls 0-3: lower box, upper box, lip, the lid that
+// seats on the bed with seating_stress, starting at preparation_lid_z at preparation_lid_speed).
 YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p);
 
+double preparation_lid_z(const DirectShearSpec& s);
+double preparation_lid_speed(const DirectShearSpec& s);
+
 // The plain case of one shear run, started from the preparation's final state (walls 0-2 as in
-// the preparation, wall 3 the servo lid at lid_z); dt is the preparation's step.
+// the preparation, wall 3 the servo lid, now at lid_z with the run's normal stress); dt is the
+// preparation's step.
 YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double sigma, double lid_z,
                       double dt);
 
