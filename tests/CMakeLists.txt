@@ -67,3 +67,4 @@ sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
 sandglass_test(scenario_tests unit unit/scenario/shear_analysis_test.cpp
   unit/scenario/direct_shear_keys_test.cpp)
 sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)
+sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_test.cpp)

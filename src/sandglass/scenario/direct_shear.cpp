@@ -457,8 +457,7 @@ YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Pa
   // the lid comes down at a speed that reaches the bed by half the settle time and seats on it
   // with seating_stress, so that the top of the packing is in contact with it at many points
   // before the shear run loads it
-  walls.push_back(lid_wall(s, preparation_lid_z(s), s.seating_stress,
-                           preparation_lid_speed(s)));
+  walls.push_back(lid_wall(s, preparation_lid_z(s), s.seating_stress, preparation_lid_speed(s)));
   c["walls"] = walls;
   domain_block(c, s);
   output_block(c, s.settle_time / 10.0, true);
@@ -484,6 +483,10 @@ YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double s
   if (!(caseio::is_map(c["neighbor"]) && c["neighbor"]["skin"].IsDefined()))
     c["neighbor"]["skin"] =
         num(0.4 * 0.5 * s.coarse_grain * *std::max_element(s.diameters.begin(), s.diameters.end()));
+  // the soft Table 1 beads (E = 20 MPa) under kPa stresses: at the peak of a dense packing the
+  // strongest chains overlap by 10-12 % of the smaller radius, above the default guard (10 %)
+  if (!(caseio::is_map(c["guards"]) && c["guards"]["max_overlap_fraction"].IsDefined()))
+    c["guards"]["max_overlap_fraction"] = 0.25;
   output_block(c, t_shear / s.samples, false);
   return c;
 }
