@@ -793,6 +793,25 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
       r.packing_fraction_start = curve.front().packing_fraction;
       r.packing_fraction_end = curve.back().packing_fraction;
       r.dilation = curve.back().vertical_displacement;
+      {  // this run's results beside its curve (flat keys, units in the names)
+        std::ostringstream rj;
+        rj << "{\n  \"scenario\": \"direct_shear\",\n  \"packing\": " << json_str(packing_name(p))
+           << ",\n  \"normal_stress_target_pa\": " << json_num(sigma)
+           << ",\n  \"peak_shear_strength_pa\": " << json_num(r.strength.peak)
+           << ",\n  \"peak_normal_stress_pa\": " << json_num(r.strength.peak_normal_stress)
+           << ",\n  \"peak_displacement_m\": " << json_num(r.strength.peak_displacement)
+           << ",\n  \"residual_shear_strength_pa\": " << json_num(r.strength.residual)
+           << ",\n  \"residual_normal_stress_pa\": " << json_num(r.strength.residual_normal_stress)
+           << ",\n  \"residual_std_pa\": " << json_num(r.strength.residual_std)
+           << ",\n  \"inertial_number\": " << json_num(r.inertial)
+           << ",\n  \"shear_speed_m_per_s\": " << json_num(s.shear_speed)
+           << ",\n  \"g_level\": " << json_num(s.g_level)
+           << ",\n  \"coarse_grain\": " << s.coarse_grain << ",\n  \"seed\": " << s.seed
+           << ",\n  \"n_particles\": " << b.state.particles.size()
+           << ",\n  \"total_mass_g\": " << json_num(mass * 1e3)
+           << ",\n  \"max_overlap_fraction_end\": " << json_num(bs.max_overlap_fraction) << "\n}\n";
+        write_file_atomic(r.dir + "/results.json", rj.str());
+      }
       plot(r.dir, warnings);
       runs.push_back(r);
     }
