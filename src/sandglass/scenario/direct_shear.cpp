@@ -740,6 +740,7 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
       b.state.step = 0;
       b.state.wall_offset.clear();
       b.state.wall_offset_rate.clear();
+      b.state.energy = {};  // the run's own balance, from its start
       // weight above the shear plane and particle volume, at the start of the run
       double w_up = 0.0, v_all = 0.0;
       for (size_t q = 0; q < b.state.particles.size(); ++q) {
