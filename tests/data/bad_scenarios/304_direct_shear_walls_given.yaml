@@ -1,4 +1,4 @@
-# expect: 4: key 'walls': the direct_shear scenario makes its own
+# expect: 5: key 'walls': the direct_shear scenario makes its own
 scenario:
   type: direct_shear
 walls:
