@@ -64,3 +64,8 @@ sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
+sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp)
+# the repose physics: the fast version in the default suite, the Table 1 one labelled long
+sandglass_test(physics_heap_tests physics physics/heap_repose_test.cpp)
+sandglass_test(physics_heap_long_tests long physics/heap_repose_test.cpp)
+target_compile_definitions(physics_heap_long_tests PRIVATE SANDGLASS_LONG_TESTS=1)

@@ -35,6 +35,10 @@ add_library(sandglass
   geometry/hourglass.cpp
   insert/insert.cpp
   insert/pour.cpp
+  scenario/heap_inputs.cpp
+  scenario/heap_angle.cpp
+  scenario/min_bulk_density.cpp
+  scenario/repose.cpp
 )
 add_library(sandglass::sandglass ALIAS sandglass)
 target_compile_features(sandglass PUBLIC cxx_std_20)

@@ -1,0 +1,59 @@
+#pragma once
+// Keys shared by the heap-forming scenarios (min_bulk_density, repose): the particle and wall
+// materials, gravity by g_level, the size distribution with its coarse-grain factor, the seed;
+// and the small YAML writers their expansions use. Internal to scenario/.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sandglass/core/vec3.hpp"
+#include "sandglass/io/yaml_reader.hpp"
+
+namespace sg::scenario {
+
+inline constexpr double kEarthG = 9.80665;  // m/s^2
+
+struct HeapInputs {
+  std::string material, wall_material;  // names in the case's materials
+  double particle_density = 0.0;        // kg/m^3
+  double g_level = 1.0;                 // G
+  double g = kEarthG;                   // |gravity| (m/s^2)
+  std::vector<double> radii;            // after coarse graining (m)
+  std::vector<double> mass_fractions;
+  double coarse_grain = 1.0;
+  int64_t seed = 1;
+  double mean_mass = 0.0;  // mean particle mass of the distribution (kg, by number)
+  double max_radius = 0.0, mean_diameter = 0.0;  // mass-weighted mean diameter (m)
+};
+
+// Reads scenario.{material, wall_material, g_level, diameters, mass_fractions, coarse_grain,
+// seed} against the case's materials and gravity (gravity given together with g_level is
+// refused; gravity alone sets g_level = |gravity| / g_E; neither: 1 G along -z).
+HeapInputs read_heap_inputs(const caseio::Reader& rd, const YAML::Node& root,
+                            const YAML::Node& scen);
+
+// The keys of the case the scenario builds itself: given by the user they are refused, naming
+// the key and the scenario.
+void refuse_owned_keys(const caseio::Reader& rd, const YAML::Node& root, const std::string& type,
+                       std::initializer_list<const char*> keys);
+
+// A copy of the case without `scenario`, for the expansion to complete.
+YAML::Node copy_without_scenario(const YAML::Node& root);
+
+// YAML builders (plain SI numbers).
+YAML::Node vec_node(Vec3 v);
+YAML::Node list_node(const std::vector<double>& v);
+
+// A `fill:` block with the distribution in the box [lo, hi] of at most `count` particles.
+YAML::Node fill_node(const HeapInputs& in, Vec3 lo, Vec3 hi, int64_t count);
+// Lattice sites a fill_node box holds (the same rule as the case parser's fill).
+int64_t fill_capacity(const HeapInputs& in, Vec3 lo, Vec3 hi);
+double fill_spacing(const HeapInputs& in);
+
+// time, output and checkpoint blocks: the user's keys win, the scenario fills in the rest.
+void merge_time_output(YAML::Node& out, const YAML::Node& root, double t_end,
+                       double output_interval);
+
+}  // namespace sg::scenario
