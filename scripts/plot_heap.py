@@ -6,12 +6,14 @@ usage: scripts/plot_heap.py OUT_DIR
                                                    and the fitted flank lines, both views
   OUT_DIR/mould_profile.csv (min_bulk_density)  -> OUT_DIR/mould_profile.png: packing fraction
                                                    per height in the mould, with the mean
-Numbers in the titles come from OUT_DIR/summary.json when it has them.
+Both figures add a side view (a slice |y| < 2 mean radii) of the last particles record in
+OUT_DIR/particles.pvd. Numbers in the titles come from OUT_DIR/summary.json when it has them.
 """
 import csv
 import json
 import math
 import os
+import re
 import sys
 
 
@@ -31,9 +33,48 @@ def num(s):
         return None
 
 
+def last_particles(out):
+    """(x, y, z, radius) lists of the last record of OUT/particles.pvd, or None."""
+    try:
+        pvd = open(os.path.join(out, "particles.pvd")).read()
+        files = re.findall(r'file="([^"]+)"', pvd)
+        text = open(os.path.join(out, files[-1])).read()
+    except (OSError, IndexError):
+        return None
+    arrays = {}
+    for head, body in re.findall(r"<DataArray([^>]*)>(.*?)</DataArray>", text, re.S):
+        m = re.search(r'Name="([^"]+)"', head)
+        arrays[m.group(1) if m else "points"] = body.split()
+    pts = [float(v) for v in arrays.get("points", [])]
+    rad = [float(v) for v in arrays.get("radius", [])]
+    return pts[0::3], pts[1::3], pts[2::3], rad
+
+
+def side_view(ax, out, title):
+    """Beads in a slice |y| < 2 mean radii, seen along y (mm)."""
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    p = last_particles(out)
+    if not p or not p[3]:
+        ax.set_visible(False)
+        return
+    x, y, z, r = p
+    rm = sum(r) / len(r)
+    circles = [Circle((a * 1e3, c * 1e3), d * 1e3) for a, b, c, d in zip(x, y, z, r)
+               if abs(b) < 2 * rm]
+    ax.add_collection(PatchCollection(circles, facecolor="tan", edgecolor="0.3", lw=0.3))
+    ax.autoscale_view()
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.set_title(title, fontsize=9)
+
+
 def heap(plt, out, s):
     rows = list(csv.DictReader(open(os.path.join(out, "heap_profile.csv"))))
-    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(7, 9))
+    side_view(axes[2], out, "side view of the final heap (slice |y| < 2 mean radii)")
     for ax, view, names in zip(axes, ("x", "y"), (("left", "right"), ("front", "back"))):
         r = [q for q in rows if q["view"] == view]
         x = [float(q["x_m"]) * 1e3 for q in r]
@@ -53,7 +94,7 @@ def heap(plt, out, s):
         ax.set_ylabel("height (mm)")
         ax.set_aspect("equal", adjustable="datalim")
         ax.legend(fontsize=7, loc="upper right")
-    axes[1].set_xlabel(f"position along the view's axis (mm)")
+    axes[1].set_xlabel("position along the view's axis (mm)")
     if "angle_of_repose_deg" in s:
         fig.suptitle(f"angle of repose {s['angle_of_repose_deg']:.1f} deg")
     fig.tight_layout()
@@ -64,7 +105,8 @@ def mould(plt, out, s):
     rows = list(csv.DictReader(open(os.path.join(out, "mould_profile.csv"))))
     z = [0.5 * (float(q["z_low_m"]) + float(q["z_high_m"])) * 1e3 for q in rows]
     phi = [float(q["packing_fraction"]) for q in rows]
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 5))
+    side_view(ax2, out, "side view at the end (slice |y| < 2 mean radii)")
     ax.plot(phi, z, "o-", label="slice of the mould")
     if "packing_fraction" in s:
         ax.axvline(s["packing_fraction"], color="k", ls="--", label="whole mould")

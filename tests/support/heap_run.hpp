@@ -2,9 +2,8 @@
 // Test support for the heap scenarios: expand a scenario case, run the plain case it becomes and
 // apply its analysis to the final state (what `sandglass run` does once scenario dispatch is
 // wired; kept here so the physics tests do not depend on the CLI).
-#include <yaml-cpp/yaml.h>
-
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <string>

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace sg::scenario {
+namespace sg::scenario::heap_angle {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -84,4 +84,4 @@ HeapAngle fit_heap_angle(const SurfaceProfile& p, const FlankOptions& o) {
   return out;
 }
 
-}  // namespace sg::scenario
+}  // namespace sg::scenario::heap_angle

@@ -12,7 +12,9 @@
 
 #include "sandglass/core/vec3.hpp"
 
-namespace sg::scenario {
+// (In its own namespace: scenario/fit.hpp of the hourglass work has a LineFit of its own; the two
+// are to be unified.)
+namespace sg::scenario::heap_angle {
 
 // Surface heights per bin: bin k covers [lo + k w, lo + (k + 1) w), w = (hi - lo) / bins.
 struct SurfaceProfile {
@@ -53,4 +55,4 @@ struct HeapAngle {
 
 HeapAngle fit_heap_angle(const SurfaceProfile& profile, const FlankOptions& options);
 
-}  // namespace sg::scenario
+}  // namespace sg::scenario::heap_angle

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace sg::scenario {
+namespace sg::scenario::heap {
 
 using caseio::is_map;
 using caseio::is_seq;
@@ -44,13 +44,13 @@ HeapInputs read_heap_inputs(const Reader& rd, const YAML::Node& root, const YAML
               "given together with gravity (line " +
                   std::to_string(root["gravity"].Mark().line + 1) +
                   "): the scenario sets gravity from g_level; give one of the two");
-    in.g = in.g_level * kEarthG;
+    in.g = in.g_level * kEarthGravity;
   } else if (root["gravity"].IsDefined()) {
     const Vec3 g = rd.vec3(root["gravity"], "gravity", Dim::acceleration);
     in.g = norm(g);
     require(rd, in.g > 0.0 && g.z < 0.0 && std::fabs(g.x) + std::fabs(g.y) < 1e-9 * in.g,
             root["gravity"], "gravity", "the scenario needs gravity along -z");
-    in.g_level = in.g / kEarthG;
+    in.g_level = in.g / kEarthGravity;
   }
 
   in.coarse_grain = rd.number_or(scen, "scenario", "coarse_grain", Dim::none, 1.0);
@@ -165,4 +165,4 @@ void merge_time_output(YAML::Node& out, const YAML::Node& root, double t_end,
   out["output"] = o;
 }
 
-}  // namespace sg::scenario
+}  // namespace sg::scenario::heap

@@ -10,16 +10,15 @@
 
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/io/yaml_reader.hpp"
+#include "sandglass/model/model.hpp"
 
-namespace sg::scenario {
-
-inline constexpr double kEarthG = 9.80665;  // m/s^2
+namespace sg::scenario::heap {
 
 struct HeapInputs {
   std::string material, wall_material;  // names in the case's materials
   double particle_density = 0.0;        // kg/m^3
   double g_level = 1.0;                 // G
-  double g = kEarthG;                   // |gravity| (m/s^2)
+  double g = kEarthGravity;             // |gravity| (m/s^2)
   std::vector<double> radii;            // after coarse graining (m)
   std::vector<double> mass_fractions;
   double coarse_grain = 1.0;
@@ -56,4 +55,4 @@ double fill_spacing(const HeapInputs& in);
 void merge_time_output(YAML::Node& out, const YAML::Node& root, double t_end,
                        double output_interval);
 
-}  // namespace sg::scenario
+}  // namespace sg::scenario::heap

@@ -11,6 +11,7 @@
 namespace sg::scenario {
 
 using caseio::Reader;
+using namespace heap;  // NOLINT: the shared heap-scenario helpers
 using caseio::require;
 
 namespace {

@@ -13,7 +13,11 @@ namespace sg::scenario {
 using caseio::is_map;
 using caseio::is_seq;
 using caseio::Reader;
+using namespace heap;  // NOLINT: the shared heap-scenario helpers
 using caseio::require;
+using heap_angle::FlankOptions;
+using heap_angle::HeapAngle;
+using heap_angle::SurfaceProfile;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -201,7 +205,7 @@ ScenarioResults analyse_repose(const Reader& rd, const YAML::Node& a, const Stat
   double sum = 0.0;
   int n = 0;
   for (View& vw : views) {
-    vw.prof = surface_profile(x, p.radius, vw.axis, {0, 0, 1}, -extent, extent, bins);
+    vw.prof = heap_angle::surface_profile(x, p.radius, vw.axis, {0, 0, 1}, -extent, extent, bins);
     FlankOptions o;
     o.lo = -extent, o.hi = extent;
     o.apex_margin = apex_margin;
@@ -209,7 +213,7 @@ ScenarioResults analyse_repose(const Reader& rd, const YAML::Node& a, const Stat
     for (double h : vw.prof.h)
       if (!std::isnan(h)) top = std::max(top, h);
     o.min_height = toe * top;
-    vw.fit = fit_heap_angle(vw.prof, o);
+    vw.fit = heap_angle::fit_heap_angle(vw.prof, o);
     if (vw.fit.left.ok) sum += vw.fit.left_deg, ++n;
     if (vw.fit.right.ok) sum += vw.fit.right_deg, ++n;
     res.add(std::string("angle_of_repose_") + vw.a + "_deg",

@@ -15,6 +15,7 @@
 namespace sg::scenario {
 namespace {
 
+using namespace heap_angle;
 constexpr double kPi = 3.14159265358979323846;
 
 TEST(LineFit, ExactLineAndR2) {
