@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <vector>
 
 #include "sandglass/core/error.hpp"
@@ -11,6 +15,7 @@
 #include "sandglass/scenario/heap_angle.hpp"
 #include "sandglass/scenario/min_bulk_density.hpp"
 #include "sandglass/scenario/repose.hpp"
+#include "support/heap_run.hpp"
 
 namespace sg::scenario {
 namespace {
@@ -237,6 +242,40 @@ TEST(MouldContent, AnalysisKeysAreChecked) {
     EXPECT_EQ(e.key(), "analysis.mould.radius");
     EXPECT_EQ(e.line(), 2);
   }
+}
+
+// ---------------------------------------------------------------- bad scenario keys
+
+// tests/data/heap_bad_cases: each file's first line is `# expect: LINE: key 'KEY': REASON`;
+// expanding it must throw InputError naming exactly that file, line and key, with the reason in
+// the message. (They join tests/data/bad_cases once `sandglass check` dispatches these types.)
+TEST(HeapScenarioKeys, BadKeysNameFileLineAndKey) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(SANDGLASS_SOURCE_DIR) / "tests" / "data" / "heap_bad_cases";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    std::smatch m;
+    const std::string head = text.substr(0, text.find('\n'));
+    ASSERT_TRUE(std::regex_match(head, m, std::regex(R"(^# expect: (\d+): key '([^']+)': (.+)$)")))
+        << e.path();
+    try {
+      testing::expand_heap_scenario(text, e.path().string());
+      ADD_FAILURE() << e.path() << " was accepted";
+    } catch (const InputError& err) {
+      EXPECT_EQ(err.file(), e.path().string());
+      EXPECT_EQ(err.line(), std::stoi(m[1].str())) << e.path() << ": " << err.what();
+      EXPECT_EQ(err.key(), m[2].str()) << e.path() << ": " << err.what();
+      EXPECT_NE(std::string(err.what()).find(m[3].str()), std::string::npos)
+          << e.path() << ": " << err.what();
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 8);
 }
 
 }  // namespace

@@ -1,0 +1,11 @@
+# expect: 11: key 'scenario.mould_diamter': unknown key (allowed here:
+materials:
+  alumina: {density: 3827, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [alumina, alumina], restitution: 0.38, static_friction: 0.34}
+  - {materials: [alumina, glass], restitution: 0.3, static_friction: 0.33}
+scenario:
+  type: min_bulk_density
+  coarse_grain: 6
+  mould_diamter: 30 mm

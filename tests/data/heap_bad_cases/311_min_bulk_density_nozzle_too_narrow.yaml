@@ -1,0 +1,11 @@
+# expect: 11: key 'scenario.nozzle_diameter': must be at least 3 of the largest diameters
+materials:
+  alumina: {density: 3827, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [alumina, alumina], restitution: 0.38, static_friction: 0.34}
+  - {materials: [alumina, glass], restitution: 0.3, static_friction: 0.33}
+scenario:
+  type: min_bulk_density
+  coarse_grain: 6
+  nozzle_diameter: 4 mm
