@@ -27,6 +27,8 @@ sandglass_test(physics_normal_tests physics
   physics/restitution_test.cpp
   physics/energy_test.cpp
   physics/energy_balance_test.cpp
+  physics/oblique_impact_test.cpp
+  physics/pair_contact_test.cpp
 )
 sandglass_test(physics_friction_tests physics
   physics/coulomb_incline_test.cpp
@@ -50,7 +52,8 @@ sandglass_test(geometry_tests unit
 )
 sandglass_test(physics_motion_tests physics physics/moving_walls_test.cpp physics/centrifuge_test.cpp)
 sandglass_test(physics_servo_tests physics physics/servo_test.cpp)
-sandglass_test(hardening_tests unit unit/io/bad_cases_test.cpp unit/run/guards_test.cpp unit/run/checkpoint_test.cpp)
+sandglass_test(hardening_tests unit unit/io/bad_cases_test.cpp unit/run/guards_test.cpp unit/run/checkpoint_test.cpp
+                 unit/run/mesh_truncation_test.cpp)
 add_dependencies(hardening_tests sandglass-cli)
 sandglass_test(physics_mesh_tests physics physics/mesh_wall_test.cpp)
 sandglass_test(physics_frustum_tests physics physics/frustum_wall_test.cpp)

@@ -321,5 +321,95 @@ TEST(Frustum, FacetSagOfTriangulatedCylinderRolling) {
   EXPECT_NEAR(std::atan2(tc.y, -tc.x), th0, 1e-3);
 }
 
+// (c) A frictional sphere co-rotating in a spinning analytic drum whose axis is tilted 30 degrees
+// from z (axis a = (sin 30, 0, cos 30)), gravity -g a along it: R_w = 10 mm, Omega = 100 rad/s
+// (centripetal 90 m/s^2), mu = 0.5, Type C rolling mu_r = 0.3. The rigid co-rotation is an exact
+// state: the wall presses with N = m Omega^2 rho, the tangential spring holds F_t = m g along a,
+// the rolling spring holds its torque r F_t about the hoop direction (below the cap
+// mu_r R N), and both springs, their normal and the hoop direction turn with the drum at Omega
+// (1.5e-3 rad a step). Started co-rotating at the static overlap, after 3 turns of settling the
+// sphere must stay where it is in the drum for 2 more turns: no sliding; axial drift below
+// 1e-8 m; hoop drift below 1e-7 m (velocity Verlet's phase error on the circle, (Omega dt)^2 / 24
+// per radian, is 1.1e-8 m over the 4 pi rad of the window, taken up by the tangential spring);
+// |F_t| = m g within 1e-6 (static); the spin's tangential part Omega a within 1e-6 Omega. (The
+// spin about the contact normal, a twist, is free: the model has no torsional resistance, so the
+// twist left by the start-up transient, 0.08 rad/s, stays; it is printed, not asserted.)
+TEST(Frustum, SphereCoRotatesInTiltedSpinningDrum) {
+#ifdef _OPENMP
+  omp_set_num_threads(1);
+#endif
+  const double g = 9.81, Om = 100.0, Rw = 10e-3, R = 1e-3;
+  const Vec3 ax{std::sin(M_PI / 6.0), 0.0, std::cos(M_PI / 6.0)};
+  const Vec3 e1{std::cos(M_PI / 6.0), 0.0, -std::sin(M_PI / 6.0)};  // perpendicular to ax
+  Sim sim;
+  const int a = sim.add_material(alumina());
+  sim.model.gravity = -g * ax;
+  InteractionDef d = interaction(a, a, 0.5, 0.5);
+  d.rolling = contact::RollingModel::type_c;
+  d.rolling_coefficient = 0.3;
+  sim.set_interactions({d});
+  Wall w;
+  w.material = a;
+  w.is_frustum = true;
+  w.point = {0, 0, 0};
+  w.normal = ax;
+  w.r0 = w.r1 = Rw;
+  w.z0 = -0.01;
+  w.z1 = 0.01;
+  w.motion = motion::make_schedule(
+      {motion::Segment::spin(0.0, 1e9, ax, {0, 0, 0}, Om, motion::Frame::world)});
+  sim.model.walls.push_back(w);
+  const double m = 4.0 / 3.0 * M_PI * R * R * R * alumina().density;
+  const double E_star = sim.model.pair(a, a).E_star;
+  const double R_star = R * std::sqrt(Rw / (Rw - R));
+  double delta = 0.0;
+  for (int it = 0; it < 50; ++it)  // N = m Omega^2 rho with rho = Rw - R + delta
+    delta = std::pow(m * Om * Om * (Rw - R + delta) / ((4.0 / 3.0) * E_star * std::sqrt(R_star)),
+                     2.0 / 3.0);
+  const Vec3 x0 = (Rw - R + delta) * e1;
+  sim.add_particle(a, R, x0, Om * cross(ax, x0), Om * ax);
+  sim.init();
+  const double T = 2.0 * M_PI / Om;
+  while (sim.state.time < 3.0 * T) sim.run(1);
+  const Particles& p = sim.state.particles;
+  // position in the drum's frame: axial coordinate and the angle behind Omega t
+  const auto axial = [&] { return dot(p.x[0], ax); };
+  const auto lag = [&] {
+    const Vec3 r = p.x[0] - axial() * ax;
+    const double phi = std::atan2(dot(cross(e1, r), ax), dot(e1, r));
+    return std::remainder(phi - Om * sim.state.time, 2.0 * M_PI) * norm(r);
+  };
+  const double z_ref = axial(), s_ref = lag();
+  double dz = 0.0, ds = 0.0, dF = 0.0, dw = 0.0;
+  int sliding = 0;
+  while (sim.state.time < 5.0 * T) {
+    sim.run(1);
+    dz = std::max(dz, std::fabs(axial() - z_ref));
+    ds = std::max(ds, std::fabs(lag() - s_ref));
+    dF = std::max(dF, std::fabs(sim.state.contacts.F_t[0] / (m * g) - 1.0));
+    {
+      const Vec3 r = p.x[0] - axial() * ax, n = r / norm(r), dwv = p.w[0] - Om * ax;
+      dw = std::max(dw, norm(dwv - dot(dwv, n) * n) / Om);
+    }
+    sliding += sim.state.contacts.history[0].is_sliding;
+  }
+  {
+    const Vec3 r = p.x[0] - axial() * ax, n = -r / norm(r), dwv = p.w[0] - Om * ax;
+    std::printf(
+        "[ measured ] tilted drum: spin error at the end along a %.3g, n %.3g, hoop %.3g "
+        "rad/s\n",
+        dot(dwv, ax), dot(dwv, n), dot(dwv, cross(n, ax)));
+  }
+  std::printf(
+      "[ measured ] tilted drum: axial drift %.2g m, hoop drift %.2g m, |F_t| / m g - 1 "
+      "up to %.2g, spin error %.2g, sliding steps %d\n",
+      dz, ds, dF, dw, sliding);
+  EXPECT_EQ(sliding, 0);
+  EXPECT_LT(dz, 1e-8);
+  EXPECT_LT(ds, 1e-7);
+  EXPECT_LT(dF, 1e-6);
+  EXPECT_LT(dw, 1e-6);
+}
+
 }  // namespace
 }  // namespace sg::test

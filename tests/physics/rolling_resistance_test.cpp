@@ -147,6 +147,33 @@ TEST(RollingResistance, TypeADecelerationAndStoppingDistance) {
               rel_err(a, a_exp), d, d_exp, rel_err(d, d_exp));
 }
 
+// Type A stop limit |M_r| <= I_s |w_r| / (2 dt) (contact/rolling.hpp): it acts only over the last
+// few steps of the roll, so the stopping distance must not depend on dt. The same roll as above
+// at 0.2, 0.14 and 0.1 T_R: each distance within 1 % of v0^2 / (2 a), and the three within
+// 2e-3 of each other (measured 7e-7: velocity Verlet's O(dt^2) on a constant deceleration, the
+// tangential spring's start-up transient and the last steps' partial stop).
+TEST(RollingResistance, TypeAStoppingDistanceDoesNotDependOnDt) {
+  const double v0 = 0.1;
+  const double a_exp = 5.0 / 7.0 * kMuR * kG0;
+  const double t_stop = v0 / a_exp, d_exp = v0 * v0 / (2.0 * a_exp);
+  double d[3];
+  const double fractions[3] = {0.2, 0.14, 0.1};
+  for (int k = 0; k < 3; ++k) {
+    Sim sim;
+    sim.rayleigh_fraction = fractions[k];
+    build(sim, 0.0, contact::RollingModel::type_a, v0);
+    const std::vector<Sample> s = run_until(sim, t_stop + 0.01);
+    d[k] = s.back().x;
+    EXPECT_LT(rel_err(d[k], d_exp), 0.01) << "dt = " << fractions[k] << " T_R";
+  }
+  const double spread = (std::max({d[0], d[1], d[2]}) - std::min({d[0], d[1], d[2]})) / d_exp;
+  std::printf(
+      "[type A] stop distance %.9g / %.9g / %.9g m at 0.2 / 0.14 / 0.1 T_R (exp %.9g), "
+      "spread %.2e\n",
+      d[0], d[1], d[2], d_exp, spread);
+  EXPECT_LT(spread, 2e-3);
+}
+
 // Type A, same roll: once stopped the sphere stays at rest (rigid body: v = w = 0; the torque
 // limit |M_r| <= I_s |w_r| / (2 dt) exists to stop the rolling instead of reversing it). The
 // tangential dashpot damps any left-over motion within ~0.1 ms, so 40 ms after the analytic stop

@@ -147,7 +147,7 @@ Vec3 frame_acceleration(const Model& model, double t, Vec3 x, Vec3 v) {
 // candidate triangles, carry each one's history by matching normals, and evaluate the law for
 // each. Writes the summed force and torque of the entry; returns the largest overlap.
 double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool springs_move,
-                  const contact::PairParams& pp) {
+                  const contact::PairParams& pp, int& n_truncated) {
   const Particles& p = state.particles;
   Contacts& cs = state.contacts;
   const int i = cs.i[k], w = -(cs.j[k] + 1);
@@ -164,6 +164,7 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   };
   const geometry::MeshContacts now =
       geometry::select_mesh_contacts(n_t, at, c, p.radius[i], pp.delta_adh);
+  if (now.is_truncated) ++n_truncated;  // a fifth distinct contact was dropped
   MeshSlots& slots = state.mesh_slots[set];
   geometry::MeshContacts before;
   before.n = slots.n;
@@ -214,6 +215,7 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
 struct Worst {
   double ratio = 0.0;
   int k = -1;
+  int n_truncated = 0;  // mesh entries that had more distinct contacts than kMaxMeshContacts
 };
 
 OverlapReport report(const State& state, Worst w) {
@@ -253,12 +255,12 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
 
   // pass 1: per contact
   double worst = 0.0;
-  int worst_k = -1;
+  int worst_k = -1, n_truncated = 0;
 #pragma omp parallel if (n_c > kMinParallel)
   {
     double t_worst = 0.0;
     int t_k = -1;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(+ : n_truncated)
     for (int k = 0; k < n_c; ++k) {
       const int i = cs.i[k], j = cs.j[k];
       const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
@@ -280,7 +282,7 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
         }
       }
       if (cs.mesh_set[k] >= 0) {
-        delta = mesh_entry(model, state, ws, k, springs_move, pp);
+        delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated);
       } else {
         Geometry g = contact_geometry(model, state, ws, k, springs_move);
         g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
@@ -336,7 +338,7 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
     p.f[q] = f;
     p.torque[q] = t;
   }
-  return {worst, worst_k};
+  return {worst, worst_k, n_truncated};
 }
 
 [[noreturn]] void fail_state(const Model& model, const State& state) {
@@ -478,6 +480,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   const Worst worst = compute_forces(model, state, ws, true);
   if (worst.ratio > model.max_overlap_fraction) fail_overlap(model, state, worst);
   account_energy(model, state, ws, true);
+  state.n_mesh_truncated += worst.n_truncated;
   update_servos(model, state, ws);
   const int n_now = static_cast<int>(p.size());  // after removals
   int n_nan = 0;

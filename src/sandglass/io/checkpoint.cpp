@@ -103,6 +103,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   o.pod(s.n_removed);
   o.pod(s.energy);
   o.vec(s.inserts);
+  o.pod(s.n_mesh_truncated);
   Contacts::each_array(s.contacts, [&](const auto& v) { o.vec(v); });
   o.vec(s.mesh_slots);
   o.vec(s.wall_offset);
@@ -195,6 +196,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   s.n_removed = in.pod<int64_t>();
   s.energy = in.pod<EnergyLedger>();
   in.vec(s.inserts);
+  s.n_mesh_truncated = in.pod<int64_t>();
   Contacts& k = s.contacts;
   Contacts::each_array(k, [&](auto& v) { in.vec(v); });
   in.vec(s.mesh_slots);

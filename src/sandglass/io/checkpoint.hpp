@@ -18,7 +18,8 @@ namespace sg {
 // 2: the energy ledger (State::energy) and the energy.csv position; 3: pouring progress
 // (State::inserts)
 // 4: the probes.csv position and the phase progress
-constexpr uint32_t kCheckpointVersion = 4;
+// 5: the mesh truncation count (State::n_mesh_truncated)
+constexpr uint32_t kCheckpointVersion = 5;
 
 // Where the outputs stood when the checkpoint was taken.
 struct OutputPosition {

@@ -157,6 +157,15 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
     write_checkpoint(ckpt_path, k);
   };
   auto finish = [&](const char* status, const std::string& message) {
+    if (state.n_mesh_truncated > 0) {
+      const std::string w =
+          "mesh walls: " + std::to_string(state.n_mesh_truncated) +
+          " times a particle touched one mesh at more than " + std::to_string(MeshSlots::kMax) +
+          " distinct points and the farthest contacts were dropped (their forces are missing): "
+          "refine the mesh, or look for a crevice narrower than a particle";
+      summary.warnings.push_back(w);
+      std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
+    }
     const double el = std::chrono::duration<double>(clock::now() - t0).count();
     fill_summary(summary, model, state, el, state.step - step0);
     summary.status = status;

@@ -97,6 +97,9 @@ struct State {
   int64_t n_removed = 0;                 // particles removed at the domain boundary
   EnergyLedger energy;
   std::vector<InsertProgress> inserts;   // one per pouring insert block
+  // steps x particles at which a particle had more distinct contacts with one mesh than
+  // MeshSlots::kMax and the farthest were dropped (reported as a warning in summary.json)
+  int64_t n_mesh_truncated = 0;
   double time = 0.0;
   int64_t step = 0;
 };

@@ -1,7 +1,7 @@
 // Checkpoints and resume, end to end with the sandglass CLI (SANDGLASS_CLI):
 //  - a run stopped by SIGINT or SIGTERM exits with 128 + signal, says "interrupted", and
-//    `run --resume DIR` finishes it with particles.csv, contacts.csv and walls.csv byte-identical
-//    to an uninterrupted run;
+//    `run --resume DIR` finishes it with particles.csv, contacts.csv, walls.csv and energy.csv
+//    byte-identical to an uninterrupted run;
 //  - after kill -9 only the .part files and checkpoint.bin exist (no file under its final name),
 //    the checkpoint is within one checkpoint interval of the last record, and resuming again
 //    reproduces the uninterrupted outputs byte for byte;
@@ -195,7 +195,7 @@ output: {directory: res, interval: 2.0e-4, vtk: false}
 checkpoint: {interval: 5.0e-4}
 )";
 
-const char* const kCsv[] = {"particles.csv", "contacts.csv", "walls.csv"};
+const char* const kCsv[] = {"particles.csv", "contacts.csv", "walls.csv", "energy.csv"};
 
 // One folder for the whole suite: the case file and the uninterrupted reference run.
 class Checkpoints : public ::testing::Test {
