@@ -65,6 +65,7 @@ add_library(sandglass
   scenario/heap_angle.cpp
   scenario/min_bulk_density.cpp
   scenario/repose.cpp
+  scenario/heap_registry.cpp
   study/study_file.cpp
   study/fit.cpp
   study/root_finder.cpp

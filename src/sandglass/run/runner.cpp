@@ -328,17 +328,16 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
   }
   writer.finish();
   checkpoint();  // the final state, for inspection (resuming a finished run is refused)
-  try {
-    summary.phases = phase_records(c, pr);
-    scenario::run_analysis(c, writer.directory(), summary);  // analysis: results into summary.json
-    if (options.analyze) options.analyze(c, writer.directory(), summary);
-  } catch (const std::exception& e) {
-    const std::string msg = std::string("analysis failed: ") + e.what();
-    finish("failed", msg);
-    throw RunError(msg);
-  }
-  else {
-    summary.phases = phase_records(c, pr);
+  summary.phases = phase_records(c, pr);
+  if (options.analyze) {
+    try {
+      options.analyze(c, writer.directory(), summary);
+    } catch (const std::exception& e) {
+      const std::string msg = std::string("analysis failed: ") + e.what();
+      finish("failed", msg);
+      throw RunError(msg);
+    }
+  } else {
     scenario::run_analysis(c, writer.directory(), summary);  // the case's analysis: block
   }
   finish("completed", "");
