@@ -61,7 +61,7 @@ add_dependencies(hardening_tests sandglass-cli)
 sandglass_test(physics_mesh_tests physics physics/mesh_wall_test.cpp)
 sandglass_test(physics_frustum_tests physics physics/frustum_wall_test.cpp)
 # the shipped examples stay valid cases
-foreach(example pour hourglass insert direct_shear)
+foreach(example pour hourglass insert direct_shear hourglass-scenario min_bulk_density repose)
   add_test(NAME example_${example}_is_valid
            COMMAND sandglass-cli check ${PROJECT_SOURCE_DIR}/examples/${example}/${example}.yaml)
   set_tests_properties(example_${example}_is_valid PROPERTIES LABELS unit)

@@ -377,8 +377,9 @@ TEST(HourglassAnalysis, SyntheticRunGivesExactResults) {
   int rows = 0;
   while (std::getline(in, line)) {
     ++rows;
-    if (line.rfind("0.35,", 0) == 0)
+    if (line.rfind("0.35,", 0) == 0) {
       EXPECT_NEAR(std::stod(line.substr(line.rfind(',') + 1)), 90.0, 1e-9);
+    }
   }
   EXPECT_EQ(rows, 501);
   EXPECT_TRUE(fs::exists(dir / "hourglass_heap.csv"));
