@@ -6,8 +6,10 @@
 scenario:
   type: hourglass
   g_level: 1.0
-  mass: 1.5 g
+  mass: 6.72 g
   coarse_grain: 6
+  throat_width: 8 mm       # 5.2 bead diameters at k = 6 (the assumed flight hourglass: 6 mm)
+  thickness: 6.5 mm        # 4.2 bead diameters (assumed: 5 mm)
   seed: 1
   flip_duration: 0.1 s
 materials:

@@ -10,7 +10,7 @@ targets:
   scale: 1.0
 calibration:
   - parameter: interactions[0].adhesion.fraction
-    range: [0.015, 1.0]
+    range: [0.015, 30.0]
     match: mass_flow_rate_g_per_s
     tolerance: 0.05
     max_runs: 6

@@ -486,7 +486,9 @@ FlowResult analyze_flow(const FlowInput& in) {
   r.discharged_g = in.upper_g[first] - last;
   r.discharged_fraction = in.total_mass_g > 0.0 ? r.discharged_g / in.total_mass_g : kNaN;
   r.emptied = std::fabs(last) <= in.tolerance_g;
-  r.rate_g_per_s = r.te > in.t0 ? in.total_mass_g / (r.te - in.t0) : kNaN;
+  // Eq. 2 with m the mass that left the upper part: the whole mass when it emptied; after a jam
+  // only what flowed (the whole mass over a jam's short te would read as a fast flow)
+  r.rate_g_per_s = r.te > in.t0 ? r.discharged_g / (r.te - in.t0) : kNaN;
   if (r.discharged_g <= in.tolerance_g) r.rate_g_per_s = 0.0;  // nothing flowed
   // the discharged mass between 20 % and 80 % of its final value, up to te
   std::vector<double> ts, ds;

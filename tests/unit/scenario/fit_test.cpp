@@ -151,7 +151,7 @@ TEST(HourglassFlow, StoppedFlowReportsTheStopAndTheFraction) {
   in.t0 = 0.15;
   const hourglass::FlowResult r = hourglass::analyze_flow(in);
   EXPECT_NEAR(r.te, 0.5, 1e-9);
-  EXPECT_NEAR(r.rate_g_per_s, 6.72 / 0.35, 1e-6);
+  EXPECT_NEAR(r.rate_g_per_s, 3.0 / 0.35, 1e-6);  // the mass that flowed, not the total
   EXPECT_NEAR(r.discharged_fraction, 3.0 / 6.72, 1e-12);
   EXPECT_NEAR(r.steady_rate_g_per_s, 10.0, 1e-9);
   EXPECT_FALSE(r.emptied);

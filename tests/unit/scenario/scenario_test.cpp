@@ -359,7 +359,8 @@ TEST(HourglassAnalysis, SyntheticRunGivesExactResults) {
   const double t_tol = t_one - 0.5 * m_bead / (total_g * 1e-3 / 0.1);
   const double te = std::ceil(t_tol / 0.002 - 1e-9) * 0.002;
   EXPECT_NEAR(result("te_s"), te, 1e-9);
-  EXPECT_NEAR(result("mass_flow_rate_g_per_s"), total_g / (te - 0.35), 1e-6);
+  // Eq. 2 with the mass that left (one bead stayed)
+  EXPECT_NEAR(result("mass_flow_rate_g_per_s"), (total_g - 1e3 * m_bead) / (te - 0.35), 1e-6);
   EXPECT_NEAR(result("steady_mass_flow_rate_g_per_s"), total_g / 0.1, 1e-6);
   EXPECT_NEAR(result("steady_r2"), 1.0, 1e-9);
   EXPECT_NEAR(result("discharged_fraction"), 1.0 - 1e3 * m_bead / total_g, 1e-9);
