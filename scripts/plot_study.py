@@ -7,6 +7,7 @@ fig_force.png and fig_fadh.png.
 """
 import csv
 import json
+import textwrap
 import math
 import sys
 
@@ -116,7 +117,8 @@ def main():
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(f"Adhesive force against gravity (Eq. 4; cf. Fig. 7)\npair: {st.get('pair', '')}", fontsize=9)
+    pair = textwrap.fill("pair: " + st.get('pair', ''), 90)
+    ax.set_title("Adhesive force against gravity (Eq. 4; cf. Fig. 7)\n" + pair, fontsize=8)
     fig.tight_layout()
     fig.savefig(f"{out}/fig_force.png", dpi=dpi)
     plt.close(fig)

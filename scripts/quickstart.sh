@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Install dependencies, build Release, run the built-in default case into out/default/ and draw
-# out/default/run.png. Extra arguments go to `sandglass run` (e.g. a case file).
+# The main job in one command: install dependencies, build Release, run the default gravity
+# study (the reference's Section 4 on a reduced hourglass, about 15 minutes on 2 cores) into
+# out/study/ and print where its report is. Extra arguments go to `sandglass study` (e.g. a study
+# file, `--out DIR`, `--workers N`). A rerun resumes: finished runs are not repeated.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release -G Ninja >/dev/null
 cmake --build --preset release -j "$(nproc)"
-./build/release/sandglass run "$@"
+./build/release/sandglass study "$@"
 if [ "$#" -eq 0 ]; then
-  /usr/bin/python3 scripts/plot_run.py out/default out/default/run.png
+  echo "report: $(pwd)/out/study/report.html"
 fi

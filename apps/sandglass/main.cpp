@@ -150,6 +150,11 @@ int main(int argc, char** argv) {
       if (check->parsed()) {
         sg::check_start_overlaps(c);
         report_inserted(c, stdout);
+        size_t planned = 0;  // particles the pours will add during the run
+        for (const auto& r : c.pours.radii) planned += r.size();
+        if (planned > 0)
+          std::printf("%s: %zu particles poured during the run (%zu in all)\n", c.file.c_str(),
+                      planned, planned + c.state.particles.size());
         if (std::isfinite(c.model.t_end))
           std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n",
                       c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,

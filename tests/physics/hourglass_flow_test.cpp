@@ -19,8 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A small hourglass (16 mm wide, 40 mm long, 5 mm thick slab, 6 mm throat) with 2 g of Table 1
-// beads at 6x (about 290 beads): the hopper above the throat starts filled after the flip.
+// A small hourglass (16 mm wide, 40 mm long, 6.5 mm thick slab, 8 mm throat: 4.2 and 5.2 bead
+// diameters, the default study's proportions) with 2 g of Table 1 beads at 6x (about 290 beads),
+// no adhesion: the hopper above the throat starts filled after the flip.
 const std::string kSmall = R"(materials:
   alumina: {density: 3827 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
   glass: {density: 2500 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
@@ -35,6 +36,8 @@ scenario:
   mass: 2 g
   chamber_width: 16 mm
   total_length: 40 mm
+  throat_width: 8 mm
+  thickness: 6.5 mm
   plot: false
 output: {vtk: false, walls_csv: false}
 checkpoint: {enabled: false}

@@ -91,7 +91,7 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
                        "throat_width",  "throat_length", "diameters",     "mass_fractions",
                        "material",      "wall_material", "fill_time",     "settle_speed",
                        "settle_for",    "settle_max",    "discharge_max", "stop_window",
-                       "probe_interval"});
+                       "probe_interval", "plot"});
   const std::string T = "hourglass";
   refuse_key(rd, root, "walls", T,
              "the scenario builds the hourglass wall (set its sizes in scenario:)");

@@ -63,6 +63,9 @@ CaseSize check_size(const std::string& engine, const std::string& case_path,
   CaseSize s;
   std::smatch m;
   if (std::regex_search(out, m, std::regex(R"(\((\d+) particles)"))) s.particles = std::stol(m[1]);
+  // poured during the run: the line "... poured during the run (N in all)" gives the total
+  if (std::regex_search(out, m, std::regex(R"(poured during the run \((\d+) in all\))")))
+    s.particles = std::stol(m[1]);
   if (std::regex_search(out, m, std::regex(R"((\d+) steps\))"))) s.steps = std::stoll(m[1]);
   if (code != 0) throw RunError("`sandglass check` failed: " + out);
   return s;
@@ -199,6 +202,14 @@ int study_command(const StudyCommand& cmd) {
       if (!fs::exists(case_path)) throw InputError(d.file, 0, "case", "no such file: " + case_path);
       if (rank == 0)
         fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
+    }
+    {
+      std::ifstream in(case_path);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      d.case_text = cmd.study_file.empty() && d.case_path == "hourglass.yaml"
+                        ? default_study_case_text()
+                        : ss.str();
     }
     if (rank == 0)
       std::ofstream(out + "/inputs/study.yaml")

@@ -173,8 +173,9 @@ std::string study_json(const StudyResults& r) {
                    j(f.ok ? f.b / cg3 : NAN));
   o += fmt::format(
       "  \"force_fit\": {{\"ok\": {}, \"a_N\": {}, \"b_N\": {}, \"r2\": {}, \"a_se_N\": {}, "
-      "\"b_se_N\": {}, \"n\": {}}},\n",
-      f.ok ? "true" : "false", j(f.a), j(f.b), j(f.r2), j(f.a_se), j(f.b_se), f.n);
+      "\"b_se_N\": {}, \"n\": {}, \"weighted\": {}}},\n",
+      f.ok ? "true" : "false", j(f.a), j(f.b), j(f.r2), j(f.a_se), j(f.b_se), f.n,
+      r.force_fit_weighted ? "true" : "false");
   o += fmt::format("  \"pair\": {},\n", q(pair_text(r)));
   o += fmt::format(
       "  \"paper\": {{\"alpha\": {}, \"beta\": {}, \"a\": {}, \"b\": {}, \"r2\": {}}},\n",
@@ -327,7 +328,9 @@ figure img{width:100%} figcaption{font-size:0.85em;color:#555}
   o += row({"beta, fitted-law validation", fmtv(r.val_law.ok ? r.val_law.beta : NAN), "", ""});
   o += row({"a (uN)", fmtv(f.ok ? f.a * 1e6 : NAN), "7.31", "Eq. 4 slope, simulated pair"});
   o += row({"b (uN)", fmtv(f.ok ? f.b * 1e6 : NAN), "0.09", "Eq. 4 intercept"});
-  o += row({"R^2", fmtv(f.ok ? f.r2 : NAN), "0.980", "of the Eq. 4 fit"});
+  o += row({"R^2", fmtv(f.ok ? f.r2 : NAN), "0.980",
+             r.force_fit_weighted ? "of the Eq. 4 fit (weighted by 1 / sigma_F^2)"
+                                  : "of the Eq. 4 fit (unweighted)"});
   o += row({"a, real 222 um bead (uN)", fmtv(f.ok ? f.a / cg3 * 1e6 : NAN), "",
             "same f_adh (same adhesion/weight ratio), F / k^3"});
   o += row({"b, real 222 um bead (uN)", fmtv(f.ok ? f.b / cg3 * 1e6 : NAN), "", ""});

@@ -117,8 +117,22 @@ void RootFinder::finish(FinderStatus s, double x, int at, const std::string& msg
     result_.value_sem = sigma;
   }
   double su = 0.0;  // uncertainty in the search coordinate
-  const double m = slope();
-  if (m != 0.0) su = result_.value_sem / std::fabs(m);
+  // local slope: the bracket's secant; before a bracket (a match at an end of the range) the
+  // secant from that end to the nearest other point seen
+  double m = slope();
+  if (m == 0.0 && at >= 0) {
+    int near = -1;
+    for (int k = 0; k < static_cast<int>(points_.size()); ++k)
+      if (k != at && (near < 0 || std::fabs(u(points_[k].x) - u(points_[at].x)) <
+                                      std::fabs(u(points_[near].x) - u(points_[at].x))))
+        near = k;
+    const double du = near >= 0 ? u(points_[near].x) - u(points_[at].x) : 0.0;
+    if (du != 0.0) m = (points_[near].mean() - points_[at].mean()) / du;
+  }
+  // a match is any value within the tolerance: that band (as a uniform spread, tol / sqrt 3)
+  // adds to the standard error of the matched mean
+  const double band = s == FinderStatus::converged ? cfg_.tolerance / std::sqrt(3.0) : 0.0;
+  if (m != 0.0) su = std::hypot(result_.value_sem, band) / std::fabs(m);
   if (s != FinderStatus::converged && a_ >= 0 && b_ >= 0)
     su = std::hypot(su, 0.5 * std::fabs(u(points_[a_].x) - u(points_[b_].x)));
   result_.x_unc = cfg_.log_space ? x * su : su;

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <yaml-cpp/yaml.h>
+
+#include "sandglass/io/overrides.hpp"
 #include "sandglass/version.hpp"
 
 namespace sg::study {
@@ -233,7 +236,7 @@ class Study {
 
   void forces() {
     if (r_.force_stage < 0) return;
-    std::vector<double> G, F;
+    std::vector<double> G, F, W;
     for (LevelResult& L : r_.levels) {
       const FinderResult& f = L.stages[r_.force_stage].finder;
       L.m_min = sphere_mass(d_.density, d_.diameter * L.coarse_grain);
@@ -249,8 +252,13 @@ class Study {
       L.F_real = f.x * L.G * kG0 * sphere_mass(d_.density, d_.diameter);
       G.push_back(L.G);
       F.push_back(L.F);
+      W.push_back(std::isfinite(L.F_unc) && L.F_unc > 0.0 ? 1.0 / (L.F_unc * L.F_unc) : 0.0);
     }
-    r_.force_fit = fit_line(G, F);
+    // weighted by 1 / sigma_F^2 when every level has an uncertainty: a level whose rate barely
+    // depends on f_adh (a large uncertainty) counts little; else ordinary least squares
+    r_.force_fit_weighted =
+        !W.empty() && std::all_of(W.begin(), W.end(), [](double w) { return w > 0.0; });
+    r_.force_fit = fit_line(G, F, r_.force_fit_weighted ? W : std::vector<double>{});
     // Eq. 5 with the fitted a, the target law's alpha (scaled) and beta and the calibrated rate:
     // equals a G where the calibrated rate meets the law exactly
     for (LevelResult& L : r_.levels) {
@@ -280,7 +288,43 @@ class Study {
     // reference mass: the pair F refers to, so the constant model's f G g0 min(m1, m2) and the
     // law give the same force for every pair (the law scales with min(m1, m2) / m_ref)
     const double m_ref = r_.levels.empty() ? 0.0 : r_.levels.front().m_min;
-    return {{block, linear_gravity_value(r_.force_fit.a, r_.force_fit.b, m_ref)}};
+    std::vector<Override> sets{{block, linear_gravity_value(r_.force_fit.a, r_.force_fit.b, m_ref)}};
+    // the mapping replaces the whole block: keep the case's adhesion range
+    if (const std::string dist = case_value(block + ".distance"); !dist.empty())
+      sets.push_back({block + ".distance", dist});
+    return sets;
+  }
+
+  // The scalar at a dotted --set path of the case as run (the study's `set:` applied), or "".
+  std::string case_value(const std::string& path) const {
+    if (d_.case_text.empty()) return "";
+    try {
+      YAML::Node node = YAML::Load(d_.case_text);
+      std::vector<sg::Override> list;
+      for (const Override& o : d_.set) list.push_back({o.path, o.value});
+      sg::apply_overrides(node, list);
+      size_t at = 0;
+      while (at < path.size() && node.IsDefined()) {
+        size_t end = path.find_first_of(".[", at);
+        const std::string name = path.substr(at, end == std::string::npos ? end : end - at);
+        if (!name.empty()) {
+          if (!node.IsMap()) return "";
+          node = node[name];
+        }
+        at = end == std::string::npos ? path.size() : end + 1;
+        if (end != std::string::npos && path[end] == '[') {
+          const size_t close = path.find(']', end);
+          if (close == std::string::npos || !node.IsSequence()) return "";
+          const size_t i = std::stoul(path.substr(end + 1, close - end - 1));
+          if (i >= node.size()) return "";
+          node = node[i];
+          at = close + 1 < path.size() && path[close + 1] == '.' ? close + 2 : close + 1;
+        }
+      }
+      return node.IsDefined() && node.IsScalar() ? node.Scalar() : "";
+    } catch (const std::exception&) {
+      return "";  // the case is checked by the runs themselves
+    }
   }
 
   void validate() {

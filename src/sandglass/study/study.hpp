@@ -59,6 +59,7 @@ struct StudyResults {
   std::vector<RunRecord> runs;
   int force_stage = -1;
   LineFit force_fit;  // F = a G + b (N), simulated pair
+  bool force_fit_weighted = false;  // by 1 / sigma_F^2 (every level had an uncertainty)
   PowerFit sweep_law, cal_law, val_law;
   bool has_centrifuge = false;
   double cf_level = 0.0, cf_radius = 0.0;

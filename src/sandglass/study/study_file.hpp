@@ -33,6 +33,9 @@ struct StudyDef {
   std::string base_dir;  // folder that `case` is relative to
   std::string name = "Gravity dependency of adhesion (hourglass)";
   std::string case_path;  // scenario case file; empty: the built-in hourglass study case
+  // the case's text as the study runs it (set by the command once the case is resolved): the
+  // validation keeps the case's adhesion `distance` when it puts the fitted law in its place
+  std::string case_text;
   std::vector<Override> set;
   std::vector<double> levels{0.063, 0.17, 0.38, 0.50, 0.75, 1.0};
   std::string level_key = "scenario.g_level";
