@@ -66,6 +66,9 @@ foreach(example pour hourglass insert direct_shear hourglass-scenario min_bulk_d
            COMMAND sandglass-cli check ${PROJECT_SOURCE_DIR}/examples/${example}/${example}.yaml)
   set_tests_properties(example_${example}_is_valid PROPERTIES LABELS unit)
 endforeach()
+add_test(NAME example_study_case_is_valid
+         COMMAND sandglass-cli check ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml)
+set_tests_properties(example_study_case_is_valid PROPERTIES LABELS unit)
 sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
@@ -80,6 +83,9 @@ sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_te
 sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp)
 # the repose physics: the fast version in the default suite, the Table 1 one labelled long
 sandglass_test(physics_heap_tests physics physics/heap_repose_test.cpp)
+# the hourglass discharge without adhesion scales as sqrt(g) (two levels, two seeds each, about
+# a minute of one core): label heavy, run by the release suite, left out of the sanitizer one
+sandglass_test(physics_hourglass_flow_tests heavy physics/hourglass_flow_test.cpp)
 sandglass_test(physics_heap_long_tests long physics/heap_repose_test.cpp)
 target_compile_definitions(physics_heap_long_tests PRIVATE SANDGLASS_LONG_TESTS=1)
 sandglass_test(study_tests unit unit/study/fit_test.cpp unit/study/root_finder_test.cpp
@@ -93,6 +99,7 @@ if(SANDGLASS_MPI_FOUND)
   target_compile_definitions(study_process_tests PRIVATE SANDGLASS_TEST_MPI=1)
 endif()
 add_dependencies(study_process_tests sandglass-cli fake_engine)
-sandglass_test(study_browser_tests long unit/study/study_browser_test.cpp)
+# the report in headless chromium (~20 s): in the default suite, so CI opens every report page
+sandglass_test(study_browser_tests unit unit/study/study_browser_test.cpp)
 target_compile_definitions(study_browser_tests PRIVATE FAKE_ENGINE="$<TARGET_FILE:fake_engine>")
 add_dependencies(study_browser_tests sandglass-cli fake_engine)

@@ -72,19 +72,34 @@ Rates run_at(double G, int seed) {
   return r;
 }
 
+// Tolerance, from the run-to-run scatter (4 seeds per level, this case, 2026-12-18): Eq. 2's rate
+// 10.58 / 10.81 / 10.81 / 11.42 g/s at 1 G (mean 10.91, sd 3.3 %) and 5.671 / 5.485 / 5.546 /
+// 5.199 g/s at 0.25 G (mean 5.475, sd 3.7 %): ratio of the means 1.992. With two seeds per level
+// the ratio's sd is sqrt(3.3^2 + 3.7^2) / sqrt(2) = 3.5 % (0.07); the tolerance is 3 sd, 0.21.
+// (Contact stiffness is the one thing not similar between the levels, E / (rho g d) differs 4x;
+// the 4-seed ratio shows no effect of it beyond the scatter.) A rate going as g^0.4 (ratio 1.74)
+// or g^0.6 (2.30) fails. The steady (20-80 %) rate is printed, not asserted: its line is less
+// linear (R^2 down to 0.97) and it scatters more (sd 8 % at 1 G).
 TEST(HourglassFlow, RateScalesAsSqrtG) {
-  const Rates one = run_at(1.0, 1), quarter = run_at(0.25, 1);
-  EXPECT_GT(one.fraction, 0.99);
-  EXPECT_GT(quarter.fraction, 0.99);
+  double one = 0.0, quarter = 0.0, one_s = 0.0, quarter_s = 0.0;
+  for (int seed : {1, 2}) {
+    const Rates a = run_at(1.0, seed), b = run_at(0.25, seed);
+    EXPECT_GT(a.fraction, 0.99) << "seed " << seed;
+    EXPECT_GT(b.fraction, 0.99) << "seed " << seed;
+    one += 0.5 * a.eq2;
+    quarter += 0.5 * b.eq2;
+    one_s += 0.5 * a.steady;
+    quarter_s += 0.5 * b.steady;
+    std::printf("seed %d: Eq. 2 %.4g g/s (1 G), %.4g g/s (0.25 G); steady %.4g, %.4g g/s\n",
+                seed, a.eq2, b.eq2, a.steady, b.steady);
+  }
   // sqrt(1 / 0.25) = 2
-  const double ratio_eq2 = one.eq2 / quarter.eq2, ratio_steady = one.steady / quarter.steady;
-  RecordProperty("ratio_eq2", std::to_string(ratio_eq2));
+  const double ratio = one / quarter, ratio_steady = one_s / quarter_s;
+  RecordProperty("ratio_eq2", std::to_string(ratio));
   RecordProperty("ratio_steady", std::to_string(ratio_steady));
-  std::printf("Eq. 2: %.4g / %.4g g/s = %.4f; steady: %.4g / %.4g g/s = %.4f (R^2 %.3f, %.3f)\n",
-              one.eq2, quarter.eq2, ratio_eq2, one.steady, quarter.steady, ratio_steady, one.r2,
-              quarter.r2);
-  EXPECT_NEAR(ratio_eq2, 2.0, 0.2);
-  EXPECT_NEAR(ratio_steady, 2.0, 0.2);
+  std::printf("Eq. 2: %.4g / %.4g g/s = %.4f (sqrt 4 = 2); steady: %.4f\n", one, quarter, ratio,
+              ratio_steady);
+  EXPECT_NEAR(ratio, 2.0, 0.21);
 }
 
 }  // namespace

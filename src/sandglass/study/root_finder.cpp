@@ -57,6 +57,13 @@ int RootFinder::find(double x) const {
   return -1;
 }
 
+namespace {
+// six significant digits: the value a run is given is the value the finder records
+double round6(double v) {
+  return std::stod(fmt::format("{:.6g}", v));
+}
+}  // namespace
+
 double RootFinder::noise() const {
   double ss = 0.0;
   int dof = 0;
@@ -150,6 +157,28 @@ void RootFinder::decide() {
     const int near = std::fabs(y(lo)) <= std::fabs(y(hi)) ? lo : hi;
     if (std::fabs(y(near)) <= tol) {
       if (nseeds(near) < cfg_.replicates && budget) return replicate(near);
+      // how far the match extends into the range: one run at its middle (in u), so that a
+      // result that hardly depends on the parameter there (a plateau) gets the uncertainty of
+      // the plateau, not of the secant across the whole range
+      if (probe_ < 0 && budget) {
+        const double xm = round6(x_of(0.5 * (u(cfg_.x_lo) + u(cfg_.x_hi))));
+        if (find(xm) < 0) {
+          points_.push_back({xm, {}});
+          probe_ = static_cast<int>(points_.size()) - 1;
+          pending_.push_back({xm, 0});
+          return;
+        }
+      }
+      if (probe_ >= 0 && std::fabs(y(probe_)) <= tol) {
+        finish(FinderStatus::converged, points_[near].x, near,
+               fmt::format("the target is met at an end of the range and still at {:.6g}: the "
+                           "result hardly depends on the parameter there",
+                           points_[probe_].x));
+        // the match spans at least [end, probe]: a uniform spread over it
+        const double span = std::fabs(u(points_[probe_].x) - u(points_[near].x)) / std::sqrt(3.0);
+        result_.x_unc = std::max(result_.x_unc, cfg_.log_space ? points_[near].x * span : span);
+        return;
+      }
       return finish(FinderStatus::converged, points_[near].x, near,
                     "the target is met at an end of the range");
     }
@@ -207,8 +236,6 @@ void RootFinder::decide() {
   double uc = ya_ != yb_ ? ua - ya_ * (ub - ua) / (yb_ - ya_) : 0.5 * (ua + ub);
   const double lo = std::min(ua, ub), hi = std::max(ua, ub), w = hi - lo;
   if (!(uc > lo + 1e-3 * w && uc < hi - 1e-3 * w)) uc = 0.5 * (ua + ub);
-  // six significant digits: the value a run is given is the value the finder records
-  auto round6 = [](double v) { return std::stod(fmt::format("{:.6g}", v)); };
   double xc = round6(x_of(uc));
   if (find(xc) >= 0) xc = round6(x_of(0.5 * (ua + ub)));
   points_.push_back({xc, {}});

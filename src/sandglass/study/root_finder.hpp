@@ -5,7 +5,9 @@
 // conditions. Illinois (modified regula falsi) on y = v - target, in ln x when log_space, with
 // replicate seeds where a sign or a convergence test is within the noise:
 //   1. evaluate both ends; if y has the same sign at both (beyond the tolerance) the target is
-//      not reachable in the range and the finder says so, with the values it saw;
+//      not reachable in the range and the finder says so, with the values it saw; if an end
+//      meets the target, one run at the range's middle says whether the match extends there (a
+//      plateau: the uncertainty then spans it);
 //   2. false position between the bracket ends (Illinois: the end kept twice in a row has its y
 //      halved, which keeps convergence superlinear where plain regula falsi stalls);
 //   3. a point with |mean y| <= tolerance is replicated up to `replicates` seeds and accepted if
@@ -89,6 +91,7 @@ class RootFinder {
   double ya_ = 0.0, yb_ = 0.0;  // Illinois-scaled ends
   int last_kept_ = 0;           // +1: a kept last time, -1: b kept, 0: none
   int last_proposed_ = -1;      // the interior point being evaluated
+  int probe_ = -1;              // after a match at an end: the run at the range's middle
   FinderResult result_;
 };
 

@@ -95,6 +95,36 @@ TEST(RootFinder, ConvergesThroughNoiseWithReplicates) {
   EXPECT_GE(converged, 5);  // with 14 runs allowed, at most one level may end at the budget
 }
 
+TEST(RootFinder, AMatchAtAnEndOfTheRangeOnAPlateauSpansThePlateau) {
+  // flat at 1 % above the target up to x = 3, then a cliff (the hourglass's jam): the lower end
+  // matches, and so does the range's middle (0.67 in ln x): the uncertainty is that span as a
+  // uniform spread, in ln x
+  const double T = 10.0;
+  RootFinder rf(config(T, 0.05, 0.015, 30.0));
+  int n = 0;
+  const FinderResult r = solve(rf, [](double x, int) { return x < 3.0 ? 10.1 : 0.5; }, &n);
+  ASSERT_EQ(r.status, FinderStatus::converged) << r.message;
+  EXPECT_EQ(r.x, 0.015);
+  EXPECT_EQ(n, 3);  // two ends and the middle
+  EXPECT_NE(r.message.find("hardly depends"), std::string::npos) << r.message;
+  // the middle sqrt(0.015 x 30) = 0.670820..., run at six significant digits
+  const double span = std::log(0.67082 / 0.015);
+  EXPECT_NEAR(r.x_unc, 0.015 * span / std::sqrt(3.0), 1e-12);
+}
+
+TEST(RootFinder, AMatchAtAnEndOffThePlateauCarriesTheToleranceBand) {
+  // the middle no longer matches: the uncertainty is the tolerance band (uniform, tol / sqrt 3)
+  // over the secant from the end to the middle
+  const double T = 10.0;
+  RootFinder rf(config(T, 0.05, 0.015, 30.0));
+  const auto f = [](double x, int) { return 10.1 - 2.0 * std::log(x / 0.015); };
+  const FinderResult r = solve(rf, f);
+  ASSERT_EQ(r.status, FinderStatus::converged) << r.message;
+  EXPECT_EQ(r.x, 0.015);
+  // secant = the function's slope in ln x, -2
+  EXPECT_NEAR(r.x_unc, 0.015 * (0.05 * T / std::sqrt(3.0)) / 2.0, 1e-6);
+}
+
 TEST(RootFinder, ReportsATargetAboveTheRangeAsUnreachable) {
   test::SyntheticHourglass s;
   // at the lowest adhesion the rate is law * (f*/0.015)^0.3 ~ 2 law: ask for 3 law

@@ -1,5 +1,6 @@
 // The study's report in a headless browser (chromium): every figure decoded, every table there,
-// no console message. Slow (matplotlib + a browser start, ~20 s on 2 busy cores): label long.
+// no console message. About 20 s on 2 busy cores (matplotlib + a browser start); in the default
+// suite so that every CI run opens the report in a real browser.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>

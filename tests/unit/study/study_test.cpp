@@ -30,6 +30,7 @@ class SyntheticExecutor : public Executor {
       bool centrifuge = false;
       std::string id;
       for (const Override& o : q.sets) {
+        seen.push_back(o);
         id += o.path + "=" + o.value + ";";
         if (o.path == "scenario.g_level") G = std::stod(o.value);
         if (o.path == "scenario.seed") seed = std::stoi(o.value);
@@ -62,6 +63,7 @@ class SyntheticExecutor : public Executor {
   }
   int runs_made() const override { return runs_; }
   double fail_at = 0.0;
+  std::vector<Override> seen;  // every set of every request
 
  private:
   test::SyntheticHourglass s_;
@@ -101,6 +103,29 @@ TEST(Study, RecoversThePapersLawsFromTheSyntheticHourglass) {
   for (const LevelResult& L : r.levels) EXPECT_GT(L.sweep_rate, 1.5 * L.target);
   EXPECT_TRUE(r.has_centrifuge);
   EXPECT_NEAR(r.cf_centrifuge_rate / r.cf_uniform_rate, 0.97, 1e-12);
+}
+
+TEST(Study, ValidationKeepsTheCasesAdhesionDistance) {
+  // the fitted law replaces the whole adhesion mapping; the case's range must come back
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  StudyDef d = tight_study();
+  d.case_text =
+      "interactions:\n  - {materials: [a, a], adhesion: {model: constant, fraction: 0.015, "
+      "distance: 20 nm}}\n";
+  const StudyResults r = run_study(d, ex);
+  ASSERT_TRUE(r.force_fit.ok);
+  int law = 0, distance = 0;
+  for (const Override& o : ex.seen) {
+    if (o.path == "interactions[0].adhesion" && o.value.find("linear_gravity") != std::string::npos)
+      ++law;
+    if (o.path == "interactions[0].adhesion.distance") {
+      ++distance;
+      EXPECT_EQ(o.value, "20 nm");
+    }
+  }
+  EXPECT_GE(law, 6);  // the validation at six levels (and the centrifuge pair)
+  EXPECT_EQ(distance, law);
 }
 
 TEST(Study, RunsNothingTwice) {
