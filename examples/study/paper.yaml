@@ -8,6 +8,8 @@ case: hourglass.yaml
 set:
   scenario.coarse_grain: 1
   scenario.mass: 6.72 g
+  scenario.throat_width: 6 mm    # the wall's default (the default study widens it for k = 6)
+  scenario.thickness: 5 mm
 levels: [0.063, 0.17, 0.38, 0.50, 0.75, 1.0]
 targets:
   law: {alpha: 15.41, beta: 0.0836}

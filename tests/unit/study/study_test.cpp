@@ -201,6 +201,19 @@ TEST(StudyFile, DefaultsAreThePapers) {
   EXPECT_NEAR(d.target_rate(1.0), 15.41, 1e-12);
 }
 
+TEST(StudyFile, ShippedPresetsLoad) {
+  for (const char* f : {"study.yaml", "paper.yaml"}) {
+    const StudyDef d = load_study_file(std::string(SANDGLASS_SOURCE_DIR) + "/examples/study/" + f);
+    EXPECT_EQ(d.levels.size(), 6u) << f;
+    EXPECT_EQ(d.case_path, "hourglass.yaml") << f;
+  }
+  // the paper preset runs the assumed flight geometry, not the default study's widened throat
+  const StudyDef p = load_study_file(std::string(SANDGLASS_SOURCE_DIR) + "/examples/study/paper.yaml");
+  bool throat = false;
+  for (const Override& o : p.set) throat = throat || (o.path == "scenario.throat_width" && o.value == "6 mm");
+  EXPECT_TRUE(throat);
+}
+
 TEST(StudyFile, BadKeysNameFileLineAndKey) {
   auto err = [](const std::string& text) {
     try {
