@@ -74,7 +74,7 @@ sandglass_test(scenario_tests unit unit/scenario/overrides_test.cpp unit/scenari
   unit/scenario/scenario_test.cpp)
 add_dependencies(scenario_tests sandglass-cli)
 sandglass_test(shear_tests unit unit/scenario/shear_analysis_test.cpp
-  unit/scenario/direct_shear_keys_test.cpp)
+  unit/scenario/direct_shear_cli_test.cpp)
 sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)
 sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_test.cpp)
 sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp)

@@ -1,6 +1,5 @@
 // sandglass command line: run a case file (or the built-in default case).
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
@@ -9,8 +8,7 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/run/runner.hpp"
-#include "sandglass/run/start_check.hpp"
-#include "sandglass/scenario/direct_shear.hpp"
+#include "sandglass/scenario/multi_run.hpp"
 #include "sandglass/study/command.hpp"
 
 namespace {
@@ -20,19 +18,6 @@ extern "C" void on_signal(int sig) {
   g_stop = sig;
 }
 
-// What each insert block placed at t = 0: number, mass and mass fractions by size.
-void report_inserted(const sg::Case& c, std::FILE* to) {
-  for (const sg::insert::Placed& p : c.inserted) {
-    std::string fractions;
-    for (double m : p.mass_by_size) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%s%.4f", fractions.empty() ? "" : " / ", m / p.mass);
-      fractions += buf;
-    }
-    std::fprintf(to, "%s: %lld particles, %.6g g (mass fractions %s)\n", p.key.c_str(),
-                 static_cast<long long>(p.count), 1e3 * p.mass, fractions.c_str());
-  }
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,29 +97,31 @@ int main(int argc, char** argv) {
     }
     std::vector<sg::Override> overrides;
     for (const std::string& a : sets) overrides.push_back(sg::parse_override(a));
+    // a multi-run scenario (direct_shear): its driver runs the sub-cases (scenario/multi_run.hpp)
+    const auto multi = case_path.empty() || !resume_dir.empty() || walls->parsed()
+                           ? std::nullopt
+                           : sg::scenario::open_multi_run(case_path, overrides);
     if (expand->parsed()) {
-      std::fputs(sg::expand_case_file(case_path, overrides).c_str(), stdout);
+      std::fputs(multi ? multi->type->multi_run->expand(multi->rd, multi->root, multi->base_dir)
+                             .c_str()
+                       : sg::expand_case_file(case_path, overrides).c_str(),
+                 stdout);
+      return 0;
+    }
+    if (check->parsed()) {
+      std::fputs(sg::scenario::check_case_file(case_path, overrides).c_str(), stdout);
       return 0;
     }
     if (!resume_dir.empty()) {
       dir = resume_dir;
       std::fprintf(stderr, "sandglass: resuming the run in %s\n", dir.c_str());
       s = sg::resume_run(resume_dir, case_path, options, overrides);
-    } else if (!case_path.empty() && sg::scenario::is_direct_shear_file(case_path)) {
-      // a multi-run scenario: its own driver (scenario/direct_shear.cpp)
-      const YAML::Node root = sg::scenario::load_yaml_file(case_path);
-      if (check->parsed()) {
-        sg::scenario::check_direct_shear(root, case_path);
-        std::printf("%s: ok (direct_shear scenario)\n", case_path.c_str());
-        return 0;
-      }
-      if (walls->parsed())
-        throw sg::InputError(case_path, 0, "scenario", "export-walls takes a plain case");
-      dir = options.out_dir.empty() ? sg::scenario::direct_shear_out_dir(root, case_path)
-                                    : options.out_dir;
-      const auto r = sg::scenario::run_direct_shear(root, case_path, dir, options);
-      std::fprintf(stderr, "sandglass: direct shear %s in %.1f s; summary in %s/summary.json\n",
-                   r.status.c_str(), r.wall_seconds, dir.c_str());
+    } else if (multi) {
+      const sg::scenario::MultiRun& m = *multi->type->multi_run;
+      dir = options.out_dir.empty() ? m.out_dir(multi->root, multi->base_dir) : options.out_dir;
+      const auto r = m.run(multi->rd, multi->root, multi->base_dir, dir, options);
+      std::fprintf(stderr, "sandglass: %s %s in %.1f s; summary in %s/summary.json\n",
+                   multi->type->name, r.status.c_str(), r.wall_seconds, dir.c_str());
       if (r.status == "interrupted") return 128 + static_cast<int>(g_stop);
       return r.status == "completed" ? 0 : 3;
     } else {
@@ -147,24 +134,11 @@ int main(int argc, char** argv) {
         std::printf("%zu walls written to %s/wall_K.stl\n", c.model.walls.size(), stl_dir.c_str());
         return 0;
       }
-      if (check->parsed()) {
-        sg::check_start_overlaps(c);
-        report_inserted(c, stdout);
-        if (std::isfinite(c.model.t_end))
-          std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %lld steps)\n",
-                      c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
-                      static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
-        else  // the phases end the run
-          std::printf("%s: ok (%zu particles, %zu walls, step %.6g s, %zu phases)\n",
-                      c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
-                      c.phases.size());
-        return 0;
-      }
       dir = sg::output_directory(c, options);
       std::fprintf(stderr, "sandglass: %s: %zu particles, %zu walls, dt = %.4g s, to t = %.4g s\n",
                    c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
                    c.model.t_end);
-      report_inserted(c, stderr);
+      std::fputs(sg::scenario::inserted_report(c).c_str(), stderr);
       s = sg::run_case(c, options);
     }
     if (s.status == "interrupted") {

@@ -57,6 +57,7 @@ add_library(sandglass
   insert/pour.cpp
   scenario/scenario.cpp
   scenario/registry.cpp
+  scenario/multi_run.cpp
   scenario/fit.cpp
   scenario/hourglass.cpp
   scenario/shear_analysis.cpp

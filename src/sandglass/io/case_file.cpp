@@ -145,6 +145,15 @@ Case load_case_text(const std::string& text, const std::string& name, const std:
   return c;
 }
 
+Case load_case_tree(const Reader& rd, const YAML::Node& root, const std::string& name,
+                    const std::string& base_dir) {
+  if (is_map(root) && root["scenario"].IsDefined())
+    rd.fail(root["scenario"], "scenario", "a sub-case of a multi-run scenario is a plain case");
+  Case c = parse(rd, root, name, base_dir, kMaxParticles);
+  c.text = emit_case_yaml(root);
+  return c;
+}
+
 Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
                     int64_t max_particles) {
   return load_case_text(text, name, base_dir, std::vector<Override>{}, max_particles);

@@ -9,6 +9,7 @@
 
 #include "sandglass/insert/insert.hpp"
 #include "sandglass/io/overrides.hpp"
+#include "sandglass/io/yaml_reader.hpp"
 #include "sandglass/model/model.hpp"
 #include "sandglass/phase/phase.hpp"
 #include "sandglass/probe/probe.hpp"
@@ -65,6 +66,13 @@ Case load_case_text(const std::string& text, const std::string& name, const std:
                     int64_t max_particles = kMaxParticles);
 Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
                     const std::vector<Override>& overrides, int64_t max_particles = kMaxParticles);
+
+// A plain case from a tree that a multi-run scenario built from the user's nodes (the nodes it
+// kept are the user's own, so rd, the reader of the user's file with its --set origins, names
+// their file line or --set). `name` is the case's name in run messages (its sub-directory's
+// case.yaml); text is the emitted tree. No scenario expansion: root must be plain.
+Case load_case_tree(const caseio::Reader& rd, const YAML::Node& root, const std::string& name,
+                    const std::string& base_dir);
 
 // The complete plain case (YAML text) that the case runs: overrides applied, scenario expanded,
 // every key checked as load_case_* does (without the start-overlap check of the run). A case

@@ -62,9 +62,12 @@ void one_or_list(const Reader& rd, const YAML::Node& v, const std::string& key, 
 }  // namespace
 
 DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& file) {
-  Reader rd(file);
+  return read_direct_shear(Reader(file), root);
+}
+
+DirectShearSpec read_direct_shear(const Reader& rd, const YAML::Node& root) {
   DirectShearSpec s;
-  s.file = file;
+  s.file = rd.file();
   const YAML::Node sc = root["scenario"];
   const std::string P = "scenario";
   rd.check_keys(sc, P,
@@ -282,11 +285,38 @@ DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& fil
 
 namespace {
 
+// A map holding the same child nodes as n (the user's nodes, with their lines and --set
+// origins), to add and replace keys in without touching n.
+YAML::Node shallow_map(const YAML::Node& n) {
+  YAML::Node m(YAML::NodeType::Map);
+  for (const auto& kv : n) m[kv.first] = kv.second;
+  m.SetStyle(n.Style());
+  return m;
+}
+
+// m[key] = v with a node of its own: assigning a scalar to a shared node would change the
+// user's node (and so every later sub-case)
+template <class T>
+void put(YAML::Node m, const char* key, const T& v) {
+  m.remove(key);
+  m[key] = v;
+}
+
 // The user's case without the scenario block: materials, interactions, time settings, neighbor,
-// guards, output flags stay theirs.
+// guards, output flags stay theirs, as the user's own nodes, so that an error in them names the
+// user's file line (or --set); the sections the sub-cases write into are maps of their own.
 YAML::Node base_case(const YAML::Node& root) {
-  YAML::Node c = YAML::Clone(root);
-  c.remove("scenario");
+  YAML::Node c(YAML::NodeType::Map);
+  for (const auto& kv : root)
+    if (!(caseio::is_scalar(kv.first) && kv.first.Scalar() == "scenario")) c[kv.first] = kv.second;
+  for (const char* k : {"time", "output", "checkpoint", "neighbor", "guards"})
+    if (caseio::is_map(root[k])) c[k] = shallow_map(root[k]);
+  if (caseio::is_seq(root["interactions"])) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (const YAML::Node& e : root["interactions"])
+      seq.push_back(caseio::is_map(e) ? shallow_map(e) : e);
+    c["interactions"] = seq;
+  }
   return c;
 }
 
@@ -402,13 +432,13 @@ namespace {
 void output_block(YAML::Node& c, double interval, bool vtk) {
   YAML::Node o = c["output"].IsDefined() ? c["output"] : YAML::Node(YAML::NodeType::Map);
   o.remove("directory");  // the driver gives every sub-run its own directory
-  o["interval"] = num(interval);
+  put(o, "interval", num(interval));
   if (!o["particles_csv"].IsDefined()) o["particles_csv"] = false;
   if (!o["contacts_csv"].IsDefined()) o["contacts_csv"] = false;
-  o["walls_csv"] = true;
-  if (!vtk) o["vtk"] = false;
+  put(o, "walls_csv", true);
+  if (!vtk) put(o, "vtk", false);
   c["output"] = o;
-  c["checkpoint"]["enabled"] = false;
+  put(c["checkpoint"], "enabled", false);
 }
 
 void domain_block(YAML::Node& c, const DirectShearSpec& s) {
@@ -423,7 +453,7 @@ void domain_block(YAML::Node& c, const DirectShearSpec& s) {
 
 YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p) {
   YAML::Node c = base_case(root);
-  c["time"]["end"] = num(s.settle_time);
+  put(c["time"], "end", num(s.settle_time));
   c["gravity"] = vec(0, 0, -s.preparation_g_level * kEarthGravity);
   if (p == Packing::dense) {
     // dense: deposited without friction and rolling resistance (the particles slide into the
@@ -431,8 +461,8 @@ YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Pa
     YAML::Node inter = c["interactions"];
     for (size_t q = 0; q < inter.size(); ++q) {
       YAML::Node e = inter[q];
-      e["static_friction"] = 0;
-      e["dynamic_friction"] = 0;
+      put(e, "static_friction", 0);
+      put(e, "dynamic_friction", 0);
       e.remove("rolling");
     }
   }
@@ -469,8 +499,8 @@ YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double s
   YAML::Node c = base_case(root);
   const double t_shear = s.shear_displacement / s.shear_speed;
   const double t0 = s.consolidation_time, t1 = t0 + t_shear;
-  c["time"]["end"] = num(t1);
-  c["time"]["step"] = num(dt);
+  put(c["time"], "end", num(t1));
+  put(c["time"], "step", num(dt));
   c["time"].remove("rayleigh_fraction");
   c["gravity"] = vec(0, 0, -s.g_level * kEarthGravity);
   // the motion runs a little past the end, so that the last step still moves
@@ -491,78 +521,59 @@ YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double s
   return c;
 }
 
-std::string expand_direct_shear(const YAML::Node& root, const std::string& file) {
-  const DirectShearSpec s = read_direct_shear(root, file);
+std::string preparation_dir_name(Packing p) {
+  return std::string("prep_") + packing_name(p);
+}
+
+namespace {
+std::string sigma_tag(double sigma) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%gkPa", sigma / 1000.0);
+  return b;
+}
+}  // namespace
+
+std::string shear_dir_name(Packing p, double sigma) {
+  return std::string(packing_name(p)) + "_" + sigma_tag(sigma);
+}
+
+std::string expand_direct_shear(const Reader& rd, const YAML::Node& root,
+                                const std::string& base_dir) {
+  const DirectShearSpec s = read_direct_shear(rd, root);
+  const std::string out = direct_shear_out_dir(root, base_dir);
   std::ostringstream os;
   for (Packing p : s.packings) {
-    YAML::Emitter e;
-    e << preparation_case(root, s, p);
-    os << "# preparation of the " << packing_name(p) << " packing (sub-directory prep_"
-       << packing_name(p) << "/)\n"
-       << e.c_str() << "\n";
+    const YAML::Node prep = preparation_case(root, s, p);
+    const Case a = load_case_tree(rd, prep, rd.file(), base_dir);  // checked, and its step
+    os << "---\n# sub-run " << preparation_dir_name(p) << " (directory " << out << "/"
+       << preparation_dir_name(p) << "/): deposition of the " << packing_name(p)
+       << " packing; this document runs as it is\n"
+       << emit_case_yaml(prep);
     for (double sigma : s.normal_stresses) {
-      YAML::Emitter e2;
-      e2 << shear_case(root, s, sigma, -1.0, -1.0);
-      os << "---\n# shear run " << packing_name(p) << " at " << sigma
-         << " Pa: starts from the final state of prep_" << packing_name(p)
-         << " (particles and contact springs); the lid height (walls[3].point) and time.step "
-            "(the preparation's) are set at run time\n"
-         << e2.c_str() << "\n";
+      const YAML::Node shear = shear_case(root, s, sigma, s.height, a.model.dt);
+      load_case_tree(rd, shear, rd.file(), base_dir);
+      os << "---\n# sub-run " << shear_dir_name(p, sigma) << " (directory " << out << "/"
+         << shear_dir_name(p, sigma) << "/): shear of the " << packing_name(p) << " packing at "
+         << sigma << " Pa; the driver starts it from the final state of "
+         << preparation_dir_name(p)
+         << " (particles and contact springs) with the lid (walls[3].point) where the preparation "
+            "left it, here the nominal specimen height\n"
+         << emit_case_yaml(shear);
     }
-    if (p != s.packings.back()) os << "---\n";
   }
   return os.str();
 }
 
-bool is_direct_shear_file(const std::string& path) {
-  try {
-    const YAML::Node r = YAML::LoadFile(path);
-    return caseio::is_map(r) && caseio::is_map(r["scenario"]) &&
-           caseio::is_scalar(r["scenario"]["type"]) &&
-           r["scenario"]["type"].Scalar() == "direct_shear";
-  } catch (const YAML::Exception&) {
-    return false;
-  }
+void check_direct_shear(const Reader& rd, const YAML::Node& root, const std::string& base_dir) {
+  expand_direct_shear(rd, root, base_dir);  // every sub-case read as a run reads it
 }
 
-YAML::Node load_yaml_file(const std::string& path) {
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "(syntax)", e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, 0, "(file)", e.what());
-  }
-}
-
-namespace {
-std::string folder_of(const std::string& file) {
-  const auto parent = std::filesystem::path(file).parent_path();
-  return parent.empty() ? std::string(".") : parent.string();
-}
-}  // namespace
-
-void check_direct_shear(const YAML::Node& root, const std::string& file) {
-  const DirectShearSpec s = read_direct_shear(root, file);
-  for (Packing p : s.packings) {
-    YAML::Emitter e;
-    e << preparation_case(root, s, p);
-    Case a = load_case_text(e.c_str(), file + " (preparation, " + packing_name(p) + ")",
-                            folder_of(file));
-    for (double sigma : s.normal_stresses) {
-      YAML::Emitter e2;
-      e2 << shear_case(root, s, sigma, s.height, a.model.dt);
-      load_case_text(e2.c_str(), file + " (shear run)", folder_of(file));
-    }
-  }
-}
-
-std::string direct_shear_out_dir(const YAML::Node& root, const std::string& file) {
+std::string direct_shear_out_dir(const YAML::Node& root, const std::string& base_dir) {
   std::string d = "out";
   if (caseio::is_map(root["output"]) && caseio::is_scalar(root["output"]["directory"]))
     d = root["output"]["directory"].Scalar();
   const std::filesystem::path p(d);
-  return p.is_absolute() ? d : (std::filesystem::path(folder_of(file)) / p).string();
+  return p.is_absolute() ? d : (std::filesystem::path(base_dir) / p).string();
 }
 
 // ------------------------------------------------------------------ outputs -> results
@@ -633,42 +644,33 @@ std::string json_str(const std::string& t) {
   return o + "\"";
 }
 
-std::string sigma_tag(double sigma) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%gkPa", sigma / 1000.0);
-  return b;
-}
-
-// soft: a missing python3 or matplotlib gives a warning, not an error
+// soft: a missing python3 or matplotlib gives a warning, not an error (run_plot_script: the
+// system python3 first, where Debian's python3-matplotlib lives)
 void plot(const std::string& dir, std::vector<std::string>& warnings) {
-#ifdef SANDGLASS_SCRIPTS_DIR
-  const std::string script = std::string(SANDGLASS_SCRIPTS_DIR) + "/plot_shear.py";
-#else
-  const std::string script = "scripts/plot_shear.py";
-#endif
-  if (!std::filesystem::exists(script)) {
-    warnings.push_back("no shear.png: " + script + " not found");
-    return;
-  }
-  const std::string cmd = "python3 '" + script + "' '" + dir + "' > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0)
-    warnings.push_back("no shear.png: " + script + " failed (python3 with matplotlib needed)");
+  RunSummary s;
+  run_plot_script("plot_shear.py", dir, s);
+  for (std::string& w : s.warnings) warnings.push_back(std::move(w));
 }
 
 }  // namespace
 
 DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& file,
                                     const std::string& out_dir, const RunOptions& options) {
+  const auto parent = std::filesystem::path(file).parent_path();
+  return run_direct_shear(Reader(file), root, parent.empty() ? "." : parent.string(), out_dir,
+                          options);
+}
+
+DirectShearOutcome run_direct_shear(const Reader& rd, const YAML::Node& root,
+                                    const std::string& base_dir, const std::string& out_dir,
+                                    const RunOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
-  const DirectShearSpec s = read_direct_shear(root, file);
-  const std::string base_dir = folder_of(file);
+  check_direct_shear(rd, root, base_dir);  // every sub-case, before anything runs or is written
+  const DirectShearSpec s = read_direct_shear(rd, root);
   std::filesystem::create_directories(out_dir);
   const double area = s.length * s.width;
-  const double rho = [&] {
-    Reader rd(file);
-    return rd.number(root["materials"][s.material], "materials." + s.material, "density",
-                     Dim::density);
-  }();
+  const double rho =
+      rd.number(root["materials"][s.material], "materials." + s.material, "density", Dim::density);
   std::vector<RunResult> runs;
   std::vector<std::string> warnings;
   size_t n_particles = 0;
@@ -677,13 +679,10 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
   std::map<Packing, double> prep_fraction;
 
   for (Packing p : s.packings) {
-    const std::string prep_dir = out_dir + "/prep_" + packing_name(p);
+    const std::string prep_dir = out_dir + "/" + preparation_dir_name(p);
     std::filesystem::create_directories(prep_dir);
-    YAML::Emitter e;
-    e << preparation_case(root, s, p);
-    const std::string prep_text = std::string(e.c_str()) + "\n";
-    write_file_atomic(prep_dir + "/case.yaml", prep_text);
-    Case a = load_case_text(prep_text, prep_dir + "/case.yaml", base_dir);
+    Case a = load_case_tree(rd, preparation_case(root, s, p), prep_dir + "/case.yaml", base_dir);
+    write_file_atomic(prep_dir + "/case.yaml", a.text);
     RunOptions o = options;
     o.out_dir = prep_dir;
     std::fprintf(stderr, "sandglass: direct shear: preparing the %s packing (%zu particles)\n",
@@ -725,16 +724,13 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
       RunResult r;
       r.packing = p;
       r.sigma_target = sigma;
-      r.dir = out_dir + "/" + packing_name(p) + "_" + sigma_tag(sigma);
+      r.dir = out_dir + "/" + shear_dir_name(p, sigma);
       std::filesystem::create_directories(r.dir);
-      YAML::Emitter e2;
-      e2 << shear_case(root, s, sigma, lid_z, a.model.dt);
-      const std::string text = std::string(e2.c_str()) + "\n";
-      write_file_atomic(r.dir + "/case.yaml",
-                        "# shear run: starts from the final state of ../prep_" +
-                            std::string(packing_name(p)) + " (particles and contact springs)\n" +
-                            text);
-      Case b = load_case_text(text, r.dir + "/case.yaml", base_dir);
+      Case b = load_case_tree(rd, shear_case(root, s, sigma, lid_z, a.model.dt),
+                              r.dir + "/case.yaml", base_dir);
+      write_file_atomic(r.dir + "/case.yaml", "# shear run: starts from the final state of ../" +
+                                                  preparation_dir_name(p) +
+                                                  " (particles and contact springs)\n" + b.text);
       b.state = a.state;  // the prepared packing, springs included; walls 0-3 are the same
       b.state.time = 0.0;
       b.state.step = 0;
@@ -912,5 +908,20 @@ DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& f
   for (const std::string& w : warnings) std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
   return outcome;
 }
+
+namespace {
+void check_entry(const Reader& rd, const YAML::Node& root, const std::string& base_dir) {
+  check_direct_shear(rd, root, base_dir);
+}
+std::string expand_entry(const Reader& rd, const YAML::Node& root, const std::string& base_dir) {
+  return expand_direct_shear(rd, root, base_dir);
+}
+MultiRunOutcome run_entry(const Reader& rd, const YAML::Node& root, const std::string& base_dir,
+                          const std::string& out_dir, const RunOptions& options) {
+  return run_direct_shear(rd, root, base_dir, out_dir, options);
+}
+}  // namespace
+
+const MultiRun kDirectShearRuns = {check_entry, expand_entry, direct_shear_out_dir, run_entry};
 
 }  // namespace sg::scenario

@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "sandglass/io/yaml_reader.hpp"
 #include "sandglass/run/runner.hpp"
+#include "sandglass/scenario/scenario.hpp"
 #include "sandglass/scenario/shear_analysis.hpp"
 
 namespace sg::scenario {
@@ -52,11 +54,14 @@ struct DirectShearSpec {
 };
 
 // Reads and checks the `scenario` block of a case (its type is direct_shear) against the case's
-// materials; every error names file, line and key (`scenario.normal_stress[1]`).
+// materials; every error names file, line and key (`scenario.normal_stress[1]`), or the --set
+// that gave the value (rd carries the overrides' origins).
+DirectShearSpec read_direct_shear(const caseio::Reader& rd, const YAML::Node& root);
 DirectShearSpec read_direct_shear(const YAML::Node& root, const std::string& file);
 
 // The plain case that deposits the packing (walls 0-3: lower box, upper box, lip, the lid that
 // seats on the bed with seating_stress, starting at preparation_lid_z at preparation_lid_speed).
+// The user's nodes are kept as they are (shared, not copied), so an error in one names its line.
 YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p);
 
 double preparation_lid_z(const DirectShearSpec& s);
@@ -68,27 +73,40 @@ double preparation_lid_speed(const DirectShearSpec& s);
 YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double sigma, double lid_z,
                       double dt);
 
-// `sandglass expand`: the preparation cases and a shear case per run (lid height and step as
-// placeholders computed at run time), as a YAML stream of documents.
-std::string expand_direct_shear(const YAML::Node& root, const std::string& file);
+// The sub-runs: one preparation per packing (prep_PACKING/), one shear run per packing and
+// normal stress (PACKING_SIGMAkPa/), in this order.
+std::string preparation_dir_name(Packing p);
+std::string shear_dir_name(Packing p, double sigma);
 
-// Runs every sub-run into out_dir/<prep_PACKING | PACKING_SIGMAkPa>/ and writes out_dir/
-// summary.json (the combined results) and out_dir/shear_runs.csv. Returns the combined status.
-struct DirectShearOutcome {
-  std::string status = "completed";
-  double wall_seconds = 0.0;
-};
+// The MultiRun functions of the scenario table (scenario.hpp): rd reads the user's file (with
+// the --set origins), root is the tree after the overrides, base_dir the case file's folder.
+//
+// check: every scenario key, and every sub-case parses (errors in the user's own keys name the
+// user's file line).
+void check_direct_shear(const caseio::Reader& rd, const YAML::Node& root,
+                        const std::string& base_dir);
+// `sandglass expand`: the sub-cases as a YAML stream, one document per sub-run in run order, each
+// after a comment naming the sub-run and its directory. A preparation document runs as it is (the
+// same sub-run). A shear document is that run's case with the preparation's time step; its lid
+// height (walls[3].point) is the nominal specimen height, and its particles (with their contact
+// springs) are the preparation's final state, which the driver passes on and a plain case cannot
+// name: run it through the scenario.
+std::string expand_direct_shear(const caseio::Reader& rd, const YAML::Node& root,
+                                const std::string& base_dir);
+// output.directory relative to base_dir (default out)
+std::string direct_shear_out_dir(const YAML::Node& root, const std::string& base_dir);
+// Runs every sub-run into out_dir/<sub-run>/ and writes out_dir/summary.json (the combined
+// results). Returns the combined status.
+using DirectShearOutcome = MultiRunOutcome;
+DirectShearOutcome run_direct_shear(const caseio::Reader& rd, const YAML::Node& root,
+                                    const std::string& base_dir, const std::string& out_dir,
+                                    const RunOptions& options);
+// The same for a tree of file (tests): no overrides, base_dir the file's folder.
 DirectShearOutcome run_direct_shear(const YAML::Node& root, const std::string& file,
                                     const std::string& out_dir, const RunOptions& options);
 
-// CLI helpers until the scenario framework dispatches: is the file a direct_shear case (false
-// when it is not YAML: the plain parser then reports the syntax error); the YAML of a file
-// (InputError on a syntax error); check (every sub-case parses); the output directory
-// (output.directory relative to the case folder, default out).
-bool is_direct_shear_file(const std::string& path);
-YAML::Node load_yaml_file(const std::string& path);
-void check_direct_shear(const YAML::Node& root, const std::string& file);
-std::string direct_shear_out_dir(const YAML::Node& root, const std::string& file);
+// The entry of the scenario table.
+extern const MultiRun kDirectShearRuns;
 
 // Reads a run's walls.csv into shear-box records (walls: 1 upper box, 3 lid).
 std::vector<ShearBoxRecord> read_shear_box_walls(const std::string& walls_csv);

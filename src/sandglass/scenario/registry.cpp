@@ -1,4 +1,5 @@
 // The table of scenario types: one line per scenario (its file in this folder).
+#include "sandglass/scenario/direct_shear.hpp"
 #include "sandglass/scenario/heap_registry.hpp"
 #include "sandglass/scenario/hourglass.hpp"
 #include "sandglass/scenario/scenario.hpp"
@@ -11,6 +12,8 @@ std::vector<ScenarioType>& scenario_types() {
       {"min_bulk_density", min_bulk_density::expand, min_bulk_density::check_analysis,
        min_bulk_density::analyze},
       {"repose", repose::expand, repose::check_analysis, repose::analyze},
+      // several plain cases, one per sub-directory (scenario/multi_run.hpp)
+      {"direct_shear", nullptr, nullptr, nullptr, &kDirectShearRuns},
   };
   return table;
 }

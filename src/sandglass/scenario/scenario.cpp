@@ -33,7 +33,7 @@ namespace {
 std::string known_types(bool with_expand) {
   std::string list;
   for (const ScenarioType& t : scenario_types())
-    if (with_expand ? t.expand != nullptr : t.analyze != nullptr)
+    if (with_expand ? t.expand != nullptr || t.multi_run != nullptr : t.analyze != nullptr)
       list += std::string(list.empty() ? "" : ", ") + t.name;
   return list.empty() ? "none yet" : list;
 }
@@ -43,6 +43,12 @@ const ScenarioType& type_of(const caseio::Reader& rd, const YAML::Node& block,
   rd.expect_map(block, key);
   const std::string type = rd.text(block, key, "type");
   const ScenarioType* t = find_type(type);
+  if (t && with_expand && t->multi_run)
+    rd.fail(block["type"], key + ".type",
+            "scenario type '" + type +
+                "' runs several plain cases, one per sub-directory: `sandglass run`, `check` "
+                "and `expand` take its file, but it is not one case (no --resume, export-walls "
+                "or study); run a sub-case from `sandglass expand` instead");
   if (!t || (with_expand ? t->expand == nullptr : t->check_analysis == nullptr))
     rd.fail(block["type"], key + ".type",
             "unknown " + std::string(with_expand ? "scenario" : "analysis") + " type '" + type +

@@ -23,9 +23,30 @@
 namespace sg {
 struct Case;
 struct RunSummary;
+struct RunOptions;
 }  // namespace sg
 
 namespace sg::scenario {
+
+// A multi-run scenario (direct_shear): no single case but a plan of plain sub-runs (each in its
+// own sub-directory), run by the type's driver. `rd` reads the user's file (its --set origins
+// included), root is the tree after the overrides, base_dir the case file's folder.
+struct MultiRunOutcome {
+  std::string status = "completed";
+  double wall_seconds = 0.0;
+};
+struct MultiRun {
+  // every scenario key and every sub-case checked (InputError file:line:key or --set PATH)
+  void (*check)(const caseio::Reader& rd, const YAML::Node& root, const std::string& base_dir);
+  // the plain sub-cases, as a YAML stream (one document per sub-run, a comment naming it)
+  std::string (*expand)(const caseio::Reader& rd, const YAML::Node& root,
+                        const std::string& base_dir);
+  // the output directory (output.directory relative to base_dir, default out)
+  std::string (*out_dir)(const YAML::Node& root, const std::string& base_dir);
+  MultiRunOutcome (*run)(const caseio::Reader& rd, const YAML::Node& root,
+                         const std::string& base_dir, const std::string& out_dir,
+                         const RunOptions& options);
+};
 
 struct ScenarioType {
   const char* name = "";
@@ -39,6 +60,9 @@ struct ScenarioType {
   // become warnings of the run (the run itself is done).
   void (*analyze)(const YAML::Node& analysis, const Case& c, const std::string& dir,
                   RunSummary& s) = nullptr;
+  // A multi-run type has only this (expand, check_analysis and analyze are nullptr): the case
+  // file is read by open_multi_run (multi_run.hpp), not by load_case_file.
+  const MultiRun* multi_run = nullptr;
 };
 
 // The table of scenario types (registry.cpp). Mutable so that tests can add a type.

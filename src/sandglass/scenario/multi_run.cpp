@@ -1,0 +1,68 @@
+#include "sandglass/scenario/multi_run.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/start_check.hpp"
+
+namespace sg::scenario {
+
+std::optional<MultiRunCase> open_multi_run(const std::string& path,
+                                           const std::vector<Override>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception&) {
+    return std::nullopt;  // load_case_file says why
+  }
+  if (!caseio::is_map(root)) return std::nullopt;
+  std::vector<OverrideOrigin> origins = apply_overrides(root, overrides);
+  const YAML::Node sc = root["scenario"];
+  if (!caseio::is_map(sc) || !caseio::is_scalar(sc["type"])) return std::nullopt;
+  const ScenarioType* t = find_type(sc["type"].Scalar());
+  if (!t || !t->multi_run) return std::nullopt;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return MultiRunCase{root, caseio::Reader(path, std::move(origins)), path,
+                      parent.empty() ? std::string(".") : parent.string(), t};
+}
+
+std::string check_case_file(const std::string& path, const std::vector<Override>& overrides) {
+  char line[256];
+  if (const auto m = open_multi_run(path, overrides)) {
+    m->type->multi_run->check(m->rd, m->root, m->base_dir);
+    std::snprintf(line, sizeof line, "ok (%s scenario)", m->type->name);
+    return path + ": " + line + "\n";
+  }
+  const Case c = load_case_file(path, overrides);
+  check_start_overlaps(c);
+  const std::string inserted = inserted_report(c);
+  if (std::isfinite(c.model.t_end))
+    std::snprintf(line, sizeof line, "ok (%zu particles, %zu walls, step %.6g s, %lld steps)",
+                  c.state.particles.size(), c.model.walls.size(), c.model.dt,
+                  static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
+  else  // the phases end the run
+    std::snprintf(line, sizeof line, "ok (%zu particles, %zu walls, step %.6g s, %zu phases)",
+                  c.state.particles.size(), c.model.walls.size(), c.model.dt, c.phases.size());
+  return inserted + c.file + ": " + line + "\n";
+}
+
+std::string inserted_report(const Case& c) {
+  std::string out;
+  for (const insert::Placed& p : c.inserted) {
+    std::string fractions;
+    for (double m : p.mass_by_size) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s%.4f", fractions.empty() ? "" : " / ", m / p.mass);
+      fractions += buf;
+    }
+    char head[160];
+    std::snprintf(head, sizeof head, ": %lld particles, %.6g g (mass fractions ",
+                  static_cast<long long>(p.count), 1e3 * p.mass);
+    out += p.key + head + fractions + ")\n";
+  }
+  return out;
+}
+
+}  // namespace sg::scenario
