@@ -1,5 +1,8 @@
-// The catalogue of malformed case files in tests/data/bad_cases: every file is refused with an
-// InputError that names exactly the file, the line and the key given by its first line,
+// The catalogue of malformed case files in tests/data/bad_cases, plain cases and every scenario
+// type (hourglass 300-307, direct_shear 320-333, min_bulk_density and repose 340-352: an unknown
+// key, a wrong unit, an out-of-range value, a conflicting core key each): every file is refused by
+// what `sandglass check` does (scenario::check_case_file) with an InputError that names exactly
+// the file, the line and the key given by its first line,
 //   # expect: <line>: key '<key>': <substring of the reason>
 // and `sandglass check` on a few of them exits with code 2, prints the same message on stderr and
 // creates no output directory. The directory is read at run time: a file added there is tested
@@ -21,7 +24,7 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_file.hpp"
-#include "sandglass/run/start_check.hpp"
+#include "sandglass/scenario/multi_run.hpp"
 
 namespace sg {
 namespace {
@@ -111,10 +114,8 @@ TEST_P(BadCase, RefusedWithFileLineKeyAndReason) {
   ASSERT_TRUE(x.ok) << "malformed first line: " << x.header;
   const std::string path = file.string();
   try {
-    const Case c = load_case_file(path);
-    check_start_overlaps(c);  // what `check` and `run` do after reading
-    ADD_FAILURE() << path << " was accepted (" << c.state.particles.size()
-                  << " particles); expected " << x.header;
+    const std::string ok = scenario::check_case_file(path);  // what `check` and `run` read
+    ADD_FAILURE() << "accepted (" << ok << "); expected " << x.header;
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), path) << e.what();
     EXPECT_EQ(e.line(), x.line) << e.what();
@@ -160,11 +161,12 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
 };
 
-// The catalogue file whose name is NN_<short_name>.yaml.
+// The catalogue file whose name is NN_<short_name>.yaml (or NNN_).
 fs::path entry(const std::string& short_name) {
   for (const fs::path& f : catalogue_files()) {
     const std::string n = f.filename().string();
-    if (n.size() > 3 && n.substr(3) == short_name + ".yaml") return f;
+    const size_t cut = n.find('_');
+    if (cut != std::string::npos && n.substr(cut + 1) == short_name + ".yaml") return f;
   }
   return {};
 }
@@ -177,7 +179,10 @@ TEST(BadCaseCli, CheckAndRunExitWith2AndNameFileLineKey) {
                                           "output_interval_below_step",
                                           "yaml_syntax_error",
                                           "top_level_not_mapping",
-                                          "missing_particle_wall_interaction"};
+                                          "missing_particle_wall_interaction",
+                                          "direct_shear_stress_wrong_unit",
+                                          "direct_shear_restitution_above_one",
+                                          "repose_unknown_key"};
   int tested = 0;
   for (const std::string& pick : picks) {
     SCOPED_TRACE(pick);

@@ -1,0 +1,10 @@
+# expect: 10: key 'scenario.tube_diameter': unknown key (allowed here:
+materials:
+  alumina: {density: 3827, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [alumina, alumina], restitution: 0.38, static_friction: 0.34}
+  - {materials: [alumina, glass], restitution: 0.3, static_friction: 0.33}
+scenario:
+  type: repose
+  tube_diameter: 20 mm
