@@ -4,7 +4,7 @@
 # (24 mm across, 16 mm deep instead of 60 x 40 mm: 15 mean bead diameters across at 6x) and the
 # nozzle 26 mm long instead of 70 mm; the nozzle keeps the standard's 12 mm bore (7.7 mean bead
 # diameters at 6x).
-# Run (once the scenario dispatch knows this type): build/release/sandglass run examples/min_bulk_density/min_bulk_density.yaml
+# Run: build/release/sandglass run examples/min_bulk_density/min_bulk_density.yaml
 scenario:
   type: min_bulk_density
   material: alumina

@@ -1,7 +1,7 @@
 # Angle of repose of alumina beads (Table 1 of the reference paper, sizes scaled 6x): a tube
 # 20 mm across on a rough 90 mm disc, filled, then lifted at 10 mm/s; the heap is read from the
 # side by the same line fit as the hourglass.
-# Run (once the scenario dispatch knows this type): build/release/sandglass run examples/repose/repose.yaml
+# Run: build/release/sandglass run examples/repose/repose.yaml
 scenario:
   type: repose
   material: alumina

@@ -63,7 +63,6 @@ add_library(sandglass
   scenario/shear_analysis.cpp
   scenario/direct_shear.cpp
   scenario/heap_inputs.cpp
-  scenario/heap_angle.cpp
   scenario/min_bulk_density.cpp
   scenario/repose.cpp
   scenario/heap_registry.cpp

@@ -50,12 +50,31 @@ double distance_to_outline(const std::vector<geometry::Point2>& outline, double 
   return best;
 }
 
+const char* bin_use_name(BinUse u) {
+  static const char* names[] = {"empty", "wall", "apex", "left", "right", "toe"};
+  return names[static_cast<int>(u)];
+}
+
+void side_view(const std::vector<Vec3>& centres, const std::vector<double>& radii, Vec3 axis,
+               Vec3 up, std::vector<double>& x, std::vector<double>& top) {
+  const Vec3 a = axis / norm(axis), u = up / norm(up);
+  const size_t n = std::min(centres.size(), radii.size());
+  x.resize(n);
+  top.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    x[i] = dot(centres[i], a);
+    top[i] = dot(centres[i], u) + radii[i];
+  }
+}
+
 HeapFit fit_heap(const std::vector<double>& x, const std::vector<double>& top,
                  const HeapProfileDef& def) {
   HeapFit h;
-  if (!(def.bin_width > 0.0) || !(def.x_max > def.x_min)) return h;
+  if (!(def.x_max > def.x_min) || (def.bins == 0 && !(def.bin_width > 0.0))) return h;
   const size_t nb =
-      std::max<size_t>(1, static_cast<size_t>(std::ceil((def.x_max - def.x_min) / def.bin_width)));
+      def.bins > 0 ? def.bins
+                   : std::max<size_t>(1, static_cast<size_t>(
+                                             std::ceil((def.x_max - def.x_min) / def.bin_width)));
   const double w = (def.x_max - def.x_min) / static_cast<double>(nb);
   h.bins.resize(nb);
   for (size_t b = 0; b < nb; ++b) h.bins[b].x = def.x_min + (static_cast<double>(b) + 0.5) * w;
@@ -68,7 +87,8 @@ HeapFit fit_heap(const std::vector<double>& x, const std::vector<double>& top,
   for (size_t b = 0; b < nb; ++b) {
     HeapBin& bin = h.bins[b];
     if (std::isnan(bin.top)) continue;
-    if (distance_to_outline(def.outline, bin.x, bin.top) < def.wall_margin) {
+    if (distance_to_outline(def.outline, bin.x, bin.top) < def.wall_margin ||
+        bin.x < def.x_min + def.edge_margin || bin.x > def.x_max - def.edge_margin) {
       bin.use = BinUse::wall;
       continue;
     }
@@ -76,13 +96,15 @@ HeapFit fit_heap(const std::vector<double>& x, const std::vector<double>& top,
     if (apex == nb || bin.top > h.bins[apex].top) apex = b;
   }
   if (apex == nb) return h;
-  h.x_apex = h.bins[apex].x;
+  h.x_apex = std::isnan(def.apex) ? h.bins[apex].x : def.apex;
   h.z_apex = h.bins[apex].top;
   std::vector<double> lx, lz, rx, rz;
   for (HeapBin& bin : h.bins) {
     if (bin.use == BinUse::empty || bin.use == BinUse::wall) continue;
     if (std::fabs(bin.x - h.x_apex) < def.apex_margin || bin.x == h.x_apex) {
       bin.use = BinUse::apex;
+    } else if (bin.top < def.min_height) {
+      bin.use = BinUse::toe;
     } else if (bin.x < h.x_apex) {
       bin.use = BinUse::left;
       lx.push_back(bin.x);

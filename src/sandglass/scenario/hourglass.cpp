@@ -584,13 +584,12 @@ void analyze(const YAML::Node& a, const Case& c, const std::string& dir, RunSumm
     warn("too few surface bins on the heap's flanks for a line fit (angle of repose is null)");
   {
     std::string csv = "x_m,top_m,use,fit_m\n";
-    const char* names[] = {"empty", "wall", "apex", "left", "right"};
     for (const HeapBin& b : heap.bins) {
       double fit = kNaN;
       if (b.use == BinUse::left) fit = heap.left.intercept + heap.left.slope * b.x;
       if (b.use == BinUse::right) fit = heap.right.intercept + heap.right.slope * b.x;
       csv +=
-          fmt::format("{:.9g},{:.9g},{},{:.9g}\n", b.x, b.top, names[static_cast<int>(b.use)], fit);
+          fmt::format("{:.9g},{:.9g},{},{:.9g}\n", b.x, b.top, bin_use_name(b.use), fit);
     }
     write_file_atomic(dir + "/hourglass_heap.csv", csv);
   }

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/scenario/heap_angle.hpp"
+#include "sandglass/scenario/fit.hpp"
 #include "sandglass/scenario/heap_inputs.hpp"
 
 namespace sg::scenario {
@@ -15,9 +16,6 @@ using caseio::is_seq;
 using caseio::Reader;
 using namespace heap;  // NOLINT: the shared heap-scenario helpers
 using caseio::require;
-using heap_angle::FlankOptions;
-using heap_angle::HeapAngle;
-using heap_angle::SurfaceProfile;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -198,34 +196,36 @@ ScenarioResults analyse_repose(const Reader& rd, const YAML::Node& a, const Stat
     const char* a;
     const char* b;
     Vec3 axis;
-    SurfaceProfile prof;
-    HeapAngle fit;
+    HeapFit fit;
   };
-  View views[2] = {{"left", "right", {1, 0, 0}, {}, {}}, {"front", "back", {0, 1, 0}, {}, {}}};
+  View views[2] = {{"left", "right", {1, 0, 0}, {}}, {"front", "back", {0, 1, 0}, {}}};
   double sum = 0.0;
   int n = 0;
+  // the one heap fit (fit.hpp): no walls (edge_margin 0: the extent is the base's), the toe below
+  // toe_fraction of the highest surface point and the apex within apex_margin left out
+  HeapProfileDef def;
+  def.x_min = -extent, def.x_max = extent;
+  def.bins = static_cast<size_t>(bins);
+  def.apex_margin = apex_margin;
+  def.min_bins = 2;
   for (View& vw : views) {
-    vw.prof = heap_angle::surface_profile(x, p.radius, vw.axis, {0, 0, 1}, -extent, extent, bins);
-    FlankOptions o;
-    o.lo = -extent, o.hi = extent;
-    o.apex_margin = apex_margin;
-    double top = 0.0;
-    for (double h : vw.prof.h)
-      if (!std::isnan(h)) top = std::max(top, h);
-    o.min_height = toe * top;
-    vw.fit = heap_angle::fit_heap_angle(vw.prof, o);
-    if (vw.fit.left.ok) sum += vw.fit.left_deg, ++n;
-    if (vw.fit.right.ok) sum += vw.fit.right_deg, ++n;
-    res.add(std::string("angle_of_repose_") + vw.a + "_deg",
-            vw.fit.left.ok ? vw.fit.left_deg : std::nan(""));
-    res.add(std::string("angle_of_repose_") + vw.b + "_deg",
-            vw.fit.right.ok ? vw.fit.right_deg : std::nan(""));
-    if (!vw.fit.left.ok || !vw.fit.right.ok)
+    std::vector<double> sx, top;
+    side_view(x, p.radius, vw.axis, {0, 0, 1}, sx, top);
+    def.min_height = -std::numeric_limits<double>::infinity();
+    const HeapFit surface = fit_heap(sx, top, def);  // the highest surface point, for the toe
+    def.min_height = std::isfinite(surface.z_apex) ? toe * std::max(0.0, surface.z_apex) : 0.0;
+    vw.fit = fit_heap(sx, top, def);
+    const bool l = std::isfinite(vw.fit.angle_left_deg), r = std::isfinite(vw.fit.angle_right_deg);
+    if (l) sum += vw.fit.angle_left_deg, ++n;
+    if (r) sum += vw.fit.angle_right_deg, ++n;
+    res.add(std::string("angle_of_repose_") + vw.a + "_deg", vw.fit.angle_left_deg);
+    res.add(std::string("angle_of_repose_") + vw.b + "_deg", vw.fit.angle_right_deg);
+    if (!l || !r)
       res.warnings.push_back(std::string("repose: a flank of the ") + vw.a + "/" + vw.b +
                              " view has fewer than two surface bins to fit");
   }
   res.add("angle_of_repose_deg", n > 0 ? sum / n : std::nan(""));
-  res.add("heap_height_mm", views[0].fit.apex_h * 1e3);
+  res.add("heap_height_mm", views[0].fit.z_apex * 1e3);
   res.add("left_r2", views[0].fit.left.r2);
   res.add("right_r2", views[0].fit.right.r2);
   for (const char* k : {"g_level", "coarse_grain"})
@@ -241,13 +241,13 @@ ScenarioResults analyse_repose(const Reader& rd, const YAML::Node& a, const Stat
     f.precision(10);
     f << "view,x_m,height_m,used_left,used_right,fit_left_m,fit_right_m\n";
     for (const View& vw : views) {
-      for (size_t k = 0; k < vw.prof.x.size(); ++k) {
-        const double xx = vw.prof.x[k];
-        f << (vw.axis.x > 0 ? "x" : "y") << ',' << xx << ',' << vw.prof.h[k] << ','
-          << int(vw.fit.used_left[k]) << ',' << int(vw.fit.used_right[k]) << ',';
-        if (vw.fit.left.ok) f << vw.fit.left.intercept + vw.fit.left.slope * xx;
+      for (const HeapBin& b : vw.fit.bins) {
+        const bool fl = std::isfinite(vw.fit.left.slope), fr = std::isfinite(vw.fit.right.slope);
+        f << (vw.axis.x > 0 ? "x" : "y") << ',' << b.x << ',' << b.top << ','
+          << int(fl && b.use == BinUse::left) << ',' << int(fr && b.use == BinUse::right) << ',';
+        if (fl) f << vw.fit.left.intercept + vw.fit.left.slope * b.x;
         f << ',';
-        if (vw.fit.right.ok) f << vw.fit.right.intercept + vw.fit.right.slope * xx;
+        if (fr) f << vw.fit.right.intercept + vw.fit.right.slope * b.x;
         f << '\n';
       }
     }

@@ -1,34 +1,39 @@
 // The heap scenarios' analyses on constructed states with exact answers: the side-view line fit
-// (the same function as the hourglass's angle of repose) on synthetic heaps, and the mould
-// content (strike-off at the rim by spherical caps) on packings of known packing fraction.
+// (fit_heap, the one angle-of-repose fit of the hourglass and the repose) on synthetic heaps, and
+// the mould content (strike-off at the rim by spherical caps) on packings of known packing
+// fraction.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
 #include <vector>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/yaml_reader.hpp"
-#include "sandglass/scenario/heap_angle.hpp"
+#include "sandglass/scenario/fit.hpp"
 #include "sandglass/scenario/min_bulk_density.hpp"
 #include "sandglass/scenario/repose.hpp"
-#include "support/heap_run.hpp"
 
 namespace sg::scenario {
 namespace {
 
-using namespace heap_angle;
 constexpr double kPi = 3.14159265358979323846;
+
+// The repose's use of the one heap fit: particles seen along axis, [lo, hi] in `bins` bins,
+// a flank fitted from 2 bins.
+HeapFit side_fit(const std::vector<Vec3>& centres, const std::vector<double>& radii, Vec3 axis,
+                 double lo, double hi, size_t bins, HeapProfileDef def) {
+  def.x_min = lo, def.x_max = hi, def.bins = bins, def.min_bins = 2;
+  std::vector<double> x, top;
+  side_view(centres, radii, axis, {0, 0, 1}, x, top);
+  return fit_heap(x, top, def);
+}
 
 TEST(LineFit, ExactLineAndR2) {
   const std::vector<double> x = {0, 1, 2, 3, 4};
   std::vector<double> y;
   for (double v : x) y.push_back(2.5 - 0.75 * v);
   const LineFit f = fit_line(x, y);
-  ASSERT_TRUE(f.ok);
+  ASSERT_TRUE(std::isfinite(f.slope));
   EXPECT_NEAR(f.slope, -0.75, 1e-14);
   EXPECT_NEAR(f.intercept, 2.5, 1e-14);
   EXPECT_NEAR(f.r2, 1.0, 1e-14);
@@ -37,7 +42,7 @@ TEST(LineFit, ExactLineAndR2) {
   EXPECT_NEAR(g.slope, 1.0, 1e-14);
   EXPECT_NEAR(g.intercept, 0.0, 1e-14);
   EXPECT_NEAR(g.r2, 1.0 / 5.0, 1e-14);        // syy = 5, sse = 4
-  EXPECT_FALSE(fit_line({1, 1}, {0, 2}).ok);  // no spread in x
+  EXPECT_TRUE(std::isnan(fit_line({1, 1}, {0, 2}).slope));  // no spread in x
 }
 
 // A heap of spheres: a column of spheres stacked under every surface point of a triangular
@@ -68,17 +73,15 @@ SyntheticHeap triangle_heap(double aL_deg, double aR_deg, double xa, double ha, 
 TEST(HeapAngle, TriangularHeapGivesItsFlankAngles) {
   const double bin = 1e-3;
   const SyntheticHeap h = triangle_heap(30.0, 40.0, 2e-3, 20e-3, -40e-3, 40e-3, bin, 0.3e-3, 2e-3);
-  const SurfaceProfile p = surface_profile(h.x, h.r, {1, 0, 0}, {0, 0, 1}, -40e-3, 40e-3, 80);
-  FlankOptions o;
-  o.lo = -40e-3, o.hi = 40e-3;
+  HeapProfileDef o;
   o.apex_margin = 1.5e-3;
-  const HeapAngle a = fit_heap_angle(p, o);
-  ASSERT_TRUE(a.ok);
-  EXPECT_NEAR(a.left_deg, 30.0, 1e-9);
-  EXPECT_NEAR(a.right_deg, 40.0, 1e-9);
-  EXPECT_NEAR(a.mean_deg, 35.0, 1e-9);
+  const HeapFit a = side_fit(h.x, h.r, {1, 0, 0}, -40e-3, 40e-3, 80, o);
+  ASSERT_TRUE(std::isfinite(a.angle_deg));
+  EXPECT_NEAR(a.angle_left_deg, 30.0, 1e-9);
+  EXPECT_NEAR(a.angle_right_deg, 40.0, 1e-9);
+  EXPECT_NEAR(a.angle_deg, 35.0, 1e-9);
   EXPECT_NEAR(a.left.r2, 1.0, 1e-12);
-  EXPECT_NEAR(a.apex_x, 1.5e-3, 1e-12);  // the highest bin: 0.5 mm up the gentler flank
+  EXPECT_NEAR(a.x_apex, 1.5e-3, 1e-12);  // the highest bin: 0.5 mm up the gentler flank
 }
 
 TEST(HeapAngle, MarginsNearWallsApexAndToeAreLeftOut) {
@@ -94,29 +97,31 @@ TEST(HeapAngle, MarginsNearWallsApexAndToeAreLeftOut) {
     x.push_back({xc, 0, top - 0.2e-3});
     r.push_back(0.2e-3);
   }
-  const SurfaceProfile p = surface_profile(x, r, {1, 0, 0}, {0, 0, 1}, -W, W, 120);
-  FlankOptions o;
-  o.lo = -W, o.hi = W;
-  o.wall_margin = 5.5e-3;
+  HeapProfileDef o;
+  o.edge_margin = 5.5e-3;
   o.apex_margin = 3.5e-3;
   o.apex = 0.0;
-  const HeapAngle a = fit_heap_angle(p, o);
-  EXPECT_NEAR(a.left_deg, 35.0, 1e-9);
-  EXPECT_NEAR(a.right_deg, 35.0, 1e-9);
+  const HeapFit a = side_fit(x, r, {1, 0, 0}, -W, W, 120, o);
+  EXPECT_NEAR(a.angle_left_deg, 35.0, 1e-9);
+  EXPECT_NEAR(a.angle_right_deg, 35.0, 1e-9);
   // without them the wall zones and the rounded apex bias both flanks
-  FlankOptions none = o;
-  none.wall_margin = 0.0, none.apex_margin = 0.0;
-  const HeapAngle b = fit_heap_angle(p, none);
-  EXPECT_GT(std::fabs(b.left_deg - 35.0), 0.5);
+  HeapProfileDef none = o;
+  none.edge_margin = 0.0, none.apex_margin = 0.0;
+  const HeapFit b = side_fit(x, r, {1, 0, 0}, -W, W, 120, none);
+  EXPECT_GT(std::fabs(b.angle_left_deg - 35.0), 0.5);
   // a toe height cut: bins below it are not fitted
-  FlankOptions toe = o;
+  HeapProfileDef toe = o;
   toe.min_height = 15e-3;
-  const HeapAngle c = fit_heap_angle(p, toe);
-  for (size_t k = 0; k < p.x.size(); ++k)
-    if (c.used_left[k] || c.used_right[k]) {
-      EXPECT_GE(p.h[k], 15e-3);
+  const HeapFit c = side_fit(x, r, {1, 0, 0}, -W, W, 120, toe);
+  int toes = 0;
+  for (const HeapBin& hb : c.bins) {
+    if (hb.use == BinUse::left || hb.use == BinUse::right) {
+      EXPECT_GE(hb.top, 15e-3);
     }
-  EXPECT_NEAR(c.left_deg, 35.0, 1e-9);
+    toes += hb.use == BinUse::toe;
+  }
+  EXPECT_GT(toes, 0);
+  EXPECT_NEAR(c.angle_left_deg, 35.0, 1e-9);
 }
 
 TEST(HeapAngle, ViewAlongAnyHorizontalAxisOfAConeHeap) {
@@ -133,15 +138,13 @@ TEST(HeapAngle, ViewAlongAnyHorizontalAxisOfAConeHeap) {
       r.push_back(rad);
     }
   for (Vec3 axis : {Vec3{1, 0, 0}, Vec3{0, 1, 0}}) {
-    const SurfaceProfile p = surface_profile(x, r, axis, {0, 0, 1}, -Rb, Rb, 100);
-    FlankOptions o;
-    o.lo = -Rb, o.hi = Rb;
+    HeapProfileDef o;
     o.apex_margin = 1e-3;
     o.min_height = 0.15 * H;
-    const HeapAngle a = fit_heap_angle(p, o);
+    const HeapFit a = side_fit(x, r, axis, -Rb, Rb, 100, o);
     // bins are 0.376 mm wide and sample the lattice of tops at 0.2 mm: within 0.5 degree
-    EXPECT_NEAR(a.left_deg, 28.0, 0.5);
-    EXPECT_NEAR(a.right_deg, 28.0, 0.5);
+    EXPECT_NEAR(a.angle_left_deg, 28.0, 0.5);
+    EXPECT_NEAR(a.angle_right_deg, 28.0, 0.5);
   }
 }
 
@@ -242,40 +245,6 @@ TEST(MouldContent, AnalysisKeysAreChecked) {
     EXPECT_EQ(e.key(), "analysis.mould.radius");
     EXPECT_EQ(e.line(), 2);
   }
-}
-
-// ---------------------------------------------------------------- bad scenario keys
-
-// tests/data/heap_bad_cases: each file's first line is `# expect: LINE: key 'KEY': REASON`;
-// expanding it must throw InputError naming exactly that file, line and key, with the reason in
-// the message. (They join tests/data/bad_cases once `sandglass check` dispatches these types.)
-TEST(HeapScenarioKeys, BadKeysNameFileLineAndKey) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::path(SANDGLASS_SOURCE_DIR) / "tests" / "data" / "heap_bad_cases";
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".yaml") continue;
-    std::ifstream in(e.path());
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    std::smatch m;
-    const std::string head = text.substr(0, text.find('\n'));
-    ASSERT_TRUE(std::regex_match(head, m, std::regex(R"(^# expect: (\d+): key '([^']+)': (.+)$)")))
-        << e.path();
-    try {
-      testing::expand_heap_scenario(text, e.path().string());
-      ADD_FAILURE() << e.path() << " was accepted";
-    } catch (const InputError& err) {
-      EXPECT_EQ(err.file(), e.path().string());
-      EXPECT_EQ(err.line(), std::stoi(m[1].str())) << e.path() << ": " << err.what();
-      EXPECT_EQ(err.key(), m[2].str()) << e.path() << ": " << err.what();
-      EXPECT_NE(std::string(err.what()).find(m[3].str()), std::string::npos)
-          << e.path() << ": " << err.what();
-    }
-    ++n;
-  }
-  EXPECT_GE(n, 8);
 }
 
 }  // namespace
