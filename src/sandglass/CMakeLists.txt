@@ -57,12 +57,12 @@ add_library(sandglass
   insert/pour.cpp
   scenario/scenario.cpp
   scenario/registry.cpp
+  scenario/multi_run.cpp
   scenario/fit.cpp
   scenario/hourglass.cpp
   scenario/shear_analysis.cpp
   scenario/direct_shear.cpp
   scenario/heap_inputs.cpp
-  scenario/heap_angle.cpp
   scenario/min_bulk_density.cpp
   scenario/repose.cpp
   scenario/heap_registry.cpp
