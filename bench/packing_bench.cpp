@@ -5,6 +5,11 @@
 //     under gravity: about 6 contacts a particle, static, as in a settled bed.
 //   PeerPacking/N: the settled packings of ../shared/peers/data (CASE.md, closed floor), the
 //     state the LIGGGHTS/LAMMPS discharge runs start from.
+//   PeriodicLattice/N: the scaling curve (issue 9 item 3): a simple cubic lattice of n^3 ~ N of
+//     the same spheres (0.1 % pre-overlap, same contact model) filling a box periodic in x, y and
+//     z, no walls, no gravity: every particle has 6 contacts, 3 of them through a face for the
+//     outer layers, and the density is the same at every N, so particle-steps/s should not
+//     depend on N (run N = 1e4, 1e5, 1e6: --benchmark_filter=PeriodicLattice).
 //   InsertRandomPacking/N: random sequential placement (insert/insert.hpp) of N spheres of the
 //     Table 1 sizes x 6 (coarse grain) in a cube of 6 plane walls, at a solid fraction of 0.25.
 #include <benchmark/benchmark.h>
@@ -89,6 +94,30 @@ void SettledLattice(benchmark::State& bs) {
 }
 BENCHMARK(SettledLattice)
     ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
+
+void PeriodicLattice(benchmark::State& bs) {
+  const int side = static_cast<int>(std::lround(std::cbrt(static_cast<double>(bs.range(0)))));
+  test::Sim sim;
+  setup_model(sim, true);
+  sim.model.gravity = {0, 0, 0};
+  const double R = 0.75e-3, s = 2.0 * R * (1.0 - 1e-3);
+  for (int iz = 0; iz < side; ++iz)
+    for (int iy = 0; iy < side; ++iy)
+      for (int ix = 0; ix < side; ++ix)
+        sim.add_particle(0, R, {(ix + 0.5) * s, (iy + 0.5) * s, (iz + 0.5) * s});
+  sim.model.has_domain = true;
+  sim.model.domain_min = {0, 0, 0};
+  sim.model.domain_max = {side * s, side * s, side * s};
+  set_periodic(sim.model, true, true, true);
+  run_bench(bs, sim);
+}
+BENCHMARK(PeriodicLattice)
     ->Arg(10000)
     ->Arg(100000)
     ->Arg(1000000)

@@ -67,6 +67,7 @@ foreach(example pour hourglass insert direct_shear hourglass-scenario min_bulk_d
   set_tests_properties(example_${example}_is_valid PROPERTIES LABELS unit)
 endforeach()
 sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
+sandglass_test(physics_periodic_tests physics physics/periodic_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)

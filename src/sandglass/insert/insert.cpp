@@ -252,11 +252,15 @@ BatchResult place_batch(const Model& model, const InsertSpec& s, const std::vect
   // particles already there that a new one could touch
   double r_old = 0.0;
   std::vector<size_t> near;
+  const PeriodicBox& box = model.periodic;
   for (size_t q = 0; q < p.size(); ++q) {
     const Vec3 x = p.x[q];
     const double g = p.radius[q] + r_new;
-    if (x.x + g > lo.x && x.y + g > lo.y && x.z + g > lo.z && x.x - g < hi.x && x.y - g < hi.y &&
-        x.z - g < hi.z) {
+    if (box.any) {  // (an image of any particle may reach the regions)
+      near.push_back(q);
+      r_old = std::max(r_old, p.radius[q]);
+    } else if (x.x + g > lo.x && x.y + g > lo.y && x.z + g > lo.z && x.x - g < hi.x &&
+               x.y - g < hi.y && x.z - g < hi.z) {
       near.push_back(q);
       r_old = std::max(r_old, p.radius[q]);
     }
@@ -264,6 +268,27 @@ BatchResult place_batch(const Model& model, const InsertSpec& s, const std::vect
   Grid grid(std::max(2.0 * r_new, r_new + r_old), near.size() + radii.size());
   for (size_t q : near) grid.add(p.x[q], p.radius[q]);
   const WallSet walls(model, state, time, r_new);
+  // a periodic domain: the candidate and its images across the periodic faces it is near
+  const double reach = r_new + std::max(r_old, r_new);
+  const auto overlaps_grid = [&](Vec3 c, double r) {
+    if (!box.any) return grid.overlaps(c, r);
+    const double x[3] = {c.x, c.y, c.z}, a0[3] = {box.lo.x, box.lo.y, box.lo.z},
+                 b0[3] = {box.hi.x, box.hi.y, box.hi.z}, L[3] = {box.L.x, box.L.y, box.L.z};
+    double shift[3][3];
+    int n_shift[3];
+    for (int a = 0; a < 3; ++a) {
+      n_shift[a] = 0;
+      shift[a][n_shift[a]++] = 0.0;
+      if (!box.axis[a]) continue;
+      if (x[a] - a0[a] < reach) shift[a][n_shift[a]++] = L[a];
+      if (b0[a] - x[a] < reach) shift[a][n_shift[a]++] = -L[a];
+    }
+    for (int i = 0; i < n_shift[0]; ++i)
+      for (int j = 0; j < n_shift[1]; ++j)
+        for (int k = 0; k < n_shift[2]; ++k)
+          if (grid.overlaps(c + Vec3{shift[0][i], shift[1][j], shift[2][k]}, r)) return true;
+    return false;
+  };
 
   std::vector<size_t> order(radii.size());
   std::iota(order.begin(), order.end(), size_t{0});
@@ -284,7 +309,7 @@ BatchResult place_batch(const Model& model, const InsertSpec& s, const std::vect
       size_t g = 0;
       while (g + 1 < s.regions.size() && u >= volume[g]) u -= volume[g++];
       c = sample(s.regions[g], r, rng);
-      found = !grid.overlaps(c, r) && !walls.overlaps(c, r);
+      found = !overlaps_grid(c, r) && !walls.overlaps(c, r);
       if (found && model.has_domain) {
         const Vec3 a0 = model.domain_min, b0 = model.domain_max;
         found =

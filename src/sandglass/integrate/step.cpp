@@ -74,6 +74,9 @@ Geometry wall_contact_geometry(const Model& model, const State& state, const Wor
   return g;
 }
 
+// kPeriodic: the branch vector is the nearest image (model/periodic.hpp); instantiated apart so
+// that a case without periodic axes pays nothing for them.
+template <bool kPeriodic>
 Geometry pair_geometry(const Model& model, const State& state, const Workspace& ws, int i, int j,
                        bool springs_move, const contact::PairParams& pp);
 
@@ -96,9 +99,11 @@ Geometry contact_geometry(const Model& model, const State& state, const Workspac
                                  p.radius[i] - dot(p.x[i] - wall.point, wall.normal), springs_move,
                                  pp);
   }
-  return pair_geometry(model, state, ws, i, j, springs_move, pp);
+  return model.periodic.any ? pair_geometry<true>(model, state, ws, i, j, springs_move, pp)
+                            : pair_geometry<false>(model, state, ws, i, j, springs_move, pp);
 }
 
+template <bool kPeriodic>
 Geometry pair_geometry(const Model& model, const State& state, const Workspace& ws, int i, int j,
                        bool springs_move, const contact::PairParams& pp) {
   const Particles& p = state.particles;
@@ -106,7 +111,8 @@ Geometry pair_geometry(const Model& model, const State& state, const Workspace& 
   contact::ContactInput& c = g.in;
   c.dt = model.dt;
   const double Ri = p.radius[i], Rj = p.radius[j];
-  const Vec3 d = p.x[i] - p.x[j];
+  Vec3 d = p.x[i] - p.x[j];
+  if constexpr (kPeriodic) d = min_image(model.periodic, d);
   const double dist = norm(d);
   c.n = dist > 0.0 ? (1.0 / dist) * d : Vec3{0, 0, 1};
   c.delta = Ri + Rj - dist;
@@ -228,6 +234,7 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
 
 // Candidate k, a pair of particles i < j within reach: the contact law, inlined with its
 // geometry so that the hot loop keeps everything in registers. Returns the overlap.
+template <bool kPeriodic>
 #if defined(__GNUC__)
 [[gnu::flatten]]
 #endif
@@ -235,7 +242,7 @@ double
 pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j, bool springs_move,
            const contact::PairParams& pp) {
   Contacts& cs = state.contacts;
-  const Geometry g = pair_geometry(model, state, ws, i, j, springs_move, pp);
+  const Geometry g = pair_geometry<kPeriodic>(model, state, ws, i, j, springs_move, pp);
   contact::ContactInput in = g.in;
   in.g_adh = adhesion_g(model, state, pp, g, state.particles.x[i]);
   const contact::ContactResult r = contact::evaluate_contact(pp, in, cs.history[k]);
@@ -282,7 +289,8 @@ OverlapReport report(const State& state, Worst w) {
   throw RunError(os.str());
 }
 
-Worst compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
+template <bool kPeriodic>
+Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool springs_move) {
   Particles& p = state.particles;
   Contacts& cs = state.contacts;
   const int n = static_cast<int>(p.size());
@@ -310,7 +318,9 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
       if (j >= 0) {
         // a candidate pair out of reach: no force, history reset (most candidates are these)
         const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
-        const double d2 = norm2(p.x[i] - p.x[j]);
+        Vec3 d = p.x[i] - p.x[j];
+        if constexpr (kPeriodic) d = min_image(model.periodic, d);
+        const double d2 = norm2(d);
         if (d2 > reach * reach) {
           // an inactive candidate has no history (no spring energy) and no force already, and
           // the gather skips it: nothing to write but the energy terms
@@ -329,7 +339,7 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
         }
       }
       if (j >= 0) {
-        delta = pair_entry(model, state, ws, k, i, j, springs_move, pp);
+        delta = pair_entry<kPeriodic>(model, state, ws, k, i, j, springs_move, pp);
       } else if (cs.mesh_set[k] >= 0) {
         delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated);
       } else {
@@ -391,6 +401,11 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
     p.torque[q] = t;
   }
   return {worst, worst_k, n_truncated};
+}
+
+Worst compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
+  return model.periodic.any ? compute_forces_t<true>(model, state, ws, springs_move)
+                            : compute_forces_t<false>(model, state, ws, springs_move);
 }
 
 [[noreturn]] void fail_state(const Model& model, const State& state) {
@@ -467,6 +482,8 @@ void account_energy(const Model& model, State& state, const Workspace& ws, bool 
 }
 
 Worst prepare(const Model& model, State& state, Workspace& ws) {
+  if (model.periodic.any)
+    for (Vec3& x : state.particles.x) x += wrap_shift(model.periodic, x);
   state.wall_offset.resize(model.walls.size(), 0.0);
   state.wall_offset_rate.resize(model.walls.size(), 0.0);
   ws.v_eval = state.particles.v;
@@ -505,8 +522,20 @@ void step(const Model& model, State& state, Workspace& ws) {
   ws.w_eval.resize(n);
   const bool check_domain = model.has_domain;
   const Vec3 lo = model.domain_min, hi = model.domain_max;
-  int n_bad = 0, n_out = 0;
-#pragma omp parallel for reduction(+ : n_bad, n_out) schedule(static) if (n > kMinParallel)
+  // periodic axes: a particle that left through a face re-enters through the opposite one;
+  // where gravity has a component along the axis the jump of its potential energy is booked
+  const PeriodicBox& box = model.periodic;
+  const bool book_wraps =
+      box.any && model.track_energy &&
+      ((box.axis[0] && model.gravity.x != 0.0) || (box.axis[1] && model.gravity.y != 0.0) ||
+       (box.axis[2] && model.gravity.z != 0.0));
+  if (book_wraps) {
+    ws.wrapped.resize(n, 0);
+    ws.wrap_shift.resize(n);
+  }
+  int n_bad = 0, n_out = 0, n_wrapped = 0;
+#pragma omp parallel for reduction(+ : n_bad, n_out, n_wrapped) schedule(static) \
+    if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     const Vec3 a = p.f[q] / p.mass[q];
     const Vec3 alpha = p.torque[q] / p.inertia[q];
@@ -515,6 +544,17 @@ void step(const Model& model, State& state, Workspace& ws) {
     p.x[q] += dt * p.v[q];
     ws.v_eval[q] = p.v[q] + h * a;
     ws.w_eval[q] = p.w[q] + h * alpha;
+    if (box.any) {
+      const Vec3 sh = wrap_shift(box, p.x[q]);
+      if (sh.x != 0.0 || sh.y != 0.0 || sh.z != 0.0) {
+        p.x[q] += sh;
+        ++n_wrapped;
+        if (book_wraps) {
+          ws.wrapped[q] = 1;
+          ws.wrap_shift[q] = sh;
+        }
+      }
+    }
     const Vec3 x = p.x[q];
     if (!std::isfinite(x.x + x.y + x.z)) ++n_bad;
     if (check_domain &&
@@ -524,6 +564,16 @@ void step(const Model& model, State& state, Workspace& ws) {
   state.time += dt;
   ++state.step;
   if (n_bad > 0 || (n_out > 0 && !model.remove_outside_domain)) fail_state(model, state);
+  if (book_wraps && n_wrapped > 0) {
+    // in particle order, so the ledger does not depend on the thread count
+    double work = 0.0;
+    for (int q = 0; q < n; ++q) {
+      if (!ws.wrapped[q]) continue;
+      work -= p.mass[q] * dot(model.gravity, ws.wrap_shift[q]);
+      ws.wrapped[q] = 0;
+    }
+    state.energy.external_work += work;
+  }
   if (n_out > 0) {
     // a sink: particles that left the domain are gone; the neighbour list stays valid
     std::vector<char> keep(n);
@@ -613,7 +663,7 @@ Energies energies(const Model& model, const State& state) {
     double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
     Vec3 n;
     if (j >= 0) {
-      const Vec3 d = p.x[i] - p.x[j];
+      const Vec3 d = min_image(model.periodic, p.x[i] - p.x[j]);
       n = norm(d) > 0.0 ? d / norm(d) : Vec3{0, 0, 1};
     } else if (model.walls[-(j + 1)].is_frustum) {  // the curvature-aware R* of the law
       const Wall& fw = model.walls[-(j + 1)];

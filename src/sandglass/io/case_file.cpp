@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -85,6 +86,22 @@ Case parse(const Reader& rd, const YAML::Node& root, const std::string& file,
   // a default skin that also fits the particles poured later
   if (!is_map(root["neighbor"]) || !root["neighbor"]["skin"].IsDefined())
     for (double r : sizes.radius) model.skin = std::max(model.skin, 0.4 * r);
+  if (model.periodic.any) {
+    // the neighbour search wraps whole cells (neighbor/neighbor_list.cpp): the period must hold
+    // kMinPeriodCells cells of its edge, sized by the largest particle the run will hold
+    double r_max = 0.0;
+    for (double r : sizes.radius) r_max = std::max(r_max, r);
+    const double h = 2.0 * r_max + model.max_adhesion_distance + model.skin;
+    const PeriodicBox& b = model.periodic;
+    const double L[3] = {b.L.x, b.L.y, b.L.z};
+    for (int a = 0; a < 3; ++a)
+      if (b.axis[a] && std::floor(L[a] / h) < kMinPeriodCells)
+        rd.fail(root["domain"]["periodic"], "domain.periodic",
+                std::string("the period along ") + "xyz"[a] + " (" + fmt_num(L[a]) +
+                    " m) is shorter than " + std::to_string(kMinPeriodCells) +
+                    " neighbour cells of 2 x largest radius + adhesion distance + skin = " +
+                    fmt_num(h) + " m; make it at least " + fmt_num(kMinPeriodCells * h) + " m");
+  }
   read_output(rd, root, c);
   c.output.probes_csv = !c.probes.empty();
   for (probe::ProbeDef& d : c.probes)

@@ -117,6 +117,33 @@ void read_frame(const Reader& rd, const YAML::Node& root, Model& model) {
   model.has_frame = true;
 }
 
+namespace {
+// domain.periodic: a list of distinct axis names (x, y, z); the period is max - min.
+void read_periodic(const Reader& rd, const YAML::Node& d, Model& model) {
+  const YAML::Node per = d["periodic"];
+  if (!per.IsDefined()) return;
+  const std::string key = "domain.periodic";
+  rd.expect_seq(per, key);
+  bool axis[3] = {false, false, false};
+  for (size_t k = 0; k < per.size(); ++k) {
+    const YAML::Node a = per[k];
+    const std::string name = is_scalar(a) ? a.Scalar() : std::string();
+    const int q = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
+    if (q < 0)
+      rd.fail(
+          a, key,
+          "unknown axis '" + (is_scalar(a) ? name : std::string("(not a name)")) + "' (x, y, z)");
+    if (axis[q]) rd.fail(a, key, "axis '" + name + "' given twice");
+    axis[q] = true;
+  }
+  if (model.has_frame)
+    rd.fail(per, key,
+            "a rotating frame is not periodic (its centrifugal field depends on position); "
+            "drop frame or periodic");
+  set_periodic(model, axis[0], axis[1], axis[2]);
+}
+}  // namespace
+
 void read_limits(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p) {
   double r_max = 0.0;
   for (double r : p.radius) r_max = std::max(r_max, r);
@@ -141,7 +168,7 @@ void read_limits(const Reader& rd, const YAML::Node& root, Model& model, const P
               "particle " + std::to_string(q) + " starts at " + fmt_num(norm(p.v[q])) +
                   " m/s, above the speed guard " + fmt_num(model.max_speed) + " m/s");
   if (const YAML::Node d = root["domain"]; d.IsDefined()) {
-    rd.check_keys(d, "domain", {"min", "max", "outside"});
+    rd.check_keys(d, "domain", {"min", "max", "outside", "periodic"});
     if (d["outside"].IsDefined())
       model.remove_outside_domain = rd.choice<bool>(d, "domain", "outside", "outside rule",
                                                     {{"stop", false}, {"remove", true}});
@@ -153,6 +180,7 @@ void read_limits(const Reader& rd, const YAML::Node& root, Model& model, const P
     require(rd, b.x > a.x && b.y > a.y && b.z > a.z, d["max"], "domain.max",
             "must exceed domain.min in x, y and z");
     model.has_domain = true;
+    read_periodic(rd, d, model);
     for (size_t q = 0; q < p.size(); ++q) {
       const Vec3 x = p.x[q];
       if (x.x < a.x || x.y < a.y || x.z < a.z || x.x > b.x || x.y > b.y || x.z > b.z)

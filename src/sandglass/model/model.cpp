@@ -9,6 +9,18 @@
 
 namespace sg {
 
+void set_periodic(Model& model, bool x, bool y, bool z) {
+  PeriodicBox b;
+  b.axis[0] = x, b.axis[1] = y, b.axis[2] = z;
+  b.any = x || y || z;
+  b.lo = model.domain_min;
+  b.hi = model.domain_max;
+  const Vec3 L = model.domain_max - model.domain_min;
+  b.L = {x ? L.x : 0.0, y ? L.y : 0.0, z ? L.z : 0.0};
+  b.inv_L = {x ? 1.0 / L.x : 0.0, y ? 1.0 / L.y : 0.0, z ? 1.0 / L.z : 0.0};
+  model.periodic = b;
+}
+
 void resolve_interactions(Model& model, const std::vector<InteractionDef>& interactions) {
   const int n = model.n_materials();
   model.pairs.assign(static_cast<size_t>(n * n), contact::PairParams{});

@@ -7,6 +7,7 @@
 #include "sandglass/contact/contact_law.hpp"
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/geometry/triangle_mesh.hpp"
+#include "sandglass/model/periodic.hpp"
 #include "sandglass/motion/rotating_frame.hpp"
 #include "sandglass/motion/schedule.hpp"
 #include "sandglass/wall/wall.hpp"
@@ -57,6 +58,8 @@ struct Model {
   bool has_domain = false;
   bool remove_outside_domain = false;  // false: leaving the domain stops the run
   Vec3 domain_min, domain_max;
+  // periodic axes of the domain (model/periodic.hpp); set with set_periodic after the domain
+  PeriodicBox periodic;
   // centrifuge: the simulation runs in a frame rotating about an axis (motion/rotating_frame.hpp)
   bool track_energy = true;  // keep State::energy (energy.csv); costs one pass over the contacts
   bool has_frame = false;
@@ -70,6 +73,10 @@ struct Model {
 // Fill model.pairs from the interaction list (effective moduli, damping from restitution, g of
 // the adhesion model), and max_adhesion_distance. Materials and gravity must be set first.
 void resolve_interactions(Model& model, const std::vector<InteractionDef>& interactions);
+
+// Make the given axes of the domain periodic (has_domain must be set): period domain_max -
+// domain_min. All false: no periodic axis.
+void set_periodic(Model& model, bool x, bool y, bool z);
 
 // Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766) of a sphere (s).
 double rayleigh_time(const Material& m, double radius);

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
+#include "sandglass/core/error.hpp"
 #include "sandglass/geometry/frustum.hpp"
 #include "sandglass/neighbor/cell_hash.hpp"
 #ifdef _OPENMP
@@ -22,6 +24,20 @@ double offset_of(const State& s, size_t w) {
   return w < s.wall_offset.size() ? s.wall_offset[w] : 0.0;
 }
 
+// True when wrapping a particle through a periodic face can change which walls it is near: a
+// mesh or an analytic surface of revolution (finite), or a plane whose normal has a component
+// along a periodic axis. Wrapped positions are what walls see (walls are not periodic).
+bool wrap_moves_walls(const Model& model) {
+  const PeriodicBox& b = model.periodic;
+  for (const Wall& w : model.walls) {
+    if (w.mesh >= 0 || w.is_frustum) return true;
+    if ((b.axis[0] && w.normal.x != 0.0) || (b.axis[1] && w.normal.y != 0.0) ||
+        (b.axis[2] && w.normal.z != 0.0))
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) {
@@ -29,8 +45,17 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
   const Particles& p = state.particles;
   const int n = static_cast<int>(p.size());
   double max_d2 = 0.0;
+  const PeriodicBox& box = model.periodic;
+  if (box.any && !wrap_moves_walls(model)) {
+    // a wrap is no move: the nearest image of the displacement
 #pragma omp parallel for reduction(max : max_d2) schedule(static) if (n > kMinParallel)
-  for (int k = 0; k < n; ++k) max_d2 = std::max(max_d2, norm2(p.x[k] - ws.x_at_build[k]));
+    for (int k = 0; k < n; ++k)
+      max_d2 = std::max(max_d2, norm2(min_image(box, p.x[k] - ws.x_at_build[k])));
+  } else {
+    // (periodic with walls that a wrap can bring a particle to: a wrap rebuilds the list)
+#pragma omp parallel for reduction(max : max_d2) schedule(static) if (n > kMinParallel)
+    for (int k = 0; k < n; ++k) max_d2 = std::max(max_d2, norm2(p.x[k] - ws.x_at_build[k]));
+  }
   const double moved = std::sqrt(max_d2);
   if (moved > 0.5 * model.skin) return true;
   for (size_t w = 0; w < model.walls.size(); ++w) {
@@ -203,13 +228,47 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   while (n_buckets < 2 * static_cast<size_t>(std::max(n, 1))) n_buckets <<= 1;
   const uint64_t mask = n_buckets - 1;
 
+  // periodic axes: a whole number of cells per period (edge L / floor(L / h) >= h), counted
+  // from domain.min and wrapped, so the stencil reaches across the face
+  const PeriodicBox& box = model.periodic;
+  int64_t n_cells[3] = {0, 0, 0};  // cells per period; 0 on a non-periodic axis
+  double inv_ha[3] = {inv_h, inv_h, inv_h};
+  const double lo[3] = {box.lo.x, box.lo.y, box.lo.z};
+  if (box.any) {
+    const double L[3] = {box.L.x, box.L.y, box.L.z};
+    for (int a = 0; a < 3; ++a) {
+      if (!box.axis[a]) continue;
+      const double cells = h > 0.0 ? std::floor(L[a] / h) : 1e9;
+      if (cells < kMinPeriodCells) {
+        std::ostringstream os;
+        os << "domain.periodic: the period along "
+           << "xyz"[a] << " (" << L[a] << " m) holds fewer than " << kMinPeriodCells
+           << " neighbour cells of 2 x largest radius + adhesion distance + skin = " << h
+           << " m; make the domain at least " << kMinPeriodCells * h << " m long along "
+           << "xyz"[a] << " or drop it from periodic";
+        throw RunError(os.str());
+      }
+      n_cells[a] = static_cast<int64_t>(std::min(cells, 1e9));
+      inv_ha[a] = static_cast<double>(n_cells[a]) / L[a];
+    }
+  }
+  const auto coord = [&](double x, int a) {
+    if (n_cells[a] == 0) return cell_coord(x, inv_h);
+    const int64_t c = cell_coord(x - lo[a], inv_ha[a]) % n_cells[a];
+    return c < 0 ? c + n_cells[a] : c;
+  };
+  const auto neighbour_cell = [&](int64_t q, int a) {
+    if (n_cells[a] == 0) return q;
+    return q < 0 ? q + n_cells[a] : (q >= n_cells[a] ? q - n_cells[a] : q);
+  };
+
   ws.cell.resize(3 * static_cast<size_t>(n));
   std::vector<uint32_t> bucket_of(n);
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int k = 0; k < n; ++k) {
-    const int64_t ix = cell_coord(p.x[k].x, inv_h);
-    const int64_t iy = cell_coord(p.x[k].y, inv_h);
-    const int64_t iz = cell_coord(p.x[k].z, inv_h);
+    const int64_t ix = coord(p.x[k].x, 0);
+    const int64_t iy = coord(p.x[k].y, 1);
+    const int64_t iz = coord(p.x[k].z, 2);
     ws.cell[3 * k] = ix;
     ws.cell[3 * k + 1] = iy;
     ws.cell[3 * k + 2] = iz;
@@ -252,7 +311,8 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
     for (int64_t dz = -1; dz <= 1; ++dz)
       for (int64_t dy = -1; dy <= 1; ++dy)
         for (int64_t dx = -1; dx <= 1; ++dx) {
-          const int64_t qx = cx + dx, qy = cy + dy, qz = cz + dz;
+          const int64_t qx = neighbour_cell(cx + dx, 0), qy = neighbour_cell(cy + dy, 1),
+                        qz = neighbour_cell(cz + dz, 2);
           const uint64_t b = cell_hash(qx, qy, qz, mask);
           for (int s = ws.bucket_start[b]; s < ws.bucket_start[b + 1]; ++s) {
             const int j = ws.bucket_particle[s];
@@ -260,7 +320,8 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
                 ws.cell[3 * j + 2] != qz)
               continue;
             const double cut = p.radius[i] + p.radius[j] + reach;
-            if (norm2(p.x[i] - p.x[j]) < cut * cut) emit(j);
+            const Vec3 d = box.any ? min_image(box, p.x[i] - p.x[j]) : p.x[i] - p.x[j];
+            if (norm2(d) < cut * cut) emit(j);
           }
         }
   };

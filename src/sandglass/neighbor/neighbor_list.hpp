@@ -4,6 +4,8 @@
 // the largest candidate distance between centres, so each particle looks at 27 cells; cells are
 // hashed into 2N buckets, so memory and cost stay linear in N wherever particles go (no domain
 // is needed). Contact history is carried across rebuilds by merging the sorted (i, j) keys.
+// Along a periodic axis (model/periodic.hpp) the cells are counted from domain.min, a whole
+// number per period, and the 27-cell stencil wraps; pair distances are nearest-image.
 #include "sandglass/model/model.hpp"
 #include "sandglass/state/state.hpp"
 #include "sandglass/state/workspace.hpp"

@@ -45,6 +45,11 @@ struct Workspace {
 
   // velocities at the evaluation time (v_{n+1/2} + dt/2 a_n)
   std::vector<Vec3> v_eval, w_eval;
+
+  // periodic boundaries with gravity along a periodic axis: the particles wrapped in this step
+  // and their shifts (m), for the energy ledger; flags are cleared once booked
+  std::vector<char> wrapped;
+  std::vector<Vec3> wrap_shift;
 };
 
 }  // namespace sg

@@ -40,9 +40,11 @@ int max_threads() {
 // so the loops really run on several threads; the test counts both through the run) with
 // random velocities of up to 0.2 m/s, falling into a 18.2 mm box (floor and four side walls).
 // Friction mu = 0.5, rolling Type C mu_r = 0.1, constant adhesion f = 0.5 within 10 um.
+// periodic: the same spheres without side walls in a box periodic in x and y (the lattice is
+// periodic too, so neighbours touch through the faces from the start).
 struct Pour {
   Sim sim;
-  Pour() {
+  explicit Pour(bool periodic = false) {
     const int mat = sim.add_material(alumina());
     sim.model.gravity = {0, 0, -9.81};
     InteractionDef d = interaction(mat, mat, 0.5, 0.5);
@@ -54,10 +56,21 @@ struct Pour {
     sim.set_interactions({d});
     const double pitch = 2.6e-3, L = 7 * pitch;
     sim.add_plane(mat, {0, 0, 0}, {0, 0, 1});
-    sim.add_plane(mat, {0, 0, 0}, {1, 0, 0});
-    sim.add_plane(mat, {L, 0, 0}, {-1, 0, 0});
-    sim.add_plane(mat, {0, 0, 0}, {0, 1, 0});
-    sim.add_plane(mat, {0, L, 0}, {0, -1, 0});
+    if (periodic) {
+      sim.model.has_domain = true;
+      sim.model.domain_min = {0, 0, -1e-3};
+      sim.model.domain_max = {L, L, 1.0};
+      set_periodic(sim.model, true, true, false);
+      // without the side walls' candidates the list would stay below kMinParallel entries
+      // while the lattice closes up: a wider skin (no change to the physics) takes the
+      // contact pass parallel from the start
+      sim.model.skin = 1.2e-3;
+    } else {
+      sim.add_plane(mat, {0, 0, 0}, {1, 0, 0});
+      sim.add_plane(mat, {L, 0, 0}, {-1, 0, 0});
+      sim.add_plane(mat, {0, 0, 0}, {0, 1, 0});
+      sim.add_plane(mat, {0, L, 0}, {0, -1, 0});
+    }
     std::mt19937_64 rng(2024);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int k = 0; k < 24; ++k)
@@ -86,9 +99,9 @@ struct RunResult {
 
 // perturb: change particle 0's x-velocity by 1e-9 relative before the run (a one-ulp change can
 // be rounded away again in v += dt/2 a, so it would not prove anything)
-RunResult run_pour(int threads, int64_t n_steps, bool perturb = false) {
+RunResult run_pour(int threads, int64_t n_steps, bool perturb = false, bool periodic = false) {
   set_threads(threads);
-  Pour pour;
+  Pour pour(periodic);
   if (perturb) {
     pour.sim.state.particles.v[0].x *= 1.0 + 1e-9;
   }
@@ -158,6 +171,28 @@ TEST(Determinism, ThreadCountIndependent) {
   EXPECT_EQ(two.touching, one.touching);
   EXPECT_EQ(two.sliding, one.sliding);
   EXPECT_EQ(two.n_rebuilds, one.n_rebuilds);
+}
+
+// The pour in a box periodic in x and y (wrapped cells, minimum-image contacts through the
+// faces): 1 thread against 2 and 3, 300 steps, bit-identical; the walled pour differs.
+TEST(Determinism, PeriodicThreadCountIndependent) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP: one thread only";
+#endif
+  const int saved = max_threads();
+  const int64_t n_steps = 300;
+  const RunResult one = run_pour(1, n_steps, false, true);
+  const RunResult two = run_pour(2, n_steps, false, true);
+  const RunResult three = run_pour(3, n_steps, false, true);
+  const RunResult walled = run_pour(1, n_steps, false, false);
+  set_threads(saved);
+  EXPECT_EQ(two.hash, one.hash);
+  EXPECT_EQ(three.hash, one.hash);
+  EXPECT_NE(walled.hash, one.hash);  // the faces made a difference
+  EXPECT_GT(one.touching, 400);       // measured 492
+  EXPECT_EQ(two.touching, one.touching);
+  EXPECT_EQ(three.sliding, one.sliding);
+  EXPECT_GE(2 * one.parallel_contact_steps, n_steps);
 }
 
 }  // namespace

@@ -381,6 +381,48 @@ TEST_F(Checkpoints, PourResumesBitIdentical) {
   EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
 }
 
+// The fall case periodic in x and y: no side walls, the spheres thrown sideways at (0.2, 0.1)
+// m/s so that they wrap through the faces (and touch through them) before and after the
+// checkpoint. Positions are stored wrapped; the list reference (x_at_build) is compared through
+// the nearest image, so a resume needs no new state and stays bit-identical.
+TEST_F(Checkpoints, PeriodicResumesBitIdentical) {
+  std::string t = kFall;
+  for (const char* side : {"  - {type: plane, material: steel, point: [-7.5 mm, 0, 0], normal: [1, 0, 0]}\n",
+                           "  - {type: plane, material: steel, point: [7.5 mm, 0, 0], normal: [-1, 0, 0]}\n",
+                           "  - {type: plane, material: steel, point: [0, -7.5 mm, 0], normal: [0, 1, 0]}\n",
+                           "  - {type: plane, material: steel, point: [0, 7.5 mm, 0], normal: [0, -1, 0]}\n"}) {
+    const std::string w = side;
+    t.erase(t.find(w), w.size());
+  }
+  const std::string dom = "domain: {min: [-8 mm, -8 mm, -1 mm], max: [8 mm, 8 mm, 30 mm]}";
+  t.replace(t.find(dom), dom.size(),
+            "domain: {min: [-8 mm, -8 mm, -1 mm], max: [8 mm, 8 mm, 30 mm], periodic: [x, y]}");
+  const std::string vel = "velocity: [0, 0, -0.3]";
+  t.replace(t.find(vel), vel.size(), "velocity: [0.2, 0.1, -0.3]");
+  const fs::path periodic_case = root / "periodic.yaml";
+  spit(periodic_case, t);
+  const fs::path ref = root / "periodic_reference";
+  const fs::path log = root / "periodic_reference.log";
+  ASSERT_EQ(run_cli({"run", periodic_case.string(), "--out", ref.string(), "--threads", "1",
+                     "--quiet"},
+                    log),
+            0)
+      << slurp(log);
+  const fs::path out = root / "periodic_sigint";
+  interrupt_and_resume(periodic_case, out, SIGINT);
+  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
+  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+  // the spheres did wrap: the final state holds positions on both sides of the start's extent
+  const Checkpoint k = read_checkpoint((ref / kCheckpointFile).string());
+  double x_min = 1.0, x_max = -1.0;
+  for (const Vec3& x : k.state.particles.x) {
+    x_min = std::min(x_min, x.x);
+    x_max = std::max(x_max, x.x);
+  }
+  EXPECT_LT(x_min, -7.0e-3);
+  EXPECT_GT(x_max, 7.0e-3);
+}
+
 // The fall case in phases (a fixed fall, a settle on the kinetic energy, a squeeze by a side wall
 // whose motion starts with its phase, ended when the mass near the floor is steady) with probes:
 // the phase index, its start and the settled / steady timers are in the checkpoint, and the
