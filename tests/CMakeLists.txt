@@ -70,6 +70,7 @@ add_test(NAME example_study_case_is_valid
          COMMAND sandglass-cli check ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml)
 set_tests_properties(example_study_case_is_valid PROPERTIES LABELS unit)
 sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
+sandglass_test(physics_periodic_tests physics physics/periodic_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
