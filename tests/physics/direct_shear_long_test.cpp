@@ -2,6 +2,7 @@
 // is direct_shear_test.cpp): sheared at the same normal stress, a dense packing has the higher
 // peak strength, dilates, and ends at the same residual stress ratio as a loose one.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -54,7 +55,9 @@ YAML::Node summary(const std::string& dir) {
 
 // Label long (~30 s on a free core): both packings sheared at 5 kPa to 45 % of the box length.
 TEST(DirectShearLong, DenseHasTheHigherPeakAndTheSameResidual) {
-  const std::string dir = (fs::temp_directory_path() / "sg_direct_shear_long").string();
+  // one folder per process: another checkout's suite may run this test at the same time
+  const std::string dir =
+      (fs::temp_directory_path() / ("sg_direct_shear_long_" + std::to_string(getpid()))).string();
   fs::remove_all(dir);
   const YAML::Node root = YAML::Load(small_case(
       "  normal_stress: 5 kPa\n  shear_displacement: 6.9 mm\n  inertial_number: 2e-3\n"));

@@ -5,6 +5,7 @@
 #include "sandglass/scenario/direct_shear.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -56,7 +57,9 @@ YAML::Node summary(const std::string& dir) {
 
 TEST(DirectShear, FrictionlessDepositionIsDenser) {
   // the preparations only: shear runs of one record interval
-  const std::string dir = (fs::temp_directory_path() / "sg_direct_shear_prep").string();
+  // one folder per process: another checkout's suite may run this test at the same time
+  const std::string dir =
+      (fs::temp_directory_path() / ("sg_direct_shear_prep_" + std::to_string(getpid()))).string();
   fs::remove_all(dir);
   const YAML::Node root = YAML::Load(
       small_case("  shear_displacement: 0.05 mm\n  consolidation_time: 2 ms\n  samples: 10\n"));

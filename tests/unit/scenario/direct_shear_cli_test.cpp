@@ -5,6 +5,7 @@
 // scenario keys are in the generic catalogue, tests/data/bad_cases, io/bad_cases_test.cpp.)
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
@@ -149,7 +150,8 @@ TEST(DirectShearCli, ExpandedPreparationIsTheDriversSubRun) {
 
 // The command line: expand and check take --set for direct_shear as for any case.
 TEST(DirectShearCli, CommandLine) {
-  const fs::path dir = fs::temp_directory_path() / "sg_direct_shear_cli";
+  const fs::path dir =
+      fs::temp_directory_path() / ("sg_direct_shear_cli_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   auto run = [&](const std::string& args) {
