@@ -20,12 +20,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A small box of Table 1 beads at k = 6 (d = 1.548 mm): 10 x 6 diameters, 9 deep (~600 beads).
+// A small box of Table 1 beads at k = 6 (d = 1.548 mm): 10 x 6 diameters, 9 deep (~600 beads);
+// extra gives the normal stress and the shear keys.
 std::string small_case(const std::string& extra) {
   return R"(scenario:
   type: direct_shear
   packing: [dense, loose]
-  normal_stress: 10 kPa
   coarse_grain: 6
   box_length: 15.5 mm
   box_width: 9.3 mm

@@ -38,7 +38,8 @@ int count_lines(const std::string& p) {
 struct Fixture {
   std::string dir;
   Fixture(const std::string& name) {
-    dir = testing::TempDir() + "/study_proc_" + name;
+    // one folder per process: another checkout's suite may run the same test at the same time
+    dir = testing::TempDir() + "/study_proc_" + name + "_" + std::to_string(getpid());
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::ofstream(dir + "/case.yaml") << "scenario: {type: fake}\n";
