@@ -329,7 +329,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   // one pass: each thread visits a static block of particles into its own buffer (in particle
   // order, each particle's partners sorted), then the blocks are laid end to end
   ws.count.assign(n, 0);
-  const bool par = n > kMinParallel;
+  [[maybe_unused]] const bool par = n > kMinParallel;  // unused without OpenMP
 #ifdef _OPENMP
   const int n_threads = par ? omp_get_max_threads() : 1;
 #else
