@@ -1,5 +1,5 @@
 # The default study: the reference's Section 4 at its six gravity levels, on a reduced hourglass
-# that runs on 2 cores in about 15 minutes (`sandglass study` with no file runs this one).
+# that runs on 2 cores in about 16 minutes (`sandglass study` with no file runs this one).
 #   build/release/sandglass study examples/study/study.yaml --out out/study
 # Format: docs/study.md. Every number the report prints is in out/study/study.json.
 name: Gravity dependency of adhesion, reduced hourglass (default study)
