@@ -87,6 +87,20 @@ bool contains(const YAML::Node& tree, const YAML::Node& node) {
 
 }  // namespace
 
+YAML::Node find_path(const YAML::Node& root, const std::string& path) {
+  YAML::Node node;
+  node.reset(root);  // reset, not =: assigning a node writes into the tree it refers to
+  for (const Step& s : parse_path(path)) {
+    if (s.is_index ? !node.IsSequence() || s.index >= node.size() : !node.IsMap())
+      return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& at = node;  // const operator[]: a missing key is not inserted
+    const YAML::Node next = s.is_index ? at[s.index] : at[s.key];
+    if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    node.reset(next);
+  }
+  return node;
+}
+
 Override parse_override(const std::string& arg) {
   const size_t eq = arg.find('=');
   if (eq == std::string::npos)

@@ -33,6 +33,11 @@ struct OverrideOrigin {
 // Apply the overrides in order (a later one wins) to root, a mapping. Returns their origins.
 std::vector<OverrideOrigin> apply_overrides(YAML::Node& root, const std::vector<Override>& list);
 
+// The node at PATH (same syntax as --set) in root, read only; an undefined node where the path
+// does not exist (a missing key, an index out of range, a step through a scalar). A malformed
+// PATH is an InputError naming `--set PATH`.
+YAML::Node find_path(const YAML::Node& root, const std::string& path);
+
 // The origin whose value is node or contains it, or nullptr.
 const OverrideOrigin* override_origin(const std::vector<OverrideOrigin>& origins,
                                       const YAML::Node& node);

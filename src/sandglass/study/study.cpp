@@ -295,7 +295,7 @@ class Study {
     return sets;
   }
 
-  // The scalar at a dotted --set path of the case as run (the study's `set:` applied), or "".
+  // The scalar at a --set path of the case as run (the study's `set:` applied), or "".
   std::string case_value(const std::string& path) const {
     if (d_.case_text.empty()) return "";
     try {
@@ -303,25 +303,8 @@ class Study {
       std::vector<sg::Override> list;
       for (const Override& o : d_.set) list.push_back({o.path, o.value});
       sg::apply_overrides(node, list);
-      size_t at = 0;
-      while (at < path.size() && node.IsDefined()) {
-        size_t end = path.find_first_of(".[", at);
-        const std::string name = path.substr(at, end == std::string::npos ? end : end - at);
-        if (!name.empty()) {
-          if (!node.IsMap()) return "";
-          node = node[name];
-        }
-        at = end == std::string::npos ? path.size() : end + 1;
-        if (end != std::string::npos && path[end] == '[') {
-          const size_t close = path.find(']', end);
-          if (close == std::string::npos || !node.IsSequence()) return "";
-          const size_t i = std::stoul(path.substr(end + 1, close - end - 1));
-          if (i >= node.size()) return "";
-          node = node[i];
-          at = close + 1 < path.size() && path[close + 1] == '.' ? close + 2 : close + 1;
-        }
-      }
-      return node.IsDefined() && node.IsScalar() ? node.Scalar() : "";
+      const YAML::Node at = sg::find_path(node, path);
+      return at.IsDefined() && at.IsScalar() ? at.Scalar() : "";
     } catch (const std::exception&) {
       return "";  // the case is checked by the runs themselves
     }

@@ -187,6 +187,20 @@ TEST(Expand, OverridesRoundTrip) {
 }
 
 // The command line: --set on check and expand, expand on stdout, errors with exit code 2.
+TEST(Overrides, FindPathReadsWithoutChangingTheTree) {
+  const YAML::Node root =
+      YAML::Load("interactions:\n  - {adhesion: {distance: 20 nm}}\nscenario: {g_level: 0.5}\n");
+  EXPECT_EQ(find_path(root, "interactions[0].adhesion.distance").Scalar(), "20 nm");
+  EXPECT_EQ(find_path(root, "scenario.g_level").Scalar(), "0.5");
+  EXPECT_FALSE(find_path(root, "interactions[1].adhesion").IsDefined());   // out of range
+  EXPECT_FALSE(find_path(root, "scenario.g_level.x").IsDefined());         // through a scalar
+  EXPECT_FALSE(find_path(root, "time.end").IsDefined());                   // missing key
+  EXPECT_FALSE(root["time"].IsDefined());  // nothing was inserted
+  EXPECT_EQ(YAML::Dump(root), YAML::Dump(YAML::Load(
+      "interactions:\n  - {adhesion: {distance: 20 nm}}\nscenario: {g_level: 0.5}\n")));
+  EXPECT_THROW(find_path(root, "a..b"), InputError);
+}
+
 TEST(Overrides, CommandLine) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "sg_overrides_cli";
