@@ -28,7 +28,10 @@ int64_t pour_due(const Model& model, const Pours& pours, State& state, bool book
   Particles& p = state.particles;
   const size_t n_before = p.size();
   book_energy = book_energy && model.track_energy && !pours.empty();
-  const double e_before = book_energy ? energies(model, state).total() : 0.0;
+  // the ledger's energy before the first batch of this call (taken only when one is due: a
+  // full energy sum every step would cost as much as a third of a force pass)
+  double e_before = 0.0;
+  bool e_taken = false;
   for (size_t k = 0; k < pours.specs.size(); ++k) {
     const InsertSpec& s = pours.specs[k];
     const std::vector<double>& seq = pours.radii[k];
@@ -39,6 +42,10 @@ int64_t pour_due(const Model& model, const Pours& pours, State& state, bool book
       if (s.rate <= 0.0 && g.batches > 0) break;  // one batch only, and it found no room
       const double t_batch = g.start_time + static_cast<double>(g.batches) * s.interval;
       if (state.time < t_batch - 0.5 * model.dt) break;
+      if (book_energy && !e_taken) {
+        e_before = energies(model, state).total();
+        e_taken = true;
+      }
       // the particles of this batch: those whose mass before them is below the schedule's
       // cumulative mass at the end of the batch
       const double target = static_cast<double>(g.batches + 1) * per_batch;
