@@ -53,6 +53,8 @@ Rates run_at(double G, int seed) {
       parse_override("scenario.g_level=" + std::to_string(G)),
       parse_override("scenario.seed=" + std::to_string(seed)),
       parse_override("scenario.flip_duration=" + std::to_string(0.1 / s)),
+      // the fill of the runs the tolerance below was measured with (the default is shorter now)
+      parse_override("scenario.fill_time=" + std::to_string(0.25 / s)),
   };
   Case c = load_case_text(kSmall, "small_hourglass.yaml", ".", o);
   RunOptions opt;

@@ -196,7 +196,9 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
     return v;
   };
   const double flip = time_key("flip_duration", 0.1);
-  const double fill_time = time_key("fill_time", 0.25 / sg);
+  // the beads fall at most a chamber length (~0.08 s at 1 G in the default vessel); the settle
+  // phase that follows waits until they are at rest, so a short fill loses nothing
+  const double fill_time = time_key("fill_time", 0.12 / sg);
   const double settle_for = time_key("settle_for", 0.02 / sg);
   const double settle_max = time_key("settle_max", 1.0 / sg);
   const double discharge_max = time_key("discharge_max", 4.0 / sg);

@@ -289,10 +289,16 @@ class ProcessExecutor final : public Executor {
       keys[i] = it->second.first;
       texts[i] = it->second.second;
     }
-    std::vector<size_t> todo;  // first index of each distinct key that is this rank's
+    // costliest first (stable: equal or unknown costs keep the batch's order), the same order on
+    // every rank
+    std::vector<size_t> order(batch.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return batch[a].cost > batch[b].cost; });
+    std::vector<size_t> todo;  // one index of each distinct key that is this rank's
     std::set<std::string> seen;
     size_t distinct = 0;
-    for (size_t i = 0; i < batch.size(); ++i) {
+    for (size_t i : order) {
       if (!seen.insert(keys[i]).second) continue;
       if (static_cast<int>(distinct++ % static_cast<size_t>(opt_.nranks)) == opt_.rank)
         todo.push_back(i);

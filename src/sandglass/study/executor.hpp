@@ -21,6 +21,8 @@ namespace sg::study {
 struct RunRequest {
   std::vector<Override> sets;  // applied after the study's own `set`
   std::string label;           // for progress and reports, e.g. "sweep G=0.17"
+  double cost = 0.0;           // relative cost estimate (0: unknown): a batch starts the
+                               // costliest runs first, so that a long one does not end it alone
 };
 
 struct RunResult {

@@ -68,8 +68,21 @@ class Study {
     sweep();
     for (size_t s = 0; s < d_.stages.size(); ++s) calibrate(static_cast<int>(s));
     forces();
-    validate();
-    centrifuge();
+    // the confirmations, the validation and the centrifuge pair need nothing of each other (the
+    // fit uses the calibrated values, not the confirmed rates): one batch, so that no worker
+    // waits at a barrier between them
+    std::vector<RunRequest> reqs;
+    std::vector<RunRecord> recs;
+    add_confirmations(reqs, recs);
+    const size_t n_confirm = reqs.size();
+    add_validation(reqs, recs);
+    const size_t n_validation = reqs.size() - n_confirm;
+    add_centrifuge(reqs, recs);
+    const auto res = run_batch(recs, reqs);
+    take_confirmations(res, 0);
+    take_validation(res, n_confirm, n_validation);
+    take_centrifuge(res, n_confirm + n_validation);
+    eq5();
     r_.sweep_law = law([](const LevelResult& L) { return L.sweep_rate; });
     r_.cal_law = law([&](const LevelResult& L) {
       return r_.force_stage >= 0 && L.calibrated ? L.stages[r_.force_stage].rate : nan();
@@ -174,8 +187,10 @@ class Study {
           const auto prev = previous(k, s);
           sets.insert(sets.end(), prev.begin(), prev.end());
           sets.push_back({st.parameter, num(q.x)});
-          reqs.push_back({sets, fmt::format("cal G={} {}={} seed {}", num(r_.levels[k].G),
-                                            short_name(st.parameter), num(q.x), q.seed)});
+          reqs.push_back({sets,
+                          fmt::format("cal G={} {}={} seed {}", num(r_.levels[k].G),
+                                      short_name(st.parameter), num(q.x), q.seed),
+                          level_cost(k)});
           recs.push_back({"calibration", r_.levels[k].G, q.seed, s, q.x, {}});
           who.emplace_back(k, q);
         }
@@ -189,44 +204,62 @@ class Study {
                                               : res[i].message + " (run " + res[i].key + ")");
       }
     }
-    // interpolated roots have no run at x: confirm them with one run (seed 0)
-    std::vector<RunRequest> reqs;
-    std::vector<RunRecord> recs;
-    std::vector<size_t> which;
     for (size_t k = 0; k < finders.size(); ++k) {
-      StageLevel& SL = r_.levels[k].stages[s];
       if (!active[k]) continue;
+      StageLevel& SL = r_.levels[k].stages[s];
       SL.finder = finders[k].result();
       SL.points = finders[k].points();
       SL.rate = SL.finder.value;
       SL.rate_sem = SL.finder.value_sem;
-      const bool found =
-          SL.finder.status == FinderStatus::converged || SL.finder.status == FinderStatus::max_runs;
-      if (found && !std::isfinite(SL.finder.value)) {
-        std::vector<Override> sets = level_sets(r_.levels[k].G, 0);
-        const auto prev = previous(k, s);
-        sets.insert(sets.end(), prev.begin(), prev.end());
-        sets.push_back({st.parameter, num(SL.finder.x)});
-        reqs.push_back({sets, fmt::format("confirm G={} {}={}", num(r_.levels[k].G),
-                                          short_name(st.parameter), num(SL.finder.x))});
-        recs.push_back({"confirm", r_.levels[k].G, 0, s, SL.finder.x, {}});
-        which.push_back(k);
-      }
     }
-    if (!reqs.empty()) {
-      const auto res = run_batch(recs, reqs);
-      for (size_t i = 0; i < res.size(); ++i)
-        r_.levels[which[i]].stages[s].rate = res[i].get(st.match).value_or(nan());
+  }
+
+  // Interpolated roots have no run at x: one run (seed 0) each confirms the rate there.
+  void add_confirmations(std::vector<RunRequest>& reqs, std::vector<RunRecord>& recs) {
+    confirm_of_.clear();
+    for (size_t s = 0; s < d_.stages.size(); ++s)
+      for (size_t k = 0; k < r_.levels.size(); ++k) {
+        const StageLevel& SL = r_.levels[k].stages[s];
+        const bool found = SL.finder.status == FinderStatus::converged ||
+                           SL.finder.status == FinderStatus::max_runs;
+        if (!found || std::isfinite(SL.finder.value)) continue;
+        std::vector<Override> sets = level_sets(r_.levels[k].G, 0);
+        const auto prev = previous(k, static_cast<int>(s));
+        sets.insert(sets.end(), prev.begin(), prev.end());
+        sets.push_back({d_.stages[s].parameter, num(SL.finder.x)});
+        reqs.push_back({sets,
+                        fmt::format("confirm G={} {}={}", num(r_.levels[k].G),
+                                    short_name(d_.stages[s].parameter), num(SL.finder.x)),
+                        level_cost(k)});
+        recs.push_back({"confirm", r_.levels[k].G, 0, static_cast<int>(s), SL.finder.x, {}});
+        confirm_of_.emplace_back(k, s);
+      }
+  }
+
+  void take_confirmations(const std::vector<RunResult>& res, size_t at) {
+    for (size_t i = 0; i < confirm_of_.size(); ++i) {
+      const auto [k, s] = confirm_of_[i];
+      r_.levels[k].stages[s].rate = res[at + i].get(d_.stages[s].match).value_or(nan());
     }
     // the AoR at the calibrated value: from the run(s) at x
+    if (r_.force_stage < 0) return;
+    const int s = r_.force_stage;
     for (size_t k = 0; k < r_.levels.size(); ++k) {
       std::vector<double> aor;
       for (const RunRecord& rr : r_.runs)
         if ((rr.phase == "calibration" || rr.phase == "confirm") && rr.stage == s &&
             rr.G == r_.levels[k].G && rr.param == r_.levels[k].stages[s].finder.x)
           aor.push_back(rr.result.get(d_.aor_key).value_or(nan()));
-      if (s == r_.force_stage) r_.levels[k].cal_aor = stats(aor).mean;
+      r_.levels[k].cal_aor = stats(aor).mean;
     }
+  }
+
+  // Relative cost of a run at level k for the executor's longest-first order: the wall time of
+  // the level's first sweep run (0: unknown).
+  double level_cost(size_t k) const {
+    for (const RunRecord& rr : r_.runs)
+      if (rr.phase == "sweep" && rr.G == r_.levels[k].G) return rr.result.wall_seconds;
+    return 0.0;
   }
 
   static std::string short_name(const std::string& path) {
@@ -259,6 +292,10 @@ class Study {
     r_.force_fit_weighted =
         !W.empty() && std::all_of(W.begin(), W.end(), [](double w) { return w > 0.0; });
     r_.force_fit = fit_line(G, F, r_.force_fit_weighted ? W : std::vector<double>{});
+  }
+
+  void eq5() {
+    if (r_.force_stage < 0) return;
     // Eq. 5 with the fitted a, the target law's alpha (scaled) and beta and the calibrated rate:
     // equals a G where the calibrated rate meets the law exactly
     for (LevelResult& L : r_.levels) {
@@ -310,59 +347,71 @@ class Study {
     }
   }
 
-  void validate() {
+  void add_validation(std::vector<RunRequest>& reqs, std::vector<RunRecord>& recs) {
     for (LevelResult& L : r_.levels) L.val_rate = L.val_aor = nan();
     if (!d_.validation || r_.force_stage < 0 || !r_.force_fit.ok) return;
-    std::vector<RunRequest> reqs;
-    std::vector<RunRecord> recs;
-    for (const LevelResult& L : r_.levels) {
-      std::vector<Override> sets = level_sets(L.G, 0);
+    for (size_t k = 0; k < r_.levels.size(); ++k) {
+      std::vector<Override> sets = level_sets(r_.levels[k].G, 0);
       const auto law = law_sets();
       sets.insert(sets.end(), law.begin(), law.end());
-      reqs.push_back({sets, fmt::format("validation G={}", num(L.G))});
-      recs.push_back({"validation", L.G, 0, -1, nan(), {}});
-    }
-    const auto res = run_batch(recs, reqs);
-    for (size_t k = 0; k < res.size(); ++k) {
-      r_.levels[k].val_rate = res[k].get(d_.rate_key).value_or(nan());
-      r_.levels[k].val_aor = res[k].get(d_.aor_key).value_or(nan());
+      reqs.push_back({sets, fmt::format("validation G={}", num(r_.levels[k].G)), level_cost(k)});
+      recs.push_back({"validation", r_.levels[k].G, 0, -1, nan(), {}});
     }
   }
 
-  void centrifuge() {
+  void take_validation(const std::vector<RunResult>& res, size_t at, size_t n) {
+    for (size_t k = 0; k < n; ++k) {
+      r_.levels[k].val_rate = res[at + k].get(d_.rate_key).value_or(nan());
+      r_.levels[k].val_aor = res[at + k].get(d_.aor_key).value_or(nan());
+    }
+  }
+
+  // One level in uniform gravity and in the centrifuge frame (the uniform run is the
+  // validation run when that one has the same case: the executor runs it once).
+  void add_centrifuge(std::vector<RunRequest>& reqs, std::vector<RunRecord>& recs) {
     if (!d_.centrifuge) return;
     r_.has_centrifuge = true;
     r_.cf_level = d_.centrifuge_level;
     r_.cf_radius = d_.centrifuge_radius;
     std::vector<Override> base = level_sets(d_.centrifuge_level, 0);
-    std::string what = "the case's own adhesion";
+    cf_what_ = "the case's own adhesion";
     if (d_.validation && r_.force_stage >= 0 && r_.force_fit.ok) {
       const auto law = law_sets();
       base.insert(base.end(), law.begin(), law.end());
-      what = "the fitted linear_gravity law";
+      cf_what_ = "the fitted linear_gravity law";
     }
     std::vector<Override> cf = base;
     cf.push_back({d_.mode_key, "centrifuge"});
     cf.push_back({d_.radius_key, num(d_.centrifuge_radius)});
-    std::vector<RunRecord> recs{{"centrifuge", d_.centrifuge_level, 0, -1, nan(), {}},
-                                {"centrifuge", d_.centrifuge_level, 0, -1, nan(), {}}};
-    const auto res =
-        run_batch(recs, {{base, fmt::format("uniform G={}", num(d_.centrifuge_level))},
-                         {cf, fmt::format("centrifuge G={} r={}", num(d_.centrifuge_level),
-                                          num(d_.centrifuge_radius))}});
-    r_.runs[r_.runs.size() - 2].phase = "uniform";
-    r_.cf_uniform_rate = res[0].get(d_.rate_key).value_or(nan());
-    r_.cf_centrifuge_rate = res[1].get(d_.rate_key).value_or(nan());
-    r_.cf_uniform_aor = res[0].get(d_.aor_key).value_or(nan());
-    r_.cf_centrifuge_aor = res[1].get(d_.aor_key).value_or(nan());
-    r_.cf_message = fmt::format("both with {}, seed {}", what, d_.seed);
-    if (!res[0].ok()) r_.cf_message += "; uniform run failed: " + res[0].message;
-    if (!res[1].ok()) r_.cf_message += "; centrifuge run failed: " + res[1].message;
+    double cost = 0.0;
+    for (size_t k = 0; k < r_.levels.size(); ++k)
+      if (std::fabs(r_.levels[k].G - d_.centrifuge_level) <= 1e-9) cost = level_cost(k);
+    recs.push_back({"uniform", d_.centrifuge_level, 0, -1, nan(), {}});
+    recs.push_back({"centrifuge", d_.centrifuge_level, 0, -1, nan(), {}});
+    reqs.push_back({base, fmt::format("uniform G={}", num(d_.centrifuge_level)), cost});
+    reqs.push_back({cf,
+                    fmt::format("centrifuge G={} r={}", num(d_.centrifuge_level),
+                                num(d_.centrifuge_radius)),
+                    cost});
+  }
+
+  // res[at], res[at + 1]: the uniform and the centrifuge run
+  void take_centrifuge(const std::vector<RunResult>& res, size_t at) {
+    if (!d_.centrifuge) return;
+    r_.cf_uniform_rate = res[at].get(d_.rate_key).value_or(nan());
+    r_.cf_centrifuge_rate = res[at + 1].get(d_.rate_key).value_or(nan());
+    r_.cf_uniform_aor = res[at].get(d_.aor_key).value_or(nan());
+    r_.cf_centrifuge_aor = res[at + 1].get(d_.aor_key).value_or(nan());
+    r_.cf_message = fmt::format("both with {}, seed {}", cf_what_, d_.seed);
+    if (!res[at].ok()) r_.cf_message += "; uniform run failed: " + res[at].message;
+    if (!res[at + 1].ok()) r_.cf_message += "; centrifuge run failed: " + res[at + 1].message;
   }
 
   const StudyDef& d_;
   Executor& ex_;
   StudyResults r_;
+  std::vector<std::pair<size_t, size_t>> confirm_of_;  // (level, stage) of each confirmation
+  std::string cf_what_;
 };
 
 }  // namespace

@@ -24,6 +24,7 @@ class SyntheticExecutor : public Executor {
   explicit SyntheticExecutor(test::SyntheticHourglass s) : s_(s) {}
   std::vector<RunResult> execute(const std::vector<RunRequest>& batch) override {
     std::vector<RunResult> out;
+    batches.push_back(batch);
     for (const RunRequest& q : batch) {
       double G = 1.0, f = 0.015, la = NAN, lb = NAN, mref = 0.0;
       int seed = 1;
@@ -56,6 +57,7 @@ class SyntheticExecutor : public Executor {
       r.values["mass_flow_rate_g_per_s"] = v * (centrifuge ? 0.97 : 1.0);
       r.values["angle_of_repose_deg"] = 24.0 + 2.0 * G;
       r.values["coarse_grain"] = s_.coarse_grain;
+      r.wall_seconds = 10.0 / std::sqrt(G);  // a run's cost ~ its simulated time ~ 1 / sqrt(G)
       ++runs_;
       out.push_back(r);
     }
@@ -63,7 +65,8 @@ class SyntheticExecutor : public Executor {
   }
   int runs_made() const override { return runs_; }
   double fail_at = 0.0;
-  std::vector<Override> seen;  // every set of every request
+  std::vector<Override> seen;                     // every set of every request
+  std::vector<std::vector<RunRequest>> batches;  // every batch, in order
 
  private:
   test::SyntheticHourglass s_;
@@ -138,6 +141,36 @@ TEST(Study, RunsNothingTwice) {
   // requests repeat (sweep = calibration's lower end; validation at 0.38 = the uniform run of
   // the centrifuge comparison) and a caching executor runs each key once
   EXPECT_LT(keys.size(), r.runs.size());
+}
+
+TEST(Study, ConfirmationsValidationAndCentrifugeShareOneLastBatchWithCosts) {
+  // the fit needs the calibrated values only, so the runs after it are one batch (no worker
+  // waits at a barrier), each with its level's sweep wall time as the cost for longest-first
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  StudyDef d = tight_study();
+  d.stages[0].max_runs = 3;  // stops on the budget: interpolated roots, which need confirming
+  const StudyResults r = run_study(d, ex);
+  ASSERT_FALSE(ex.batches.empty());
+  const std::vector<RunRequest>& last = ex.batches.back();
+  int confirm = 0, validation = 0, centrifuge = 0;
+  for (const RunRequest& q : last) {
+    confirm += q.label.rfind("confirm", 0) == 0;
+    validation += q.label.rfind("validation", 0) == 0;
+    centrifuge += q.label.rfind("centrifuge", 0) == 0;
+    double G = 0.0;
+    for (const Override& o : q.sets)
+      if (o.path == "scenario.g_level") G = std::stod(o.value);
+    EXPECT_NEAR(q.cost, 10.0 / std::sqrt(G), 1e-9) << q.label;
+  }
+  EXPECT_GT(confirm, 0);
+  EXPECT_EQ(validation, 6);
+  EXPECT_EQ(centrifuge, 1);
+  // every confirmed level got its rate from the last batch
+  for (const LevelResult& L : r.levels)
+    if (L.calibrated) EXPECT_TRUE(std::isfinite(L.stages[0].rate)) << L.G;
+  // the sweep, the calibration rounds, then the one last batch
+  EXPECT_EQ(ex.batches.front().size(), 6u);
 }
 
 TEST(Study, UnreachableAndFailedLevelsAreReportedAndDoNotStopTheStudy) {
