@@ -282,6 +282,18 @@ std::string img(const std::string& out, const char* file, const char* alt) {
       base64(read_bytes(path)), alt, alt);
 }
 
+// A run whose summary has the angle of repose but only one of its flanks (the hourglass writes
+// KEY_left / KEY_right beside KEY, e.g. angle_of_repose_left_deg): the heap's apex sat near a
+// wall and the other flank was too short to fit.
+bool one_flank(const RunResult& x, const std::string& aor_key) {
+  const std::string tail = "_deg";
+  if (!x.get(aor_key) || aor_key.size() < tail.size() ||
+      aor_key.compare(aor_key.size() - tail.size(), tail.size(), tail) != 0)
+    return false;
+  const std::string stem = aor_key.substr(0, aor_key.size() - tail.size());
+  return x.get(stem + "_left" + tail).has_value() != x.get(stem + "_right" + tail).has_value();
+}
+
 std::string row(std::initializer_list<std::string> cells, bool head = false) {
   std::string o = "<tr>";
   for (const std::string& c : cells) o += (head ? "<th>" : "<td>") + c + (head ? "</th>" : "</td>");
@@ -394,6 +406,11 @@ figure img{width:100%} figcaption{font-size:0.85em;color:#555}
     o += "</table>\n";
     o += fmt::format("<p>G = {} at the particle's mean position, centrifuge radius {} m; {}.</p>\n",
                      fmtv(r.cf_level), fmtv(r.cf_radius), h(r.cf_message));
+    for (const RunRecord& rr : r.runs)
+      if ((rr.phase == "uniform" || rr.phase == "centrifuge") && one_flank(rr.result, d.aor_key))
+        o += fmt::format("<p>The {} run's angle of repose comes from one flank of the heap only "
+                         "(the other was too short to fit): it is less certain.</p>\n",
+                         rr.phase);
   }
   o += "<h2>Inputs, assumptions and reductions</h2>\n<ul>\n";
   o += "<li>Study file: <code>" + h(d.file) + "</code>; scenario case: <code>" +
@@ -438,7 +455,8 @@ figure img{width:100%} figcaption{font-size:0.85em;color:#555}
               x.ok() ? x.status : "<span class=failed>" + h(x.status) + "</span>",
               fmtv(x.get(d.rate_key).value_or(NAN)), fmtv(x.get(d.aor_key).value_or(NAN)),
               fmtv(x.get("n_particles").value_or(NAN), 7), fmtv(x.wall_seconds, 3),
-              h(x.message) + (x.reused ? " (reused)" : "")});
+              h(x.message) + (one_flank(x, d.aor_key) ? " AoR from one flank only." : "") +
+                  (x.reused ? " (reused)" : "")});
   }
   o += "</table>\n<p>Raw data: <code>results.csv</code>, <code>levels.csv</code>, "
        "<code>study.json</code>; each run's case and outputs in <code>runs/KEY/</code>.</p>\n";

@@ -56,6 +56,8 @@ class SyntheticExecutor : public Executor {
           std::isfinite(la) ? s_.rate_linear(G, la, lb, mref, seed) : s_.rate(G, f, seed);
       r.values["mass_flow_rate_g_per_s"] = v * (centrifuge ? 0.97 : 1.0);
       r.values["angle_of_repose_deg"] = 24.0 + 2.0 * G;
+      r.values["angle_of_repose_left_deg"] = 24.0 + 2.0 * G;
+      if (!centrifuge) r.values["angle_of_repose_right_deg"] = 24.0 + 2.0 * G;  // one flank
       r.values["coarse_grain"] = s_.coarse_grain;
       r.wall_seconds = 10.0 / std::sqrt(G);  // a run's cost ~ its simulated time ~ 1 / sqrt(G)
       ++runs_;
@@ -220,6 +222,20 @@ TEST(Study, ReportFilesHoldTheNumbers) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(j, m, std::regex(R"("a": ([0-9.eE+-]+))")));
   EXPECT_NEAR(std::stod(m[1]), r.force_fit.a, 1e-9 * r.force_fit.a);
+  // the synthetic centrifuge run's heap has one flank: the report says so, once in the runs'
+  // table and once under the centrifuge comparison; no other run is flagged
+  std::ifstream page(out + "/report.html");
+  std::stringstream hs;
+  hs << page.rdbuf();
+  const std::string html = hs.str();
+  size_t flagged = 0;
+  for (size_t at = html.find("AoR from one flank only"); at != std::string::npos;
+       at = html.find("AoR from one flank only", at + 1))
+    ++flagged;
+  EXPECT_EQ(flagged, 1u);
+  EXPECT_NE(html.find("The centrifuge run's angle of repose comes from one flank"),
+            std::string::npos);
+  EXPECT_EQ(html.find("The uniform run's angle of repose comes from one flank"), std::string::npos);
 }
 
 TEST(StudyFile, DefaultsAreThePapers) {
