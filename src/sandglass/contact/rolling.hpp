@@ -5,8 +5,11 @@
 //   Type A: M_r = -mu_r R_r F_c w_r/|w_r|  (eq. 10), with a stop limit
 //           |M_r| <= I_s |w_r| / (2 dt), I_s = 1/(1/I_i + 1/I_j) (I_i for a wall): the torque
 //           turns the spheres' own spin (inertia I, not I + m R^2), and velocity Verlet applies
-//           it in two half kicks, so this is the torque that ends the relative rolling within
-//           the step instead of reversing it (the chatter at rest the paper reports).
+//           it in two half kicks, so this is the torque that would end a free relative spin
+//           within the step instead of reversing it (the chatter at rest the paper reports). A
+//           sphere rolling on a plane has its spin tied to its translation by the tangential
+//           spring, so the limit acts over the last few steps of the roll (about 6 at 0.2 T_R)
+//           rather than one (tests/physics/rolling_resistance_test.cpp).
 //   Type C: M_k <- rot(M_k) - k_r w_r dt,  k_r = 2.25 S_n mu_r^2 R_r^2   (eqs. 13-14)
 //           |M_k| <= mu_r R_r F_c                                       (eq. 15)
 //           M_d = -eta_r 2 sqrt(I_r k_r) w_r, only while |M_k| is below its cap  (eqs. 16-18, f =
