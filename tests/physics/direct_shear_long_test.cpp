@@ -20,15 +20,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A small box of Table 1 beads at k = 6 (d = 1.548 mm): 10 x 6 diameters, 9 deep (~600 beads);
-// extra gives the normal stress and the shear keys.
+// A small box of Table 1 beads at k = 6 (d = 1.548 mm): 10 x 12 diameters, 9 deep (1,331
+// beads); extra gives the normal stress and the shear keys. At 6 diameters wide (~650 beads) the
+// residual stress fluctuated so much that the tolerance below came out at 0.284 (above the 0.25
+// that makes the comparison mean something); twice the width halves the variance of the mean
+// stress on the shear plane: 0.128 measured (2026-12-18).
 std::string small_case(const std::string& extra) {
   return R"(scenario:
   type: direct_shear
   packing: [dense, loose]
   coarse_grain: 6
   box_length: 15.5 mm
-  box_width: 9.3 mm
+  box_width: 18.6 mm
   height: 14 mm
 )" + extra +
          R"(materials:
@@ -53,7 +56,10 @@ YAML::Node summary(const std::string& dir) {
   return YAML::LoadFile(dir + "/summary.json");  // JSON is YAML
 }
 
-// Label long (~30 s on a free core): both packings sheared at 5 kPa to 45 % of the box length.
+// Label long (65 s on a free core): both packings sheared at 5 kPa to 45 % of the box length.
+// Measured 2026-12-18: peaks dense 7,332 Pa (tau/sigma 0.746), loose 3,437 Pa (0.711); residual
+// tau/sigma dense 0.598, loose 0.707 (difference 0.109, tolerance 0.128); dilation dense
+// +0.66 mm, loose -0.58 mm.
 TEST(DirectShearLong, DenseHasTheHigherPeakAndTheSameResidual) {
   // one folder per process: another checkout's suite may run this test at the same time
   const std::string dir =
