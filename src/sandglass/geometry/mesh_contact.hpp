@@ -177,7 +177,8 @@ SG_HD inline MeshContacts select_mesh_contacts(const MeshCandidate* cand, int n,
 // match[k] is the index in before of the contact that now.item[k] continues, or -1. Pairs are
 // matched one to one, the most parallel normals first, when dot(n_before, n_now) >= cos_min; the
 // triangle id is not used, so a contact sliding across a flat mesh keeps its history.
-SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshContacts& now,
+// The same with the earlier contacts given by their normals before_n[0 .. n_before).
+SG_HD inline void match_mesh_contacts(const Vec3* before_n, int n_before, const MeshContacts& now,
                                       double cos_min, int match[kMaxMeshContacts]) {
   bool is_used[kMaxMeshContacts] = {false, false, false, false};
   for (int k = 0; k < kMaxMeshContacts; ++k) match[k] = -1;
@@ -186,9 +187,9 @@ SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshCont
     double best = cos_min;
     for (int k = 0; k < now.n; ++k) {
       if (match[k] >= 0) continue;
-      for (int j = 0; j < before.n; ++j) {
+      for (int j = 0; j < n_before; ++j) {
         if (is_used[j]) continue;
-        const double cs = dot(now.item[k].n, before.item[j].n);
+        const double cs = dot(now.item[k].n, before_n[j]);
         if (cs > best || (cs == best && bi < 0)) {
           best = cs;
           bi = k;
@@ -200,6 +201,13 @@ SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshCont
     match[bi] = bj;
     is_used[bj] = true;
   }
+}
+
+SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshContacts& now,
+                                      double cos_min, int match[kMaxMeshContacts]) {
+  Vec3 n[kMaxMeshContacts];
+  for (int j = 0; j < before.n; ++j) n[j] = before.item[j].n;
+  match_mesh_contacts(n, before.n, now, cos_min, match);
 }
 
 }  // namespace sg::geometry

@@ -183,42 +183,80 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
     const auto& tri = mesh.triangles[t];
     return geometry::mesh_candidate(c, V[tri[0]], V[tri[1]], V[tri[2]], N[t], t);
   };
-  const geometry::MeshContacts now =
-      geometry::select_mesh_contacts(n_t, at, c, p.radius[i], pp.delta_adh);
-  if (now.is_truncated) ++n_truncated;  // a fifth distinct contact was dropped
+  // each candidate's closest point once, keeping those within reach (select_mesh_contacts skips
+  // the others with the same test, and takes one pass over the candidates per contact)
+  union Kept {
+    geometry::MeshCandidate q;
+    Kept() {}  // left uninitialised
+  };
+  constexpr int kKept = 8;
+  Kept kept[kKept];
+  int n_kept = 0;
+  const double cut = p.radius[i] + pp.delta_adh, cut2 = cut * cut;
+  for (int q = 0; q < n_t && n_kept <= kKept; ++q) {
+    const geometry::MeshCandidate m = at(q);
+    if (!(m.dist2 < cut2)) continue;
+    if (n_kept < kKept) kept[n_kept].q = m;
+    ++n_kept;
+  }
   MeshSlots& slots = state.mesh_slots[set];
-  geometry::MeshContacts before;
-  before.n = slots.n;
-  for (int q = 0; q < slots.n; ++q) before.item[q].n = slots.normal[q];
+  if (n_kept == 0 && slots.n == 0) {  // nothing within reach, before or now
+    ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
+    ws.power[k] = ws.power_ext[k] = ws.released[k] = 0.0;
+    cs.delta[k] = -1.0;
+    cs.F_normal[k] = cs.F_t[k] = 0.0;
+    cs.is_active[k] = 0;
+    return -1.0;
+  }
+  const geometry::MeshContacts now =
+      n_kept <= kKept
+          ? geometry::select_mesh_contacts(
+                n_kept, [&](int q) { return kept[q].q; }, c, p.radius[i], pp.delta_adh)
+          : geometry::select_mesh_contacts(n_t, at, c, p.radius[i], pp.delta_adh);
+  if (now.is_truncated) ++n_truncated;  // a fifth distinct contact was dropped
   int match[geometry::kMaxMeshContacts];
-  geometry::match_mesh_contacts(before, now, 0.5, match);  // continue within 60 degrees
+  geometry::match_mesh_contacts(slots.normal, slots.n, now, 0.5, match);  // within 60 degrees
 
-  MeshSlots next;
-  next.n = now.n;
+  // the slots are rewritten in place: the earlier histories first
+  union Old {
+    contact::ContactHistory h;
+    Old() {}  // left uninitialised
+  };
+  Old old[MeshSlots::kMax];
+  const int n_before = slots.n;
   Vec3 force{}, torque{};
   double worst = -1e300, F_normal = 0.0, F_t = 0.0, power = 0.0, p_wall = 0.0, released = 0.0;
-  for (int q = 0; q < slots.n; ++q) released += slots.history[q].e_spring;
+  for (int q = 0; q < n_before; ++q) {
+    old[q].h = slots.history[q];
+    released += slots.history[q].e_spring;
+  }
   for (int q = 0; q < now.n; ++q) {
-    contact::ContactHistory h = match[q] >= 0 ? slots.history[match[q]] : contact::ContactHistory{};
+    contact::ContactHistory h = match[q] >= 0 ? old[match[q]].h : contact::ContactHistory{};
     Geometry g = wall_contact_geometry(model, state, ws, i, w, now.item[q].n, now.item[q].delta,
                                        springs_move, pp);
     g.in.g_adh = adhesion_g(model, state, pp, g, c);
     const contact::ContactResult r = contact::evaluate_contact(pp, g.in, h);
     force += r.force;
     torque += cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
-    next.history[q] = h;
+    slots.history[q] = h;
     power += r.power;
     p_wall += wall_power(g, r);
     released -= h.e_spring;
-    next.normal[q] = g.in.n;
-    next.delta[q] = g.in.delta;
-    next.F_normal[q] = r.F_normal;
-    next.F_t[q] = norm(r.F_t);
+    slots.normal[q] = g.in.n;
+    slots.delta[q] = g.in.delta;
+    slots.F_normal[q] = r.F_normal;
+    slots.F_t[q] = norm(r.F_t);
     worst = std::max(worst, g.in.delta);
     F_normal += r.F_normal;
-    F_t += next.F_t[q];
+    F_t += slots.F_t[q];
   }
-  slots = next;
+  // slots past the contacts stay zero (as a default MeshSlots)
+  for (int q = now.n; q < n_before; ++q) {
+    slots.history[q] = contact::ContactHistory{};
+    slots.normal[q] = Vec3{};
+    slots.delta[q] = slots.F_normal[q] = slots.F_t[q] = 0.0;
+  }
+  slots.n = now.n;
   ws.force[k] = force;
   ws.torque_i[k] = torque;
   ws.torque_j[k] = {};

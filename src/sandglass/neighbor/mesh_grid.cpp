@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "sandglass/core/error.hpp"
@@ -12,18 +13,53 @@ namespace sg {
 namespace {
 
 constexpr int64_t kMaxCellsPerTriangle = 4'000'000;
+constexpr double kRel = 1e-9;  // relative margin of the conservative tests (round-off is ~1e-15)
+
+double max_abs(Vec3 v) {
+  return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+TrianglePlane plane_of(Vec3 a, Vec3 b, Vec3 c) {
+  TrianglePlane p;
+  const Vec3 n = cross(b - a, c - a);
+  const double l = norm(n);
+  if (l > 0.0) p.n = n / l;
+  p.d = dot(p.n, a);
+  p.tol = kRel * std::max({max_abs(a), max_abs(b), max_abs(c)});
+  return p;
+}
 
 }  // namespace
 
+bool triangle_may_reach(Vec3 p, double s, Vec3 a, Vec3 b, Vec3 c, Vec3 n, double r) {
+  const Vec3 ap = p - a;
+  const double lim = r + s;
+  const double bound =
+      lim + kRel * (lim + max_abs(p) + max_abs(ap) + max_abs(b - a) + max_abs(c - a));
+  if (std::fabs(dot(ap, n)) > bound) return false;  // the plane is a lower bound
+  return geometry::closest_point_on_triangle(p, a, b, c).dist2 <= bound * bound;
+}
+
 void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
                    const std::vector<std::array<int, 3>>& tris, double h, double grow) {
+  if (!g.start.empty() && g.h == h && g.grow == grow && same_bits(g.vertices, v) &&
+      same_bits(g.triangles, tris))
+    return;  // binned from the same input
   g.inv_h = 1.0 / h;
+  g.plane.resize(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t)
+    g.plane[t] = plane_of(v[tris[t][0]], v[tris[t][1]], v[tris[t][2]]);
   // cell ranges of each triangle's grown box
   struct Range {
     int64_t lo[3], hi[3];
   };
   std::vector<Range> ranges(tris.size());
-  int64_t total = 0;
   for (size_t t = 0; t < tris.size(); ++t) {
     Range& r = ranges[t];
     for (int a = 0; a < 3; ++a) {
@@ -44,24 +80,46 @@ void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
     if (cells > static_cast<double>(kMaxCellsPerTriangle))
       throw RunError("mesh triangle " + std::to_string(t) + " spans " + std::to_string(cells) +
                      " neighbour cells; split large triangles or use analytic walls");
-    total += static_cast<int64_t>(cells);
   }
-  size_t n_buckets = 1;
-  while (n_buckets < static_cast<size_t>(std::max<int64_t>(total, 1))) n_buckets <<= 1;
-  g.mask = n_buckets - 1;
-  g.start.assign(n_buckets + 1, 0);
-  auto for_cells = [&](size_t t, auto&& f) {
+  // the cells of each box that some point within grow of the triangle can fall in: those whose
+  // centre lies within half a diagonal + grow of it
+  const double half_diag = 0.5 * std::sqrt(3.0) * h;
+  std::vector<int64_t> key_x, key_y, key_z;  // cell of each (cell, triangle) entry
+  std::vector<int> key_t;
+  for (size_t t = 0; t < tris.size(); ++t) {
     const Range& r = ranges[t];
+    const Vec3 a = v[tris[t][0]], b = v[tris[t][1]], c = v[tris[t][2]];
     for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
       for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
-        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) f(cell_hash(x, y, z, g.mask));
-  };
-  for (size_t t = 0; t < tris.size(); ++t) for_cells(t, [&](uint64_t b) { ++g.start[b + 1]; });
+        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) {
+          const Vec3 centre{(static_cast<double>(x) + 0.5) * h, (static_cast<double>(y) + 0.5) * h,
+                            (static_cast<double>(z) + 0.5) * h};
+          if (!triangle_may_reach(centre, half_diag, a, b, c, g.plane[t].n, grow)) continue;
+          key_x.push_back(x);
+          key_y.push_back(y);
+          key_z.push_back(z);
+          key_t.push_back(static_cast<int>(t));
+        }
+  }
+  const size_t n_entries = key_t.size();
+  size_t n_buckets = 1;
+  while (n_buckets < std::max<size_t>(n_entries, 1)) n_buckets <<= 1;
+  g.mask = n_buckets - 1;
+  g.start.assign(n_buckets + 1, 0);
+  std::vector<uint32_t> bucket(n_entries);
+  for (size_t e = 0; e < n_entries; ++e) {
+    bucket[e] = static_cast<uint32_t>(cell_hash(key_x[e], key_y[e], key_z[e], g.mask));
+    ++g.start[bucket[e] + 1];
+  }
   for (size_t b = 0; b < n_buckets; ++b) g.start[b + 1] += g.start[b];
-  g.tri.resize(static_cast<size_t>(total));
+  g.tri.resize(n_entries);
   std::vector<int> fill(g.start.begin(), g.start.end() - 1);
-  for (size_t t = 0; t < tris.size(); ++t)
-    for_cells(t, [&](uint64_t b) { g.tri[fill[b]++] = static_cast<int>(t); });
+  for (size_t e = 0; e < n_entries; ++e) g.tri[fill[bucket[e]]++] = key_t[e];
+  g.h = h;
+  g.grow = grow;
+  g.vertices = v;
+  g.triangles = tris;
+  ++g.n_binned;
 }
 
 void triangles_near(const MeshGrid& g, const std::vector<Vec3>& v,
@@ -71,8 +129,14 @@ void triangles_near(const MeshGrid& g, const std::vector<Vec3>& v,
   if (g.start.empty()) return;
   const uint64_t b = cell_hash(cell_coord(x.x, g.inv_h), cell_coord(x.y, g.inv_h),
                                cell_coord(x.z, g.inv_h), g.mask);
-  for (int s = g.start[b]; s < g.start[b + 1]; ++s) {
+  const int s0 = g.start[b], s1 = g.start[b + 1];
+  if (s0 == s1) return;
+  // a triangle whose plane is farther than dist (beyond round-off) is not near
+  const double reject = dist + kRel * (dist + max_abs(x));
+  for (int s = s0; s < s1; ++s) {
     const int t = g.tri[s];
+    const TrianglePlane& pl = g.plane[t];
+    if (std::fabs(dot(pl.n, x) - pl.d) > reject + pl.tol) continue;
     const geometry::TriangleClosest c =
         geometry::closest_point_on_triangle(x, v[tris[t][0]], v[tris[t][1]], v[tris[t][2]]);
     if (c.dist2 < dist * dist) out.push_back(t);

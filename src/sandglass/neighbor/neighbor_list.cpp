@@ -134,6 +134,15 @@ void bin_meshes(const Model& model, Workspace& ws, double h, double r_max) {
   }
 }
 
+// A mesh entry found by the neighbour search: particle i near mesh wall w, its candidate
+// triangles at [begin, end) of its thread's buffer.
+struct MeshNear {
+  int i, w, thread, begin, end;
+};
+bool mesh_near_before(const MeshNear& a, const MeshNear& b) {
+  return a.i != b.i ? a.i < b.i : a.w < b.w;
+}
+
 // Candidate triangles of every mesh entry, for particle positions x (ws.tri_start/tri_ids).
 void assign_mesh_triangles(const Model& model, const State& state, const std::vector<Vec3>& x,
                            Workspace& ws) {
@@ -288,15 +297,19 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   update_wall_frames(model, state, ws);
   bin_meshes(model, ws, h, max_radius(p));
 
-  // visit every candidate of particle i: walls first (j < 0), then particles j > i
-  auto visit = [&](int i, auto&& emit) {
+  // visit every candidate of particle i: walls first (j < 0), then particles j > i; the
+  // candidate triangles of each mesh entry go to near_mesh(w, triangles)
+  auto visit = [&](int i, auto&& emit, auto&& near_mesh) {
     for (int w = 0; w < n_walls; ++w) {
       if (model.walls[w].mesh >= 0) {
         thread_local std::vector<int> near;
         triangles_near(ws.mesh_grids[w], ws.mesh_vertices[w],
                        model.meshes[model.walls[w].mesh].triangles, p.x[i], p.radius[i] + reach,
                        near);
-        if (!near.empty()) emit(-(w + 1));
+        if (!near.empty()) {
+          emit(-(w + 1));
+          near_mesh(w, near);
+        }
         continue;
       }
       const Wall& pw = model.walls[w];
@@ -337,6 +350,10 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
 #endif
   std::vector<std::vector<int>> found(n_threads);
   std::vector<int> first(n_threads, n), last(n_threads, n);
+  // each thread's mesh entries (particle, wall, its first and end triangle in near_tri), in
+  // particle and then wall order, and their candidate triangles
+  std::vector<std::vector<MeshNear>> near_entry(n_threads);
+  std::vector<std::vector<int>> near_tri(n_threads);
 #pragma omp parallel num_threads(n_threads) if (par)
   {
 #ifdef _OPENMP
@@ -351,7 +368,13 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
       if (first[t] == n) first[t] = i;
       last[t] = i + 1;
       const size_t at = out.size();
-      visit(i, [&](int j) { out.push_back(j); });
+      visit(
+          i, [&](int j) { out.push_back(j); },
+          [&](int w, const std::vector<int>& tri) {
+            const int from = static_cast<int>(near_tri[t].size());
+            near_tri[t].insert(near_tri[t].end(), tri.begin(), tri.end());
+            near_entry[t].push_back({i, w, t, from, static_cast<int>(near_tri[t].size())});
+          });
       std::sort(out.begin() + static_cast<std::ptrdiff_t>(at), out.end());
       ws.count[i] = static_cast<int>(out.size() - at);
     }
@@ -399,7 +422,22 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   }
   state.contacts = std::move(fresh);
   state.mesh_slots = std::move(slots);
-  assign_mesh_triangles(model, state, p.x, ws);
+  // the candidate triangles of the mesh entries, as visit found them
+  {
+    std::vector<MeshNear> entries;
+    for (const auto& e : near_entry) entries.insert(entries.end(), e.begin(), e.end());
+    const Contacts& c = state.contacts;
+    ws.tri_start.assign(state.mesh_slots.size() + 1, 0);
+    ws.tri_ids.clear();
+    for (size_t k = 0; k < c.size(); ++k) {
+      if (c.mesh_set[k] < 0) continue;
+      const MeshNear key{c.i[k], -(c.j[k] + 1), 0, 0, 0};
+      const auto e = std::lower_bound(entries.begin(), entries.end(), key, mesh_near_before);
+      const std::vector<int>& tri = near_tri[e->thread];
+      ws.tri_ids.insert(ws.tri_ids.end(), tri.begin() + e->begin, tri.begin() + e->end);
+      ws.tri_start[c.mesh_set[k] + 1] = static_cast<int>(ws.tri_ids.size());
+    }
+  }
 
   build_gather_index(state, ws);
 
