@@ -19,6 +19,7 @@ sandglass_test(unit_tests unit
   unit/io/units_test.cpp
   unit/io/case_file_test.cpp
   unit/neighbor/neighbor_list_test.cpp
+  unit/neighbor/mesh_grid_test.cpp
   unit/integrate/determinism_test.cpp
   unit/io/export_walls_test.cpp
   unit/io/lammps_data_test.cpp

@@ -82,23 +82,43 @@ void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
                      " neighbour cells; split large triangles or use analytic walls");
   }
   // the cells of each box that some point within grow of the triangle can fall in: those whose
-  // centre lies within half a diagonal + grow of it
+  // centre lies within half a diagonal + grow of it, tested by blocks of kBlock^3 cells first (a
+  // block none of whose points lies within grow of the triangle is skipped whole)
+  constexpr int64_t kBlock = 4;
   const double half_diag = 0.5 * std::sqrt(3.0) * h;
   std::vector<int64_t> key_x, key_y, key_z;  // cell of each (cell, triangle) entry
   std::vector<int> key_t;
   for (size_t t = 0; t < tris.size(); ++t) {
     const Range& r = ranges[t];
     const Vec3 a = v[tris[t][0]], b = v[tris[t][1]], c = v[tris[t][2]];
-    for (int64_t z = r.lo[2]; z <= r.hi[2]; ++z)
-      for (int64_t y = r.lo[1]; y <= r.hi[1]; ++y)
-        for (int64_t x = r.lo[0]; x <= r.hi[0]; ++x) {
-          const Vec3 centre{(static_cast<double>(x) + 0.5) * h, (static_cast<double>(y) + 0.5) * h,
-                            (static_cast<double>(z) + 0.5) * h};
-          if (!triangle_may_reach(centre, half_diag, a, b, c, g.plane[t].n, grow)) continue;
-          key_x.push_back(x);
-          key_y.push_back(y);
-          key_z.push_back(z);
-          key_t.push_back(static_cast<int>(t));
+    const Vec3 n = g.plane[t].n;
+    for (int64_t bz = r.lo[2]; bz <= r.hi[2]; bz += kBlock)
+      for (int64_t by = r.lo[1]; by <= r.hi[1]; by += kBlock)
+        for (int64_t bx = r.lo[0]; bx <= r.hi[0]; bx += kBlock) {
+          const int64_t ex = std::min(bx + kBlock, r.hi[0] + 1),
+                        ey = std::min(by + kBlock, r.hi[1] + 1),
+                        ez = std::min(bz + kBlock, r.hi[2] + 1);  // block end (exclusive)
+          const double sx = static_cast<double>(ex - bx), sy = static_cast<double>(ey - by),
+                       sz = static_cast<double>(ez - bz);
+          if (sx * sy * sz > 1.0) {
+            const Vec3 centre{0.5 * static_cast<double>(bx + ex) * h,
+                              0.5 * static_cast<double>(by + ey) * h,
+                              0.5 * static_cast<double>(bz + ez) * h};
+            const double block_half_diag = 0.5 * h * std::sqrt(sx * sx + sy * sy + sz * sz);
+            if (!triangle_may_reach(centre, block_half_diag, a, b, c, n, grow)) continue;
+          }
+          for (int64_t z = bz; z < ez; ++z)
+            for (int64_t y = by; y < ey; ++y)
+              for (int64_t x = bx; x < ex; ++x) {
+                const Vec3 centre{(static_cast<double>(x) + 0.5) * h,
+                                  (static_cast<double>(y) + 0.5) * h,
+                                  (static_cast<double>(z) + 0.5) * h};
+                if (!triangle_may_reach(centre, half_diag, a, b, c, n, grow)) continue;
+                key_x.push_back(x);
+                key_y.push_back(y);
+                key_z.push_back(z);
+                key_t.push_back(static_cast<int>(t));
+              }
         }
   }
   const size_t n_entries = key_t.size();
