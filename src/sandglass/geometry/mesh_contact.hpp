@@ -97,6 +97,17 @@ SG_HD inline MeshCandidate mesh_candidate(Vec3 c, Vec3 a, Vec3 b, Vec3 v2, Vec3 
   return m;
 }
 
+// True when the plane through a with unit normal n (a triangle's) lies farther than cut from c
+// by more than round-off (a relative 1e-9 margin): then so does the triangle, and its candidate
+// cannot be within cut. False for a zero normal.
+SG_HD inline bool is_beyond_plane(Vec3 c, Vec3 a, Vec3 n, double cut) {
+  const Vec3 d = c - a;
+  const double ax = d.x < 0.0 ? -d.x : d.x, ay = d.y < 0.0 ? -d.y : d.y,
+               az = d.z < 0.0 ? -d.z : d.z;
+  const double s = dot(d, n);
+  return (s < 0.0 ? -s : s) > cut + 1e-9 * (cut + ax + ay + az);
+}
+
 // The order in which candidates are taken: distance, then triangle id, then region; total, so
 // ties (a shared edge seen from both triangles) are broken the same way whatever the input order.
 SG_HD inline bool precedes(const MeshCandidate& x, const MeshCandidate& y) {

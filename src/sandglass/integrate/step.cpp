@@ -184,7 +184,8 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
     return geometry::mesh_candidate(c, V[tri[0]], V[tri[1]], V[tri[2]], N[t], t);
   };
   // each candidate's closest point once, keeping those within reach (select_mesh_contacts skips
-  // the others with the same test, and takes one pass over the candidates per contact)
+  // the others with the same test, and takes one pass over the candidates per contact); a
+  // triangle whose plane is out of reach is passed over without its closest point
   union Kept {
     geometry::MeshCandidate q;
     Kept() {}  // left uninitialised
@@ -194,6 +195,8 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   int n_kept = 0;
   const double cut = p.radius[i] + pp.delta_adh, cut2 = cut * cut;
   for (int q = 0; q < n_t && n_kept <= kKept; ++q) {
+    const int t = ws.tri_ids[t0 + q];
+    if (geometry::is_beyond_plane(c, V[mesh.triangles[t][0]], N[t], cut)) continue;
     const geometry::MeshCandidate m = at(q);
     if (!(m.dist2 < cut2)) continue;
     if (n_kept < kKept) kept[n_kept].q = m;

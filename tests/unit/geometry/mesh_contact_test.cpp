@@ -329,5 +329,36 @@ TEST(MeshContact, MatchingFollowsNormalsNotTriangles) {
   EXPECT_EQ(match[0], -1);
 }
 
+// The plane rejection passes over a triangle only when its closest point (brute force over a
+// barycentric lattice bounds it from above) is beyond the reach, and it is exercised: random
+// triangles and points at random distances, and points right at the reach along the normal.
+TEST(MeshContact, PlaneRejectionOnlyBeyondReach) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), len(0.0, 0.6);
+  int n_beyond = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)}, c{u(rng), u(rng), u(rng)};
+    Vec3 n = cross(b - a, c - a);
+    n = n / norm(n);
+    const double cut = len(rng);
+    Vec3 p{u(rng), u(rng), u(rng)};
+    if (k % 2) p = a + 0.3 * (b - a) + 0.3 * (c - a) + cut * (1.0 + 1e-15 * (k % 7 - 3.0)) * n;
+    const TriangleClosest t = closest_point_on_triangle(p, a, b, c);
+    const bool beyond = is_beyond_plane(p, a, n, cut);
+    if (beyond) {
+      EXPECT_FALSE(t.dist2 < cut * cut) << k;  // the exact test agrees
+      ++n_beyond;
+    }
+    if (k % 2) {
+      EXPECT_FALSE(beyond) << k;  // at the reach, +- round-off: kept
+    }
+    if (std::fabs(dot(p - a, n)) > 1.01 * cut) {
+      EXPECT_TRUE(beyond) << k;
+    }
+  }
+  EXPECT_GT(n_beyond, 500);
+  EXPECT_FALSE(is_beyond_plane({0.0, 0.0, 5.0}, {0.0, 0.0, 0.0}, {}, 1.0));  // no normal
+}
+
 }  // namespace
 }  // namespace sg::geometry
