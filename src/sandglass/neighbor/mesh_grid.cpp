@@ -37,6 +37,12 @@ TrianglePlane plane_of(Vec3 a, Vec3 b, Vec3 c) {
 
 }  // namespace
 
+bool plane_may_reach(Vec3 p, double s, Vec3 a, Vec3 n, double r) {
+  const Vec3 ap = p - a;
+  const double lim = r + s;
+  return std::fabs(dot(ap, n)) <= lim + kRel * (lim + max_abs(p) + max_abs(ap));
+}
+
 bool triangle_may_reach(Vec3 p, double s, Vec3 a, Vec3 b, Vec3 c, Vec3 n, double r) {
   const Vec3 ap = p - a;
   const double lim = r + s;
@@ -81,9 +87,10 @@ void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
       throw RunError("mesh triangle " + std::to_string(t) + " spans " + std::to_string(cells) +
                      " neighbour cells; split large triangles or use analytic walls");
   }
-  // the cells of each box that some point within grow of the triangle can fall in: those whose
-  // centre lies within half a diagonal + grow of it, tested by blocks of kBlock^3 cells first (a
-  // block none of whose points lies within grow of the triangle is skipped whole)
+  // the cells of each box that some point within grow of the triangle can fall in: the blocks of
+  // kBlock^3 cells whose centre lies within half the block's diagonal + grow of the triangle, and
+  // in them the cells whose centre lies within half a cell diagonal + grow of its plane (the
+  // exact test per cell cost more than it saved in triangles_near)
   constexpr int64_t kBlock = 4;
   const double half_diag = 0.5 * std::sqrt(3.0) * h;
   std::vector<int64_t> key_x, key_y, key_z;  // cell of each (cell, triangle) entry
@@ -113,7 +120,7 @@ void bin_triangles(MeshGrid& g, const std::vector<Vec3>& v,
                 const Vec3 centre{(static_cast<double>(x) + 0.5) * h,
                                   (static_cast<double>(y) + 0.5) * h,
                                   (static_cast<double>(z) + 0.5) * h};
-                if (!triangle_may_reach(centre, half_diag, a, b, c, n, grow)) continue;
+                if (!plane_may_reach(centre, half_diag, a, n, grow)) continue;
                 key_x.push_back(x);
                 key_y.push_back(y);
                 key_z.push_back(z);

@@ -1,11 +1,11 @@
 #pragma once
 // Triangles binned in hashed cells, so that the triangles near a particle are found in time
-// independent of the mesh size: each triangle goes into every cell that some point within the
-// search reach (`grow`) of it can fall in, and a particle reads only its own cell. A cell is
-// tested against the triangle itself, not its bounding box, so a long thin triangle across the
-// grid fills only the cells along it (the box of the hourglass's front face spans ~2,000 cells,
-// the face itself a few hundred), and each entry keeps the triangle's plane for a one-dot-product
-// rejection. A grid whose vertices, triangles, cell edge and reach are unchanged since the last
+// independent of the mesh size: each triangle goes into (at least) every cell that some point
+// within the search reach (`grow`) of it can fall in, and a particle reads only its own cell.
+// Blocks of 4^3 cells are tested against the triangle itself and their cells against its plane,
+// not the triangle's bounding box, so a long thin triangle across the grid fills only the cells
+// along it (the box of the hourglass's front face spans ~2,000 cells), and each entry keeps the
+// triangle's plane for a one-dot-product rejection. A grid whose vertices, triangles, cell edge and reach are unchanged since the last
 // binning is kept as it is (a static mesh is binned once).
 #include <array>
 #include <cstdint>
@@ -40,6 +40,10 @@ struct MeshGrid {
 // triangle may be below r + s. Conservative: false only when the distance exceeds r + s by more
 // than round-off (a relative 1e-9 margin).
 bool triangle_may_reach(Vec3 p, double s, Vec3 a, Vec3 b, Vec3 c, Vec3 n, double r);
+
+// The same for the plane through a with unit normal n: false only when the plane is farther than
+// r + s from p beyond round-off (so is any triangle in it).
+bool plane_may_reach(Vec3 p, double s, Vec3 a, Vec3 n, double r);
 
 // Bin the triangles (world vertices) into cells of edge h, each grown by `grow` (m); keeps g as
 // it is when the vertices, triangles, h and grow are those of its last binning.
