@@ -97,6 +97,17 @@ SG_HD inline MeshCandidate mesh_candidate(Vec3 c, Vec3 a, Vec3 b, Vec3 v2, Vec3 
   return m;
 }
 
+// True when the plane through a with unit normal n (a triangle's) lies farther than cut from c
+// by more than round-off (a relative 1e-9 margin): then so does the triangle, and its candidate
+// cannot be within cut. False for a zero normal.
+SG_HD inline bool is_beyond_plane(Vec3 c, Vec3 a, Vec3 n, double cut) {
+  const Vec3 d = c - a;
+  const double ax = d.x < 0.0 ? -d.x : d.x, ay = d.y < 0.0 ? -d.y : d.y,
+               az = d.z < 0.0 ? -d.z : d.z;
+  const double s = dot(d, n);
+  return (s < 0.0 ? -s : s) > cut + 1e-9 * (cut + ax + ay + az);
+}
+
 // The order in which candidates are taken: distance, then triangle id, then region; total, so
 // ties (a shared edge seen from both triangles) are broken the same way whatever the input order.
 SG_HD inline bool precedes(const MeshCandidate& x, const MeshCandidate& y) {
@@ -177,7 +188,8 @@ SG_HD inline MeshContacts select_mesh_contacts(const MeshCandidate* cand, int n,
 // match[k] is the index in before of the contact that now.item[k] continues, or -1. Pairs are
 // matched one to one, the most parallel normals first, when dot(n_before, n_now) >= cos_min; the
 // triangle id is not used, so a contact sliding across a flat mesh keeps its history.
-SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshContacts& now,
+// The same with the earlier contacts given by their normals before_n[0 .. n_before).
+SG_HD inline void match_mesh_contacts(const Vec3* before_n, int n_before, const MeshContacts& now,
                                       double cos_min, int match[kMaxMeshContacts]) {
   bool is_used[kMaxMeshContacts] = {false, false, false, false};
   for (int k = 0; k < kMaxMeshContacts; ++k) match[k] = -1;
@@ -186,9 +198,9 @@ SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshCont
     double best = cos_min;
     for (int k = 0; k < now.n; ++k) {
       if (match[k] >= 0) continue;
-      for (int j = 0; j < before.n; ++j) {
+      for (int j = 0; j < n_before; ++j) {
         if (is_used[j]) continue;
-        const double cs = dot(now.item[k].n, before.item[j].n);
+        const double cs = dot(now.item[k].n, before_n[j]);
         if (cs > best || (cs == best && bi < 0)) {
           best = cs;
           bi = k;
@@ -200,6 +212,13 @@ SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshCont
     match[bi] = bj;
     is_used[bj] = true;
   }
+}
+
+SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshContacts& now,
+                                      double cos_min, int match[kMaxMeshContacts]) {
+  Vec3 n[kMaxMeshContacts];
+  for (int j = 0; j < before.n; ++j) n[j] = before.item[j].n;
+  match_mesh_contacts(n, before.n, now, cos_min, match);
 }
 
 }  // namespace sg::geometry
