@@ -78,7 +78,8 @@ class Study {
     add_validation(reqs, recs);
     const size_t n_validation = reqs.size() - n_confirm;
     add_centrifuge(reqs, recs);
-    const auto res = run_batch(recs, reqs);
+    const std::vector<RunResult> res =
+        reqs.empty() ? std::vector<RunResult>{} : run_batch(recs, reqs);
     take_confirmations(res, 0);
     take_validation(res, n_confirm, n_validation);
     take_centrifuge(res, n_confirm + n_validation);
