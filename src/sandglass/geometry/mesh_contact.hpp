@@ -187,8 +187,8 @@ SG_HD inline MeshContacts select_mesh_contacts(const MeshCandidate* cand, int n,
 // Continuity of contacts between two evaluations (for history such as the tangential spring):
 // match[k] is the index in before of the contact that now.item[k] continues, or -1. Pairs are
 // matched one to one, the most parallel normals first, when dot(n_before, n_now) >= cos_min; the
-// triangle id is not used, so a contact sliding across a flat mesh keeps its history.
-// The same with the earlier contacts given by their normals before_n[0 .. n_before).
+// triangle id is not used, so a contact sliding across a flat mesh keeps its history. The earlier
+// contacts are given by their normals before_n[0 .. n_before) (a MeshSlots keeps only those).
 SG_HD inline void match_mesh_contacts(const Vec3* before_n, int n_before, const MeshContacts& now,
                                       double cos_min, int match[kMaxMeshContacts]) {
   bool is_used[kMaxMeshContacts] = {false, false, false, false};
@@ -212,13 +212,6 @@ SG_HD inline void match_mesh_contacts(const Vec3* before_n, int n_before, const 
     match[bi] = bj;
     is_used[bj] = true;
   }
-}
-
-SG_HD inline void match_mesh_contacts(const MeshContacts& before, const MeshContacts& now,
-                                      double cos_min, int match[kMaxMeshContacts]) {
-  Vec3 n[kMaxMeshContacts];
-  for (int j = 0; j < before.n; ++j) n[j] = before.item[j].n;
-  match_mesh_contacts(n, before.n, now, cos_min, match);
 }
 
 }  // namespace sg::geometry

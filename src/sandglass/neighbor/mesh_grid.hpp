@@ -5,8 +5,8 @@
 // Blocks of 4^3 cells are tested against the triangle itself and their cells against its plane,
 // not the triangle's bounding box, so a long thin triangle across the grid fills only the cells
 // along it (the box of the hourglass's front face spans ~2,000 cells), and each entry keeps the
-// triangle's plane for a one-dot-product rejection. A grid whose vertices, triangles, cell edge and reach are unchanged since the last
-// binning is kept as it is (a static mesh is binned once).
+// triangle's plane for a one-dot-product rejection. A grid whose vertices, triangles, cell edge
+// and reach are unchanged since the last binning is kept as it is (a static mesh is binned once).
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -304,6 +304,14 @@ TEST(MeshContact, ShallowConcaveCreaseIsContinuousWithTheCap) {
   EXPECT_LT(jump_cap, 0.05);
 }
 
+// match_mesh_contacts with the earlier contacts as a MeshContacts
+void match_to(const MeshContacts& before, const MeshContacts& now, double cos_min,
+              int match[kMaxMeshContacts]) {
+  Vec3 n[kMaxMeshContacts];
+  for (int j = 0; j < before.n; ++j) n[j] = before.item[j].n;
+  match_mesh_contacts(n, before.n, now, cos_min, match);
+}
+
 TEST(MeshContact, MatchingFollowsNormalsNotTriangles) {
   const TriangleMesh mesh = flat_square(2);
   const double R = 0.1;
@@ -313,7 +321,7 @@ TEST(MeshContact, MatchingFollowsNormalsNotTriangles) {
   ASSERT_EQ(now.n, 1);
   EXPECT_NE(before.item[0].triangle, now.item[0].triangle);
   int match[kMaxMeshContacts];
-  match_mesh_contacts(before, now, 0.99, match);
+  match_to(before, now, 0.99, match);
   EXPECT_EQ(match[0], 0);
   // corner: two contacts that swap order keep their partners
   const TriangleMesh box = make_box({0, 0, 0}, {1, 1, 1});
@@ -321,11 +329,11 @@ TEST(MeshContact, MatchingFollowsNormalsNotTriangles) {
   now = sphere_mesh_contacts(box, {0.097, 0.5, 0.095}, R, 0.0);
   ASSERT_EQ(before.n, 2);
   ASSERT_EQ(now.n, 2);
-  match_mesh_contacts(before, now, 0.9, match);
+  match_to(before, now, 0.9, match);
   EXPECT_EQ(match[0], 1);
   EXPECT_EQ(match[1], 0);
   // nothing parallel enough: no match
-  match_mesh_contacts(before, sphere_mesh_contacts(box, {0.5, 0.095, 0.5}, R, 0.0), 0.9, match);
+  match_to(before, sphere_mesh_contacts(box, {0.5, 0.095, 0.5}, R, 0.0), 0.9, match);
   EXPECT_EQ(match[0], -1);
 }
 

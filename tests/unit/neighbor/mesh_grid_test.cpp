@@ -114,6 +114,30 @@ std::vector<int> brute_near(const std::vector<Vec3>& v, const std::vector<Tri>& 
 
 // A mesh of random triangles, some long and thin across ~50 cells, queried at random points and
 // at points just inside and outside the reach of a triangle: the same ids as brute force.
+// triangles_near at the 8 corners of every unit cell (edge 1) from lo to hi on each axis, just
+// inside the cell (its points farthest from the centre of the cell and of the 4^3 blocks the
+// binning tests first), against brute force; returns how many triangles were found in all
+int corners_match_brute_force(const MeshGrid& g, const std::vector<Vec3>& v,
+                              const std::vector<Tri>& tris, const int lo[3], const int hi[3],
+                              double reach) {
+  std::vector<int> near;
+  int n_found = 0;
+  for (int z = lo[2]; z <= hi[2]; ++z)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int x = lo[0]; x <= hi[0]; ++x)
+        for (int corner = 0; corner < 8; ++corner) {
+          const double e = 1e-9;
+          const Vec3 p{(corner & 1) ? x + 1.0 - e : x + e, (corner & 2) ? y + 1.0 - e : y + e,
+                       (corner & 4) ? z + 1.0 - e : z + e};
+          triangles_near(g, v, tris, p, reach, near);
+          const std::vector<int> want = brute_near(v, tris, p, reach);
+          EXPECT_EQ(near, want) << x << " " << y << " " << z << " " << corner;
+          if (near != want) return n_found;
+          n_found += static_cast<int>(want.size());
+        }
+  return n_found;
+}
+
 TEST(MeshGrid, NearTrianglesMatchBruteForce) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -171,22 +195,9 @@ TEST(MeshGrid, ThinTriangleFillsOnlyTheCellsAlongIt) {
     triangles_near(g, v, tris, x, grow, near);
     ASSERT_EQ(near, brute_near(v, tris, x, grow)) << q;
   }
-  // the corners of every cell of the box, just inside the cell (the points farthest from the
-  // cell's centre), at the full reach
-  int n_found = 0;
-  for (int z = -1; z <= 100; ++z)
-    for (int y = -1; y <= 0; ++y)
-      for (int x = -1; x <= 100; ++x)
-        for (int corner = 0; corner < 8; ++corner) {
-          const double e = 1e-9;
-          const Vec3 p{(corner & 1) ? x + 1.0 - e : x + e, (corner & 2) ? y + 1.0 - e : y + e,
-                       (corner & 4) ? z + 1.0 - e : z + e};
-          triangles_near(g, v, tris, p, grow, near);
-          const std::vector<int> want = brute_near(v, tris, p, grow);
-          ASSERT_EQ(near, want) << x << " " << y << " " << z << " " << corner;
-          n_found += static_cast<int>(want.size());
-        }
-  EXPECT_GT(n_found, 1000);
+  // the corners of every cell of the box, at the full reach
+  const int lo[3] = {-1, -1, -1}, hi[3] = {100, 0, 100};
+  EXPECT_GT(corners_match_brute_force(g, v, tris, lo, hi, grow), 1000);
 }
 
 // Random triangles (a third long and thin) across 12^3 cells: every cell's corners, just inside
@@ -205,21 +216,8 @@ TEST(MeshGrid, CellCornersMatchBruteForce) {
   const double grow = 0.5;
   MeshGrid g;
   bin_triangles(g, v, tris, 1.0, grow);
-  std::vector<int> near;
-  int n_found = 0;
-  for (int z = -1; z <= 12; ++z)
-    for (int y = -1; y <= 12; ++y)
-      for (int x = -1; x <= 12; ++x)
-        for (int corner = 0; corner < 8; ++corner) {
-          const double e = 1e-9;
-          const Vec3 p{(corner & 1) ? x + 1.0 - e : x + e, (corner & 2) ? y + 1.0 - e : y + e,
-                       (corner & 4) ? z + 1.0 - e : z + e};
-          triangles_near(g, v, tris, p, grow, near);
-          const std::vector<int> want = brute_near(v, tris, p, grow);
-          ASSERT_EQ(near, want) << x << " " << y << " " << z << " " << corner;
-          n_found += static_cast<int>(want.size());
-        }
-  EXPECT_GT(n_found, 1000);
+  const int lo[3] = {-1, -1, -1}, hi[3] = {12, 12, 12};
+  EXPECT_GT(corners_match_brute_force(g, v, tris, lo, hi, grow), 1000);
 }
 
 // The same input keeps the grid; a moved vertex, another cell edge or reach bins it again.
