@@ -39,8 +39,12 @@ if(SANDGLASS_MPI AND SANDGLASS_MPI_HEADER)
 endif()
 message(STATUS "sandglass: MPI for studies: ${SANDGLASS_MPI_FOUND}")
 
-# sqrt without the errno branch (the engine never reads errno): an inlined instruction
-add_compile_options(-fno-math-errno)
+# sqrt without the errno branch (the engine never reads errno): an inlined instruction.
+# -fno-trapping-math: no code relies on floating-point traps or exception flags, and it lets the
+# compiler execute both sides of a select (the contact law's batches vectorise,
+# integrate/pair_batch.hpp). Neither flag changes a computed value: no reassociation, no
+# contraction beyond the default, IEEE division and square root.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 if(SANDGLASS_NATIVE)
   add_compile_options(-march=native)
 endif()

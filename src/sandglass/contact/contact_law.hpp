@@ -75,55 +75,96 @@ struct ContactResult {
   double released = 0.0;
 };
 
-SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactInput& c,
-                                            ContactHistory& h) {
-  ContactResult r;
+// The law for a rolling model known at compile time. Written without branches (both the touching
+// and the gap outcome are computed, then one is selected), so that a loop over a batch of contacts
+// vectorises (integrate/pair_batch.cpp); the unused outcome may hold NaN or infinity.
+template <RollingModel kRolling, AdhesionModel kAdhesion>
+SG_FORCE_INLINE SG_HD inline ContactResult evaluate_contact_as(const PairParams& p,
+                                                               const ContactInput& c,
+                                                               ContactHistory& h) {
   double F_adh = 0.0;
-  if (p.adhesion == AdhesionModel::constant)
+  if constexpr (kAdhesion == AdhesionModel::constant)
     F_adh = adhesion_constant(p.f_adh, c.g_adh, c.m_min, p.delta_adh, c.delta);
-  else if (p.adhesion == AdhesionModel::linear_gravity)
+  if constexpr (kAdhesion == AdhesionModel::linear_gravity)
     F_adh = adhesion_linear_gravity(p.a_adh, p.b_adh, p.m_ref_adh, c.g_adh, c.m_min, p.delta_adh,
                                     c.delta);
   const double e_before = h.e_spring;
-  if (c.delta <= 0.0) {
-    h = ContactHistory{};
-    r.released = e_before;
-    r.F_normal = -F_adh;
-    r.force = r.F_normal * c.n;
-    return r;
-  }
+
+  // touching (delta > 0): Hertz + Mindlin + rolling, on a copy of the history
+  ContactHistory t = h;
+  ContactResult r;
   const double v_n = dot(c.v, c.n);
   const HertzResult hz = hertz_normal(p.E_star, c.R_star, c.m_star, p.gamma_n, c.delta, v_n);
   const Vec3 v_t_step = tangential(c.v_step, c.n);
   const Vec3 v_t = tangential(c.v, c.n);
   r.F_t = mindlin_tangential(p.G_star, c.R_star, c.m_star, p.gamma_t, p.mu_s, p.mu_d, c.delta,
-                             hz.F_c, c.n, v_t_step, v_t, c.dt, h.xi, h.is_sliding)
+                             hz.F_c, c.n, v_t_step, v_t, c.dt, t.xi, t.is_sliding)
               .F_t;
   r.F_normal = hz.F_c - F_adh;
   r.force = r.F_normal * c.n + r.F_t;
   const double S_t = 8.0 * p.G_star * std::sqrt(c.R_star * c.delta);
-  double e_after = 0.5 * S_t * norm2(h.xi);
+  double e_after = 0.5 * S_t * norm2(t.xi);
   const Vec3 w_r = tangential(c.w, c.n);
   const double R_r = c.R_roll > 0.0 ? c.R_roll : c.R_star;
-  switch (p.rolling) {
-    case RollingModel::none:
-      break;
-    case RollingModel::type_a:
-      r.torque_roll = rolling_type_a(p.mu_r, R_r, hz.F_c, c.I_s, w_r, c.dt);
-      break;
-    case RollingModel::type_c:
-      r.torque_roll = rolling_type_c(p.mu_r, p.eta_r, R_r, hz.F_c, hz.S_n, c.I_r, c.n,
-                                     tangential(c.w_step, c.n), w_r, c.dt, h.m_roll);
-      {
-        const double k_r = 2.25 * hz.S_n * p.mu_r * p.mu_r * R_r * R_r;
-        if (k_r > 0.0) e_after += 0.5 * norm2(h.m_roll) / k_r;
-      }
-      break;
+  if constexpr (kRolling == RollingModel::type_a) {
+    r.torque_roll = rolling_type_a(p.mu_r, R_r, hz.F_c, c.I_s, w_r, c.dt);
+  } else if constexpr (kRolling == RollingModel::type_c) {
+    r.torque_roll = rolling_type_c(p.mu_r, p.eta_r, R_r, hz.F_c, hz.S_n, c.I_r, c.n,
+                                   tangential(c.w_step, c.n), w_r, c.dt, t.m_roll);
+    const double k_r = 2.25 * hz.S_n * p.mu_r * p.mu_r * R_r * R_r;
+    const double e_roll = 0.5 * norm2(t.m_roll) / k_r;
+    e_after += k_r > 0.0 ? e_roll : 0.0;
   }
-  h.e_spring = e_after;
+  t.e_spring = e_after;
   r.released = e_before - e_after;
   r.power = (hz.F_e - hz.F_c) * v_n - dot(r.F_t, v_t) - dot(r.torque_roll, w_r);
+
+  // a gap (delta <= 0): adhesion only, the springs let go
+  const bool touches = c.delta > 0.0;
+  const double F_gap = -F_adh;
+  h.xi = select(touches, t.xi, Vec3{});
+  h.m_roll = select(touches, t.m_roll, Vec3{});
+  h.is_sliding = touches ? t.is_sliding : 0;
+  h.e_spring = touches ? t.e_spring : 0.0;
+  r.force = select(touches, r.force, F_gap * c.n);
+  r.F_t = select(touches, r.F_t, Vec3{});
+  r.torque_roll = select(touches, r.torque_roll, Vec3{});
+  r.F_normal = touches ? r.F_normal : F_gap;
+  r.power = touches ? r.power : 0.0;
+  r.released = touches ? r.released : e_before;
   return r;
+}
+
+// Calls f.template operator()<R, A>() for the pair's rolling model R and adhesion model A.
+template <class F>
+SG_HD inline decltype(auto) with_models(const PairParams& p, F&& f) {
+  const auto by_adhesion = [&]<RollingModel R>() -> decltype(auto) {
+    switch (p.adhesion) {
+      case AdhesionModel::constant:
+        return f.template operator()<R, AdhesionModel::constant>();
+      case AdhesionModel::linear_gravity:
+        return f.template operator()<R, AdhesionModel::linear_gravity>();
+      case AdhesionModel::none:
+        break;
+    }
+    return f.template operator()<R, AdhesionModel::none>();
+  };
+  switch (p.rolling) {
+    case RollingModel::type_a:
+      return by_adhesion.template operator()<RollingModel::type_a>();
+    case RollingModel::type_c:
+      return by_adhesion.template operator()<RollingModel::type_c>();
+    case RollingModel::none:
+      break;
+  }
+  return by_adhesion.template operator()<RollingModel::none>();
+}
+
+SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactInput& c,
+                                            ContactHistory& h) {
+  return with_models(p, [&]<RollingModel R, AdhesionModel A>() {
+    return evaluate_contact_as<R, A>(p, c, h);
+  });
 }
 
 }  // namespace sg::contact

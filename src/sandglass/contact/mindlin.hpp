@@ -20,7 +20,7 @@ struct TangentialResult {
 
 // xi and is_sliding are the contact's history, updated in place.
 // v_t_step: tangential velocity over the step (moves the spring); v_t: velocity for damping.
-SG_HD inline TangentialResult mindlin_tangential(double G_star, double R_star, double m_star,
+SG_FORCE_INLINE SG_HD inline TangentialResult mindlin_tangential(double G_star, double R_star, double m_star,
                                                  double gamma_t, double mu_s, double mu_d,
                                                  double delta, double F_c, Vec3 n, Vec3 v_t_step,
                                                  Vec3 v_t, double dt, Vec3& xi, int& is_sliding) {
@@ -30,22 +30,25 @@ SG_HD inline TangentialResult mindlin_tangential(double G_star, double R_star, d
   const double xi_len2 = norm2(xi);
   Vec3 xi_t = tangential(xi, n);
   const double xi_t_len2 = norm2(xi_t);
-  xi = xi_t_len2 > 0.0 ? std::sqrt(xi_len2 / xi_t_len2) * xi_t : Vec3{};
+  const double keep_len = std::sqrt(xi_len2 / xi_t_len2);  // (unused when xi_t is zero)
+  xi = select(xi_t_len2 > 0.0, keep_len * xi_t, Vec3{});
   xi += dt * v_t_step;
 
   const double S_t = 8.0 * G_star * std::sqrt(R_star * delta);
   const Vec3 trial = -S_t * xi - gamma_t * std::sqrt(m_star * S_t) * v_t;
   const double trial_len2 = norm2(trial);
   const double cap = (is_sliding ? mu_d : mu_s) * F_c;
-  if (trial_len2 > cap * cap) {
-    is_sliding = 1;
-    const double trial_len = std::sqrt(trial_len2);
-    r.F_t = trial_len > 0.0 ? (mu_d * F_c / trial_len) * trial : Vec3{};
-    xi = S_t > 0.0 ? (-1.0 / S_t) * r.F_t : Vec3{};
-  } else {
-    is_sliding = 0;
-    r.F_t = trial;
-  }
+  // without branches, so that a loop over contacts vectorises (integrate/pair_batch.cpp): both
+  // outcomes are computed, then one is selected (the unused one may divide by zero)
+  const bool slides = trial_len2 > cap * cap;
+  const double trial_len = std::sqrt(trial_len2);
+  const double to_cap = mu_d * F_c / trial_len;
+  const double inv_S_t = -1.0 / S_t;
+  const Vec3 capped = select(trial_len > 0.0, to_cap * trial, Vec3{});
+  const Vec3 xi_capped = select(S_t > 0.0, inv_S_t * capped, Vec3{});
+  r.F_t = select(slides, capped, trial);
+  xi = select(slides, xi_capped, xi);
+  is_sliding = slides ? 1 : 0;
   return r;
 }
 

@@ -24,36 +24,39 @@ namespace sg::contact {
 
 enum class RollingModel : int { none = 0, type_a = 1, type_c = 2 };
 
-SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_s, Vec3 w_r,
+// (Both laws are written without branches, so that a loop over contacts vectorises: every
+// outcome is computed and one selected; an unused one may divide by zero.)
+SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_s, Vec3 w_r,
                                  double dt) {
   const double w_len = norm(w_r);
-  if (w_len <= 0.0) return {};
   double M = mu_r * R_r * F_c;
   const double M_stop = 0.5 * I_s * w_len / dt;
-  if (M > M_stop) M = M_stop;
-  return (-M / w_len) * w_r;
+  M = M > M_stop ? M_stop : M;
+  const double scale = -M / w_len;
+  return select(w_len > 0.0, scale * w_r, Vec3{});
 }
 
-// m_k is the spring torque (history), updated in place. w_r_step moves the spring, w_r damps.
-SG_HD inline Vec3 rolling_type_c(double mu_r, double eta_r, double R_r, double F_c, double S_n,
+SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_c(double mu_r, double eta_r, double R_r, double F_c, double S_n,
                                  double I_r, Vec3 n, Vec3 w_r_step, Vec3 w_r, double dt,
                                  Vec3& m_k) {
   const double m_len2 = norm2(m_k);
   Vec3 m_t = tangential(m_k, n);
   const double m_t_len2 = norm2(m_t);
-  m_k = m_t_len2 > 0.0 ? std::sqrt(m_len2 / m_t_len2) * m_t : Vec3{};
+  const double keep_len = std::sqrt(m_len2 / m_t_len2);  // (unused when m_t is zero)
+  m_k = select(m_t_len2 > 0.0, keep_len * m_t, Vec3{});
 
   const double k_r = 2.25 * S_n * mu_r * mu_r * R_r * R_r;
   m_k -= (k_r * dt) * w_r_step;
   const double M_cap = mu_r * R_r * F_c;
   const double len2 = norm2(m_k);
-  if (len2 >= M_cap * M_cap) {
-    const double len = std::sqrt(len2);
-    m_k = len > 0.0 ? (M_cap / len) * m_k : Vec3{};
-    return m_k;
-  }
+  const bool capped = len2 >= M_cap * M_cap;
+  const double len = std::sqrt(len2);
+  const double to_cap = M_cap / len;
+  const Vec3 m_capped = select(len > 0.0, to_cap * m_k, Vec3{});
   const double C_r = eta_r * 2.0 * std::sqrt(I_r * k_r);
-  return m_k - C_r * w_r;
+  const Vec3 damped = m_k - C_r * w_r;
+  m_k = select(capped, m_capped, m_k);
+  return select(capped, m_capped, damped);
 }
 
 }  // namespace sg::contact

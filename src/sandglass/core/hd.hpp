@@ -6,3 +6,11 @@
 #else
 #define SG_HD
 #endif
+
+// SG_FORCE_INLINE: a law that must be inlined into its caller, so that a loop over a batch of
+// contacts (integrate/pair_batch.hpp) vectorises as one body.
+#if defined(__GNUC__) || defined(__clang__)
+#define SG_FORCE_INLINE [[gnu::always_inline]]
+#else
+#define SG_FORCE_INLINE
+#endif

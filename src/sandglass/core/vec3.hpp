@@ -52,6 +52,11 @@ SG_HD inline double norm2(Vec3 a) {
 SG_HD inline double norm(Vec3 a) {
   return std::sqrt(dot(a, a));
 }
+// c ? a : b, one component at a time (a select the compiler can vectorise; a conditional on
+// whole structs becomes a branch).
+SG_FORCE_INLINE SG_HD inline Vec3 select(bool c, Vec3 a, Vec3 b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
 // The part of a perpendicular to the unit vector n.
 SG_HD inline Vec3 tangential(Vec3 a, Vec3 n) {
   return a - dot(a, n) * n;

@@ -7,6 +7,7 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/geometry/frustum.hpp"
 #include "sandglass/geometry/mesh_contact.hpp"
+#include "sandglass/integrate/pair_batch.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 #include "sandglass/wall/servo.hpp"
 
@@ -168,7 +169,7 @@ Vec3 frame_acceleration(const Model& model, double t, Vec3 x, Vec3 v) {
 // candidate triangles, carry each one's history by matching normals, and evaluate the law for
 // each. Writes the summed force and torque of the entry; returns the largest overlap.
 double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool springs_move,
-                  const contact::PairParams& pp, int& n_truncated) {
+                  const contact::PairParams& pp, int& n_truncated, EnergyTerms& e) {
   const Particles& p = state.particles;
   Contacts& cs = state.contacts;
   const int i = cs.i[k], w = -(cs.j[k] + 1);
@@ -205,7 +206,6 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   MeshSlots& slots = state.mesh_slots[set];
   if (n_kept == 0 && slots.n == 0) {  // nothing within reach, before or now
     ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
-    ws.power[k] = ws.power_ext[k] = ws.released[k] = 0.0;
     cs.delta[k] = -1.0;
     cs.F_normal[k] = cs.F_t[k] = 0.0;
     cs.is_active[k] = 0;
@@ -263,9 +263,9 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   ws.force[k] = force;
   ws.torque_i[k] = torque;
   ws.torque_j[k] = {};
-  ws.power[k] = power;
-  ws.power_ext[k] = p_wall;
-  ws.released[k] = released;
+  e.power += power;
+  e.power_ext += p_wall;
+  e.released += released;
   cs.delta[k] = now.n > 0 ? worst : -1.0;
   cs.F_normal[k] = F_normal;
   cs.F_t[k] = F_t;
@@ -281,7 +281,7 @@ template <bool kPeriodic>
 #endif
 double
 pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j, bool springs_move,
-           const contact::PairParams& pp) {
+           const contact::PairParams& pp, EnergyTerms& e) {
   Contacts& cs = state.contacts;
   const Geometry g = pair_geometry<kPeriodic>(model, state, ws, i, j, springs_move, pp);
   contact::ContactInput in = g.in;
@@ -290,9 +290,8 @@ pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j,
   ws.force[k] = r.force;
   ws.torque_i[k] = cross(-g.r_i * in.n, r.F_t) + r.torque_roll;
   ws.torque_j[k] = cross(g.r_j * in.n, -r.F_t) - r.torque_roll;
-  ws.power[k] = r.power;
-  ws.power_ext[k] = 0.0;
-  ws.released[k] = r.released;
+  e.power += r.power;
+  e.released += r.released;
   cs.delta[k] = in.delta;
   cs.F_normal[k] = r.F_normal;
   cs.F_t[k] = norm(r.F_t);
@@ -330,6 +329,29 @@ OverlapReport report(const State& state, Worst w) {
   throw RunError(os.str());
 }
 
+// Pass 1 visits the particles in blocks of this many, a block on one thread: each particle's own
+// contacts (those with contacts.i == it, contiguous in the list), their force and torque summed in
+// list order, and the energy terms summed per block (account_energy adds the blocks in order).
+// Blocks do not depend on the thread count, so neither do the sums.
+constexpr int kParticleBlock = 64;
+
+// The batch of pair contacts that pass 1 collects (integrate/pair_batch.hpp).
+struct Batch {
+  int k[kLanes];
+  int n = 0;
+  const contact::PairParams* pp = nullptr;
+};
+
+template <bool kPeriodic>
+void run_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool springs_move,
+               EnergyTerms& e, WorstOverlap& worst) {
+  if (b.n == 0) return;
+  contact::with_models(*b.pp, [&]<contact::RollingModel R, contact::AdhesionModel A>() {
+    pair_batch<kPeriodic, R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst);
+  });
+  b.n = 0;
+}
+
 template <bool kPeriodic>
 Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool springs_move) {
   Particles& p = state.particles;
@@ -339,99 +361,109 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
   ws.force.resize(n_c);
   ws.torque_i.resize(n_c);
   ws.torque_j.resize(n_c);
-  ws.power.resize(n_c);
-  ws.power_ext.resize(n_c);
-  ws.released.resize(n_c);
+  const int n_blocks = (n + kParticleBlock - 1) / kParticleBlock;
+  ws.energy_blocks.resize(n_blocks);
+  const Vec3 g_lab = lab_gravity(model, state.time);
+  ws.power_body.resize(model.has_frame ? n : 0);
 
-  // pass 1: per contact
-  double worst = 0.0;
-  int worst_k = -1, n_truncated = 0;
-#pragma omp parallel if (n_c > kMinParallel)
+  // pass 1: per block of particles, their own contacts; the partner's share is left in force and
+  // torque_j for pass 2
+  WorstOverlap worst;
+  int n_truncated = 0;
+#pragma omp parallel if (n_c + n > kMinParallel)
   {
-    double t_worst = 0.0;
-    int t_k = -1;
+    WorstOverlap t_worst;
+    Batch batch;
 #pragma omp for schedule(static) reduction(+ : n_truncated)
-    for (int k = 0; k < n_c; ++k) {
-      const int i = cs.i[k], j = cs.j[k];
-      const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
-      const contact::PairParams& pp = model.pair(p.material[i], mj);
-      double delta;
-      if (j >= 0) {
-        // a candidate pair out of reach: no force, history reset (most candidates are these)
-        const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
-        Vec3 d = p.x[i] - p.x[j];
-        if constexpr (kPeriodic) d = min_image(model.periodic, d);
-        const double d2 = norm2(d);
-        if (d2 > reach * reach) {
-          // an inactive candidate has no history (no spring energy) and no force already, and
-          // the gather skips it: nothing to write but the energy terms
-          if (!cs.is_active[k]) {
-            if (model.track_energy) ws.released[k] = ws.power[k] = ws.power_ext[k] = 0.0;
+    for (int b = 0; b < n_blocks; ++b) {
+      EnergyTerms e;
+      const int i0 = b * kParticleBlock, i1 = std::min(n, (b + 1) * kParticleBlock);
+      // the contacts: pairs in reach go to the batch, the others are evaluated here
+      for (int k = ws.i_start[i0]; k < ws.i_start[i1]; ++k) {
+        const int i = cs.i[k], j = cs.j[k];
+        const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
+        const contact::PairParams& pp = model.pair(p.material[i], mj);
+        if (j >= 0) {
+          // a candidate pair out of reach: no force, history reset (most candidates are these)
+          const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
+          Vec3 d = p.x[i] - p.x[j];
+          if constexpr (kPeriodic) d = min_image(model.periodic, d);
+          const double d2 = norm2(d);
+          if (d2 > reach * reach) {
+            // an inactive candidate has no history (no spring energy) and no force already,
+            // and the sums skip it: nothing to write
+            if (!cs.is_active[k]) continue;
+            e.released += cs.history[k].e_spring;
+            cs.history[k] = contact::ContactHistory{};
+            ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
+            cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
+            cs.F_normal[k] = cs.F_t[k] = 0.0;
+            cs.is_active[k] = 0;
             continue;
           }
-          ws.released[k] = cs.history[k].e_spring;
-          ws.power[k] = ws.power_ext[k] = 0.0;
-          cs.history[k] = contact::ContactHistory{};
-          ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
-          cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
-          cs.F_normal[k] = cs.F_t[k] = 0.0;
-          cs.is_active[k] = 0;
-          continue;
+          if (!pp.g_adh_local) {
+            if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
+              run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst);
+            batch.pp = &pp;
+            batch.k[batch.n++] = k;
+            continue;
+          }
         }
+        double delta;
+        if (j >= 0) {
+          delta = pair_entry<kPeriodic>(model, state, ws, k, i, j, springs_move, pp, e);
+        } else if (cs.mesh_set[k] >= 0) {
+          delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated, e);
+        } else {
+          Geometry g = contact_geometry(model, state, ws, k, springs_move, pp);
+          g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
+          const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
+          ws.force[k] = r.force;
+          ws.torque_i[k] = cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
+          ws.torque_j[k] = Vec3{};
+          e.power += r.power;
+          e.power_ext += wall_power(g, r);
+          e.released += r.released;
+          cs.delta[k] = g.in.delta;
+          cs.F_normal[k] = r.F_normal;
+          cs.F_t[k] = norm(r.F_t);
+          cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
+          delta = g.in.delta;
+        }
+        const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
+        t_worst.see(delta / r_min, k);
       }
-      if (j >= 0) {
-        delta = pair_entry<kPeriodic>(model, state, ws, k, i, j, springs_move, pp);
-      } else if (cs.mesh_set[k] >= 0) {
-        delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated);
-      } else {
-        Geometry g = contact_geometry(model, state, ws, k, springs_move, pp);
-        g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
-        const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
-        ws.force[k] = r.force;
-        ws.torque_i[k] = cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
-        ws.torque_j[k] = j >= 0 ? cross(g.r_j * g.in.n, -r.F_t) - r.torque_roll : Vec3{};
-        ws.power[k] = r.power;
-        ws.power_ext[k] = j >= 0 ? 0.0 : wall_power(g, r);
-        ws.released[k] = r.released;
-        cs.delta[k] = g.in.delta;
-        cs.F_normal[k] = r.F_normal;
-        cs.F_t[k] = norm(r.F_t);
-        cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
-        delta = g.in.delta;
-      }
-      const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
-      const double ratio = delta / r_min;
-      if (ratio > t_worst || !(ratio == ratio)) {
-        t_worst = ratio == ratio ? ratio : 1e300;
-        t_k = k;
+      run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst);
+      ws.energy_blocks[b] = e;
+      // each particle's own contacts summed in list order; inactive candidates carry no force
+      // (and may hold stale values): skipped
+      for (int i = i0; i < i1; ++i) {
+        Vec3 f = p.mass[i] * g_lab;
+        if (model.has_frame) {
+          // the frame's work: everything beyond the constant model.gravity of the potential energy
+          const Vec3 a = frame_acceleration(model, state.time, p.x[i], ws.v_eval[i]);
+          ws.power_body[i] = p.mass[i] * dot(g_lab - model.gravity + a, ws.v_eval[i]);
+          f += p.mass[i] * a;
+        }
+        Vec3 t{};
+        for (int k = ws.i_start[i]; k < ws.i_start[i + 1]; ++k) {
+          if (!cs.is_active[k]) continue;
+          f += ws.force[k];
+          t += ws.torque_i[k];
+        }
+        p.f[i] = f;
+        p.torque[i] = t;
       }
     }
 #pragma omp critical
-    if (t_worst > worst || (t_worst == worst && t_k >= 0 && (worst_k < 0 || t_k < worst_k))) {
-      worst = t_worst;
-      worst_k = t_k;
-    }
+    worst.see(t_worst.ratio, t_worst.k);
   }
 
-  // pass 2: per particle, contacts in a fixed order
-  const Vec3 g_lab = lab_gravity(model, state.time);
-  ws.power_body.resize(model.has_frame ? n : 0);
+  // pass 2: per particle, the contacts where it is the partner, in list order
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
-    Vec3 f = p.mass[q] * g_lab;
-    if (model.has_frame) {
-      // the frame's work: everything beyond the constant model.gravity of the potential energy
-      const Vec3 a = frame_acceleration(model, state.time, p.x[q], ws.v_eval[q]);
-      ws.power_body[q] = p.mass[q] * dot(g_lab - model.gravity + a, ws.v_eval[q]);
-      f += p.mass[q] * a;
-    }
-    Vec3 t{};
-    // inactive candidates carry no force (and may hold stale values): skipped
-    for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) {
-      if (!cs.is_active[k]) continue;
-      f += ws.force[k];
-      t += ws.torque_i[k];
-    }
+    if (ws.j_start[q] == ws.j_start[q + 1]) continue;
+    Vec3 f = p.f[q], t = p.torque[q];
     for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
       const int k = ws.j_index[s];
       if (!cs.is_active[k]) continue;
@@ -441,7 +473,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
     p.f[q] = f;
     p.torque[q] = t;
   }
-  return {worst, worst_k, n_truncated};
+  return {worst.ratio, worst.k, n_truncated};
 }
 
 Worst compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
@@ -482,35 +514,17 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
 }  // namespace
 
 namespace {
-// Sum the per-contact and per-particle powers of the last force pass in a fixed order (so the
+// Sum the per-block and per-particle powers of the last force pass in a fixed order (so the
 // ledger does not depend on the thread count) and, when accumulate, advance the ledger over the
 // step by the trapezoid rule (the released spring energy is already per step).
 void account_energy(const Model& model, State& state, const Workspace& ws, bool accumulate) {
   if (!model.track_energy) return;
-  // in a fixed number of blocks summed in order, so that the threads share the pass and the
-  // sum does not depend on their count
-  constexpr int kBlocks = 64;
-  const int n_c = static_cast<int>(state.contacts.size());
-  double b_power[kBlocks], b_ext[kBlocks], b_rel[kBlocks];
-#pragma omp parallel for schedule(static) if (n_c > 16 * kMinParallel)
-  for (int b = 0; b < kBlocks; ++b) {
-    const int k0 = static_cast<int>(static_cast<int64_t>(n_c) * b / kBlocks);
-    const int k1 = static_cast<int>(static_cast<int64_t>(n_c) * (b + 1) / kBlocks);
-    double pw = 0.0, pe = 0.0, rl = 0.0;
-    for (int k = k0; k < k1; ++k) {
-      pw += ws.power[k];
-      pe += ws.power_ext[k];
-      rl += ws.released[k];
-    }
-    b_power[b] = pw;
-    b_ext[b] = pe;
-    b_rel[b] = rl;
-  }
+  // the force pass's blocks, in order (so the sums do not depend on the thread count)
   double power = 0.0, power_ext = 0.0, released = 0.0;
-  for (int b = 0; b < kBlocks; ++b) {
-    power += b_power[b];
-    power_ext += b_ext[b];
-    released += b_rel[b];
+  for (const EnergyTerms& b : ws.energy_blocks) {
+    power += b.power;
+    power_ext += b.power_ext;
+    released += b.released;
   }
   for (double q : ws.power_body) power_ext += q;
   EnergyLedger& e = state.energy;

@@ -10,6 +10,13 @@
 
 namespace sg {
 
+// The energy terms of a force pass over some contacts.
+struct EnergyTerms {
+  double power = 0.0;      // dissipative power (W)
+  double power_ext = 0.0;  // the walls' power on the particles (W)
+  double released = 0.0;   // spring energy released this pass (J)
+};
+
 struct Workspace {
   // neighbour grid (hashed cells, counting sort)
   std::vector<int64_t> cell;           // 3 per particle: integer cell coordinates
@@ -37,10 +44,9 @@ struct Workspace {
   std::vector<Vec3> force;     // on i
   std::vector<Vec3> torque_i;  // on i
   std::vector<Vec3> torque_j;  // on j (particle partners only)
-  // energy bookkeeping of the force pass (contact::ContactResult::power, released)
-  std::vector<double> power;       // per contact: dissipative power (W)
-  std::vector<double> power_ext;   // per contact: a wall's power on the particle (W)
-  std::vector<double> released;    // per contact: spring energy released this pass (J)
+  // energy bookkeeping of the force pass (contact::ContactResult::power, released), summed per
+  // block of particles (integrate/step.cpp: kParticleBlock)
+  std::vector<EnergyTerms> energy_blocks;
   std::vector<double> power_body;  // per particle: the rotating frame's power (W), if any
 
   // velocities at the evaluation time (v_{n+1/2} + dt/2 a_n)

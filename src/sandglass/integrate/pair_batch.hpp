@@ -1,0 +1,199 @@
+#pragma once
+// Particle-pair contacts evaluated a batch at a time, for the force pass (integrate/step.cpp).
+// Up to kLanes contacts of one material pair: their inputs are gathered into local arrays, the
+// contact law (contact/contact_law.hpp: the same inline code every other contact runs, written
+// without branches) runs in one loop over the lanes that the compiler vectorises, and the results
+// are scattered back. A short batch is padded with copies of its last contact, whose results are
+// the same and are written once, so every pair contact runs through the same vector code whatever
+// the batch and the thread count: the results do not depend on them.
+#include <algorithm>
+#include <cmath>
+
+#include "sandglass/contact/contact_law.hpp"
+#include "sandglass/model/model.hpp"
+#include "sandglass/model/periodic.hpp"
+#include "sandglass/state/state.hpp"
+#include "sandglass/state/workspace.hpp"
+
+namespace sg {
+
+inline constexpr int kLanes = 8;
+
+// The largest overlap / smaller radius seen by one thread, and its contact. Ties go to the lower
+// contact index, and NaN counts as the largest, so the result does not depend on the visiting order.
+struct WorstOverlap {
+  double ratio = 0.0;
+  int k = -1;
+  void see(double r, int at) {
+    if (at < 0) return;
+    const double v = r == r ? r : 1e300;
+    if (v > ratio || (v == ratio && k >= 0 && at < k)) {
+      ratio = v;
+      k = at;
+    }
+  }
+};
+
+// Contacts ks[0 .. n) (1 <= n <= kLanes): particle pairs i < j of material pair pp, whose adhesion
+// g is the pair's constant one (not the centrifuge's local g).
+template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, Workspace& ws,
+                                             const int* ks, int n, bool springs_move,
+                                             const contact::PairParams& pp, EnergyTerms& e,
+                                             WorstOverlap& worst) {
+  constexpr int W = kLanes;
+  const Particles& p = state.particles;
+  Contacts& cs = state.contacts;
+  // inputs, one array per scalar
+  alignas(64) double dx[W], dy[W], dz[W], Ri[W], Rj[W], mi[W], mj[W], Ii[W], Ij[W];
+  alignas(64) double vex[W], vey[W], vez[W], weix[W], weiy[W], weiz[W], wejx[W], wejy[W], wejz[W];
+  alignas(64) double vsx[W], vsy[W], vsz[W], wsix[W], wsiy[W], wsiz[W], wsjx[W], wsjy[W], wsjz[W];
+  alignas(64) double hx[W], hy[W], hz[W], hmx[W], hmy[W], hmz[W], he[W];
+  alignas(64) int hs[W];
+  for (int l = 0; l < W; ++l) {
+    const int k = ks[l < n ? l : n - 1];
+    const int i = cs.i[k], j = cs.j[k];
+    Vec3 d = p.x[i] - p.x[j];
+    if constexpr (kPeriodic) d = min_image(model.periodic, d);
+    dx[l] = d.x, dy[l] = d.y, dz[l] = d.z;
+    Ri[l] = p.radius[i], Rj[l] = p.radius[j];
+    mi[l] = p.mass[i], mj[l] = p.mass[j];
+    Ii[l] = p.inertia[i], Ij[l] = p.inertia[j];
+    const Vec3 ve = ws.v_eval[i] - ws.v_eval[j];
+    vex[l] = ve.x, vey[l] = ve.y, vez[l] = ve.z;
+    weix[l] = ws.w_eval[i].x, weiy[l] = ws.w_eval[i].y, weiz[l] = ws.w_eval[i].z;
+    wejx[l] = ws.w_eval[j].x, wejy[l] = ws.w_eval[j].y, wejz[l] = ws.w_eval[j].z;
+    const Vec3 vs = springs_move ? p.v[i] - p.v[j] : Vec3{};
+    const Vec3 wi = springs_move ? p.w[i] : Vec3{}, wj = springs_move ? p.w[j] : Vec3{};
+    vsx[l] = vs.x, vsy[l] = vs.y, vsz[l] = vs.z;
+    wsix[l] = wi.x, wsiy[l] = wi.y, wsiz[l] = wi.z;
+    wsjx[l] = wj.x, wsjy[l] = wj.y, wsjz[l] = wj.z;
+    const contact::ContactHistory& h = cs.history[k];
+    hx[l] = h.xi.x, hy[l] = h.xi.y, hz[l] = h.xi.z;
+    hmx[l] = h.m_roll.x, hmy[l] = h.m_roll.y, hmz[l] = h.m_roll.z;
+    he[l] = h.e_spring;
+    hs[l] = h.is_sliding;
+  }
+  // results
+  alignas(64) double fx[W], fy[W], fz[W], tix[W], tiy[W], tiz[W], tjx[W], tjy[W], tjz[W];
+  alignas(64) double del[W], Fn[W], Ft[W], pw[W], rel[W];
+  const double dt = model.dt;
+#pragma GCC ivdep
+  for (int l = 0; l < W; ++l) {
+    // the geometry of integrate/step.cpp's pair_geometry, in the same order of operations
+    const Vec3 d{dx[l], dy[l], dz[l]};
+    const double dist = norm(d);
+    const double inv_dist = 1.0 / dist;
+    contact::ContactInput c;
+    c.dt = dt;
+    c.n = select(dist > 0.0, inv_dist * d, Vec3{0, 0, 1});
+    c.delta = Ri[l] + Rj[l] - dist;
+    c.R_star = Ri[l] * Rj[l] / (Ri[l] + Rj[l]);
+    c.m_star = mi[l] * mj[l] / (mi[l] + mj[l]);
+    c.m_min = std::min(mi[l], mj[l]);
+    if constexpr (kRolling == contact::RollingModel::type_c) {
+      const double a = Ii[l] + mi[l] * Ri[l] * Ri[l], b = Ij[l] + mj[l] * Rj[l] * Rj[l];
+      c.I_r = a * b / (a + b);
+    }
+    if constexpr (kRolling == contact::RollingModel::type_a)
+      c.I_s = Ii[l] * Ij[l] / (Ii[l] + Ij[l]);
+    const double r_i = Ri[l] - 0.5 * c.delta, r_j = Rj[l] - 0.5 * c.delta;
+    const Vec3 wei{weix[l], weiy[l], weiz[l]}, wej{wejx[l], wejy[l], wejz[l]};
+    c.v = Vec3{vex[l], vey[l], vez[l]} - r_i * cross(wei, c.n) - r_j * cross(wej, c.n);
+    c.w = wei - wej;
+    const Vec3 wsi{wsix[l], wsiy[l], wsiz[l]}, wsj{wsjx[l], wsjy[l], wsjz[l]};
+    c.v_step = Vec3{vsx[l], vsy[l], vsz[l]} - r_i * cross(wsi, c.n) - r_j * cross(wsj, c.n);
+    c.w_step = wsi - wsj;
+    c.g_adh = pp.g_adh;
+    contact::ContactHistory h;
+    h.xi = {hx[l], hy[l], hz[l]};
+    h.m_roll = {hmx[l], hmy[l], hmz[l]};
+    h.is_sliding = hs[l];
+    h.e_spring = he[l];
+    const contact::ContactResult r = contact::evaluate_contact_as<kRolling, kAdhesion>(pp, c, h);
+    hx[l] = h.xi.x, hy[l] = h.xi.y, hz[l] = h.xi.z;
+    hmx[l] = h.m_roll.x, hmy[l] = h.m_roll.y, hmz[l] = h.m_roll.z;
+    he[l] = h.e_spring;
+    hs[l] = h.is_sliding;
+    fx[l] = r.force.x, fy[l] = r.force.y, fz[l] = r.force.z;
+    const Vec3 ti = cross(-r_i * c.n, r.F_t) + r.torque_roll;
+    const Vec3 tj = cross(r_j * c.n, -r.F_t) - r.torque_roll;
+    tix[l] = ti.x, tiy[l] = ti.y, tiz[l] = ti.z;
+    tjx[l] = tj.x, tjy[l] = tj.y, tjz[l] = tj.z;
+    del[l] = c.delta;
+    Fn[l] = r.F_normal;
+    Ft[l] = norm(r.F_t);
+    pw[l] = r.power;
+    rel[l] = r.released;
+  }
+  for (int l = 0; l < n; ++l) {
+    const int k = ks[l];
+    contact::ContactHistory& h = cs.history[k];
+    h.xi = {hx[l], hy[l], hz[l]};
+    h.m_roll = {hmx[l], hmy[l], hmz[l]};
+    h.is_sliding = hs[l];
+    h.e_spring = he[l];
+    ws.force[k] = {fx[l], fy[l], fz[l]};
+    ws.torque_i[k] = {tix[l], tiy[l], tiz[l]};
+    ws.torque_j[k] = {tjx[l], tjy[l], tjz[l]};
+    cs.delta[k] = del[l];
+    cs.F_normal[k] = Fn[l];
+    cs.F_t[k] = Ft[l];
+    cs.is_active[k] = del[l] > 0.0 || Fn[l] != 0.0;
+    e.power += pw[l];
+    e.released += rel[l];
+    worst.see(del[l] / std::min(Ri[l], Rj[l]), k);
+  }
+}
+
+// The same code compiled for wider vectors, chosen at run time from what the CPU has (x86-64
+// with GCC or Clang, when the build itself does not target AVX2 already). Without FMA: the
+// rounding of every operation stays that of the baseline build, so the results do not depend on
+// the CPU either.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__)
+#define SG_PAIR_BATCH_DISPATCH 1
+enum class VectorLevel { baseline, avx2, avx512 };
+inline VectorLevel vector_level() {
+  static const VectorLevel level = __builtin_cpu_supports("avx512f") ? VectorLevel::avx512
+                                   : __builtin_cpu_supports("avx2")  ? VectorLevel::avx2
+                                                                     : VectorLevel::baseline;
+  return level;
+}
+template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+[[gnu::target("avx512f,prefer-vector-width=512")]] void pair_batch_avx512(
+    const Model& model, State& state, Workspace& ws, const int* ks, int n, bool springs_move,
+    const contact::PairParams& pp, EnergyTerms& e, WorstOverlap& worst) {
+  pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
+                                                   worst);
+}
+template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+[[gnu::target("avx2")]] void pair_batch_avx2(const Model& model, State& state, Workspace& ws,
+                                             const int* ks, int n, bool springs_move,
+                                             const contact::PairParams& pp, EnergyTerms& e,
+                                             WorstOverlap& worst) {
+  pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
+                                                   worst);
+}
+#endif
+
+template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+void pair_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
+                bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
+                WorstOverlap& worst) {
+#ifdef SG_PAIR_BATCH_DISPATCH
+  switch (vector_level()) {
+    case VectorLevel::avx512:
+      return pair_batch_avx512<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n,
+                                                               springs_move, pp, e, worst);
+    case VectorLevel::avx2:
+      return pair_batch_avx2<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n,
+                                                             springs_move, pp, e, worst);
+    case VectorLevel::baseline:
+      break;
+  }
+#endif
+  pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
+                                                   worst);
+}
+
+}  // namespace sg
