@@ -34,13 +34,33 @@ struct WorstOverlap {
   }
 };
 
+// The forces and torques on the particles of one block [i0, i1) (workspace.hpp: kParticleBlock),
+// summed as the contacts are evaluated. A contact's share for a partner in a later block is left
+// in the workspace for the gather pass.
+struct BlockSums {
+  int i0 = 0, i1 = 0;
+  Vec3 f[kParticleBlock], t[kParticleBlock];
+  void add(Workspace& ws, int k, int i, int j, Vec3 force, Vec3 torque_i, Vec3 torque_j) {
+    f[i - i0] += force;
+    t[i - i0] += torque_i;
+    if (j < 0) return;
+    if (j < i1) {
+      f[j - i0] -= force;
+      t[j - i0] += torque_j;
+    } else {
+      ws.force[k] = force;
+      ws.torque_j[k] = torque_j;
+    }
+  }
+};
+
 // Contacts ks[0 .. n) (1 <= n <= kLanes): particle pairs i < j of material pair pp, whose adhesion
 // g is the pair's constant one (not the centrifuge's local g).
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, Workspace& ws,
                                              const int* ks, int n, bool springs_move,
                                              const contact::PairParams& pp, EnergyTerms& e,
-                                             WorstOverlap& worst) {
+                                             WorstOverlap& worst, BlockSums& sums) {
   constexpr int W = kLanes;
   const Particles& p = state.particles;
   Contacts& cs = state.contacts;
@@ -133,13 +153,15 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
     h.m_roll = {hmx[l], hmy[l], hmz[l]};
     h.is_sliding = hs[l];
     h.e_spring = he[l];
-    ws.force[k] = {fx[l], fy[l], fz[l]};
-    ws.torque_i[k] = {tix[l], tiy[l], tiz[l]};
-    ws.torque_j[k] = {tjx[l], tjy[l], tjz[l]};
     cs.delta[k] = del[l];
     cs.F_normal[k] = Fn[l];
     cs.F_t[k] = Ft[l];
-    cs.is_active[k] = del[l] > 0.0 || Fn[l] != 0.0;
+    const bool active = del[l] > 0.0 || Fn[l] != 0.0;
+    cs.is_active[k] = active;
+    // inactive contacts carry no force
+    if (active)
+      sums.add(ws, k, cs.i[k], cs.j[k], {fx[l], fy[l], fz[l]}, {tix[l], tiy[l], tiz[l]},
+               {tjx[l], tjy[l], tjz[l]});
     e.power += pw[l];
     e.released += rel[l];
     worst.see(del[l] / std::min(Ri[l], Rj[l]), k);
@@ -162,38 +184,38 @@ inline VectorLevel vector_level() {
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 [[gnu::target("avx512f,prefer-vector-width=512")]] void pair_batch_avx512(
     const Model& model, State& state, Workspace& ws, const int* ks, int n, bool springs_move,
-    const contact::PairParams& pp, EnergyTerms& e, WorstOverlap& worst) {
+    const contact::PairParams& pp, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
   pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
-                                                   worst);
+                                                   worst, sums);
 }
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 [[gnu::target("avx2")]] void pair_batch_avx2(const Model& model, State& state, Workspace& ws,
                                              const int* ks, int n, bool springs_move,
                                              const contact::PairParams& pp, EnergyTerms& e,
-                                             WorstOverlap& worst) {
+                                             WorstOverlap& worst, BlockSums& sums) {
   pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
-                                                   worst);
+                                                   worst, sums);
 }
 #endif
 
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 void pair_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
                 bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
-                WorstOverlap& worst) {
+                WorstOverlap& worst, BlockSums& sums) {
 #ifdef SG_PAIR_BATCH_DISPATCH
   switch (vector_level()) {
     case VectorLevel::avx512:
       return pair_batch_avx512<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n,
-                                                               springs_move, pp, e, worst);
+                                                               springs_move, pp, e, worst, sums);
     case VectorLevel::avx2:
       return pair_batch_avx2<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n,
-                                                             springs_move, pp, e, worst);
+                                                             springs_move, pp, e, worst, sums);
     case VectorLevel::baseline:
       break;
   }
 #endif
   pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
-                                                   worst);
+                                                   worst, sums);
 }
 
 }  // namespace sg

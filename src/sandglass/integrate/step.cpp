@@ -329,11 +329,11 @@ OverlapReport report(const State& state, Worst w) {
   throw RunError(os.str());
 }
 
-// Pass 1 visits the particles in blocks of this many, a block on one thread: each particle's own
-// contacts (those with contacts.i == it, contiguous in the list), their force and torque summed in
-// list order, and the energy terms summed per block (account_energy adds the blocks in order).
-// Blocks do not depend on the thread count, so neither do the sums.
-constexpr int kParticleBlock = 64;
+// Pass 1 visits the particles in blocks of kParticleBlock (state/workspace.hpp), a block on one
+// thread: each particle's own contacts (those with contacts.i == it, contiguous in the list),
+// their force and torque summed on the block's particles as they are evaluated, and the energy
+// terms summed per block (account_energy adds the blocks in order). The blocks, and the order in
+// which a block is visited, do not depend on the thread count, so neither do the sums.
 
 // The batch of pair contacts that pass 1 collects (integrate/pair_batch.hpp).
 struct Batch {
@@ -344,10 +344,10 @@ struct Batch {
 
 template <bool kPeriodic>
 void run_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool springs_move,
-               EnergyTerms& e, WorstOverlap& worst) {
+               EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
   if (b.n == 0) return;
   contact::with_models(*b.pp, [&]<contact::RollingModel R, contact::AdhesionModel A>() {
-    pair_batch<kPeriodic, R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst);
+    pair_batch<kPeriodic, R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst, sums);
   });
   b.n = 0;
 }
@@ -374,10 +374,24 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
   {
     WorstOverlap t_worst;
     Batch batch;
+    BlockSums sums;
 #pragma omp for schedule(static) reduction(+ : n_truncated)
     for (int b = 0; b < n_blocks; ++b) {
       EnergyTerms e;
       const int i0 = b * kParticleBlock, i1 = std::min(n, (b + 1) * kParticleBlock);
+      sums.i0 = i0;
+      sums.i1 = i1;
+      for (int i = i0; i < i1; ++i) {
+        Vec3 f = p.mass[i] * g_lab;
+        if (model.has_frame) {
+          // the frame's work: everything beyond the constant model.gravity of the potential energy
+          const Vec3 a = frame_acceleration(model, state.time, p.x[i], ws.v_eval[i]);
+          ws.power_body[i] = p.mass[i] * dot(g_lab - model.gravity + a, ws.v_eval[i]);
+          f += p.mass[i] * a;
+        }
+        sums.f[i - i0] = f;
+        sums.t[i - i0] = Vec3{};
+      }
       // the contacts: pairs in reach go to the batch, the others are evaluated here
       for (int k = ws.i_start[i0]; k < ws.i_start[i1]; ++k) {
         const int i = cs.i[k], j = cs.j[k];
@@ -403,7 +417,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           }
           if (!pp.g_adh_local) {
             if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
-              run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst);
+              run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
             batch.pp = &pp;
             batch.k[batch.n++] = k;
             continue;
@@ -430,36 +444,25 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
           delta = g.in.delta;
         }
+        // inactive candidates carry no force
+        if (cs.is_active[k])
+          sums.add(ws, k, i, j, ws.force[k], ws.torque_i[k], j >= 0 ? ws.torque_j[k] : Vec3{});
         const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
         t_worst.see(delta / r_min, k);
       }
-      run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst);
+      run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
       ws.energy_blocks[b] = e;
-      // each particle's own contacts summed in list order; inactive candidates carry no force
-      // (and may hold stale values): skipped
       for (int i = i0; i < i1; ++i) {
-        Vec3 f = p.mass[i] * g_lab;
-        if (model.has_frame) {
-          // the frame's work: everything beyond the constant model.gravity of the potential energy
-          const Vec3 a = frame_acceleration(model, state.time, p.x[i], ws.v_eval[i]);
-          ws.power_body[i] = p.mass[i] * dot(g_lab - model.gravity + a, ws.v_eval[i]);
-          f += p.mass[i] * a;
-        }
-        Vec3 t{};
-        for (int k = ws.i_start[i]; k < ws.i_start[i + 1]; ++k) {
-          if (!cs.is_active[k]) continue;
-          f += ws.force[k];
-          t += ws.torque_i[k];
-        }
-        p.f[i] = f;
-        p.torque[i] = t;
+        p.f[i] = sums.f[i - i0];
+        p.torque[i] = sums.t[i - i0];
       }
     }
 #pragma omp critical
     worst.see(t_worst.ratio, t_worst.k);
   }
 
-  // pass 2: per particle, the contacts where it is the partner, in list order
+  // pass 2: per particle, the contacts from earlier blocks where it is the partner, in list order
+  // (inactive candidates may hold stale values: skipped)
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     if (ws.j_start[q] == ws.j_start[q + 1]) continue;

@@ -182,9 +182,13 @@ void build_gather_index(const State& state, Workspace& ws) {
   const int n_c = static_cast<int>(c.size());
   ws.i_start.assign(n + 1, 0);
   ws.j_start.assign(n + 1, 0);
+  // (a pair within one block is summed in the force pass itself)
+  const auto across = [&](int k) {
+    return c.j[k] >= 0 && c.j[k] / kParticleBlock != c.i[k] / kParticleBlock;
+  };
   for (int k = 0; k < n_c; ++k) {
     ++ws.i_start[c.i[k] + 1];
-    if (c.j[k] >= 0) ++ws.j_start[c.j[k] + 1];
+    if (across(k)) ++ws.j_start[c.j[k] + 1];
   }
   for (int i = 0; i < n; ++i) {
     ws.i_start[i + 1] += ws.i_start[i];
@@ -193,7 +197,7 @@ void build_gather_index(const State& state, Workspace& ws) {
   ws.j_index.resize(ws.j_start[n]);
   std::vector<int> fill(ws.j_start.begin(), ws.j_start.end() - 1);
   for (int k = 0; k < n_c; ++k)
-    if (c.j[k] >= 0) ws.j_index[fill[c.j[k]]++] = k;
+    if (across(k)) ws.j_index[fill[c.j[k]]++] = k;
 }
 
 void remove_keeping_list(State& state, Workspace& ws, const std::vector<char>& keep) {

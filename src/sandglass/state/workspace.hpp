@@ -37,13 +37,15 @@ struct Workspace {
   int64_t n_rebuilds = 0;
 
   // gather: contacts k with contacts.i[k] == p are [i_start[p], i_start[p+1]);
-  // contacts with contacts.j[k] == p are j_index[j_start[p] .. j_start[p+1])
+  // contacts with contacts.j[k] == p and contacts.i[k] in another block of kParticleBlock
+  // particles are j_index[j_start[p] .. j_start[p+1])
   std::vector<int> i_start, j_start, j_index;
 
-  // per-contact results of the force pass
-  std::vector<Vec3> force;     // on i
-  std::vector<Vec3> torque_i;  // on i
-  std::vector<Vec3> torque_j;  // on j (particle partners only)
+  // per-contact results of the force pass, kept where a later pass needs them: force on i for
+  // walls and for pairs across blocks, torque on i for walls, on j for pairs across blocks
+  std::vector<Vec3> force;
+  std::vector<Vec3> torque_i;
+  std::vector<Vec3> torque_j;
   // energy bookkeeping of the force pass (contact::ContactResult::power, released), summed per
   // block of particles (integrate/step.cpp: kParticleBlock)
   std::vector<EnergyTerms> energy_blocks;
@@ -63,4 +65,7 @@ struct Workspace {
 namespace sg {
 // Loops shorter than this run on one thread: an OpenMP region costs more than it saves there.
 inline constexpr int kMinParallel = 1024;
+// The force pass visits the particles in fixed blocks of this many, a block on one thread
+// (integrate/step.cpp); the gather index lists only the contacts between two blocks.
+inline constexpr int kParticleBlock = 256;
 }  // namespace sg
