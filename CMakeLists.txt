@@ -42,9 +42,11 @@ message(STATUS "sandglass: MPI for studies: ${SANDGLASS_MPI_FOUND}")
 # sqrt without the errno branch (the engine never reads errno): an inlined instruction.
 # -fno-trapping-math: no code relies on floating-point traps or exception flags, and it lets the
 # compiler execute both sides of a select (the contact law's batches vectorise,
-# integrate/pair_batch.hpp). Neither flag changes a computed value: no reassociation, no
-# contraction beyond the default, IEEE division and square root.
-add_compile_options(-fno-math-errno -fno-trapping-math)
+# integrate/pair_batch.hpp). -ffp-contract=off: no fused multiply-add, so a contact gives the
+# same bits in the scalar code and in a vector clone that has FMA (AVX-512), and a build for this
+# CPU (SANDGLASS_NATIVE) the same results as the portable one. None of the three changes a
+# computed value: no reassociation, IEEE division and square root.
+add_compile_options(-fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(SANDGLASS_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -169,8 +169,11 @@ TEST(Study, ConfirmationsValidationAndCentrifugeShareOneLastBatchWithCosts) {
   EXPECT_EQ(validation, 6);
   EXPECT_EQ(centrifuge, 1);
   // every confirmed level got its rate from the last batch
-  for (const LevelResult& L : r.levels)
-    if (L.calibrated) EXPECT_TRUE(std::isfinite(L.stages[0].rate)) << L.G;
+  for (const LevelResult& L : r.levels) {
+    if (L.calibrated) {
+      EXPECT_TRUE(std::isfinite(L.stages[0].rate)) << L.G;
+    }
+  }
   // the sweep, the calibration rounds, then the one last batch
   EXPECT_EQ(ex.batches.front().size(), 6u);
 }

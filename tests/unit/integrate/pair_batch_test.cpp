@@ -1,0 +1,223 @@
+// The vectorised pair batch (integrate/pair_batch.hpp) against the contact law evaluated one
+// contact at a time (contact::evaluate_contact, as the wall contacts use it), for every rolling and
+// adhesion model, batches of 1 to kLanes contacts (the padded lanes), touching contacts that stick
+// and slide, rolling springs below and at their cap, and gaps within the adhesion reach. The build
+// contracts no multiply-add (-ffp-contract=off), so every result must be bit-identical, whatever
+// vector width the CPU gives the batch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "sandglass/integrate/pair_batch.hpp"
+
+namespace sg {
+namespace {
+
+using contact::AdhesionModel;
+using contact::RollingModel;
+
+void expect_same(double got, double want, const char* what, int m) {
+  EXPECT_EQ(got, want) << what << " of pair " << m;
+}
+void expect_same(Vec3 got, Vec3 want, const char* what, int m) {
+  expect_same(got.x, want.x, what, m);
+  expect_same(got.y, want.y, what, m);
+  expect_same(got.z, want.z, what, m);
+}
+
+contact::PairParams params(RollingModel rolling, AdhesionModel adhesion) {
+  contact::PairParams p;
+  p.E_star = 1.1e7;
+  p.G_star = 4.2e6;
+  p.gamma_n = 0.29;
+  p.gamma_t = 0.29;
+  p.mu_s = 0.34;
+  p.mu_d = 0.30;
+  p.rolling = rolling;
+  p.mu_r = 0.13;
+  p.eta_r = 0.3;
+  p.adhesion = adhesion;
+  p.f_adh = 2.0;
+  p.delta_adh = 1e-8;
+  p.g_adh = 9.81;
+  p.a_adh = 3e-6;
+  p.b_adh = 1e-7;
+  p.m_ref_adh = 1e-5;
+  return p;
+}
+
+// What a batch saw: enough of each outcome for the comparison to mean something.
+struct Seen {
+  int gap = 0, sticking = 0, sliding = 0, rolling_capped = 0;
+};
+
+// n_pairs separate pairs (particles 2m and 2m + 1), each with its own contact m.
+template <RollingModel R, AdhesionModel A>
+Seen check_batches(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  const auto unit = [&] {
+    Vec3 d{u(rng), u(rng), u(rng)};
+    return (1.0 / norm(d)) * d;
+  };
+  const contact::PairParams pp = params(R, A);
+  Model model;
+  model.dt = 1e-6;
+  State s;
+  Workspace ws;
+  constexpr int kPairs = 3 * kLanes + 5;
+  for (int m = 0; m < kPairs; ++m) {
+    const double Ri = 0.5e-3 + 1e-3 * u01(rng), Rj = 0.5e-3 + 1e-3 * u01(rng);
+    // one in five a gap within the adhesion reach, the others touching by up to 1 % of R
+    const double delta = m % 5 == 0 ? -pp.delta_adh * u01(rng) : 1e-2 * std::min(Ri, Rj) * u01(rng);
+    const Vec3 n = unit(), o{1e-2 * m, 0, 0};
+    // relative speeds from 0.1 mm/s (the dashpots well below the friction cap) to 0.1 m/s
+    const double v = std::pow(10.0, -4.0 + 3.0 * u01(rng)), w = v / 1e-3;
+    s.particles.add(0, Ri, 3827.0, o, v * unit(), w * unit());
+    s.particles.add(0, Rj, 3827.0, o - (Ri + Rj - delta) * n, v * unit(), w * unit());
+  }
+  const int n_p = static_cast<int>(s.particles.size());
+  ws.v_eval.resize(n_p);
+  ws.w_eval.resize(n_p);
+  for (int q = 0; q < n_p; ++q) {
+    ws.v_eval[q] = s.particles.v[q] + Vec3{1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng)};
+    ws.w_eval[q] = s.particles.w[q] + Vec3{1e-2 * u(rng), 1e-2 * u(rng), 1e-2 * u(rng)};
+  }
+  s.contacts.resize(kPairs);
+  for (int m = 0; m < kPairs; ++m) {
+    s.contacts.i[m] = 2 * m;
+    s.contacts.j[m] = 2 * m + 1;
+    s.contacts.mesh_set[m] = -1;
+    contact::ContactHistory& h = s.contacts.history[m];
+    // elongations and rolling torques from far below to far above what the caps allow
+    h.xi = (1e-7 * std::pow(10.0, 2.0 * u01(rng))) * unit();
+    h.m_roll = (1e-8 * std::pow(10.0, 2.5 * u01(rng))) * unit();
+    h.is_sliding = m % 2;
+    h.e_spring = 1e-9 * u01(rng);
+  }
+  const std::vector<contact::ContactHistory> before = s.contacts.history;
+  ws.force.resize(kPairs);
+  ws.torque_i.resize(kPairs);
+  ws.torque_j.resize(kPairs);
+
+  // the batched pass: batches of 1, 2, ..., kLanes, 1, ... contacts
+  EnergyTerms e;
+  WorstOverlap worst;
+  BlockSums sums;
+  sums.i0 = 0;
+  sums.i1 = n_p;
+  for (int q = 0; q < n_p; ++q) sums.f[q] = sums.t[q] = Vec3{};
+  std::vector<int> ks(kPairs);
+  for (int m = 0; m < kPairs; ++m) ks[m] = m;
+  for (int at = 0, size = 1; at < kPairs; at += size, size = size % kLanes + 1) {
+    const int len = std::min(size, kPairs - at);
+    pair_batch<false, R, A>(model, s, ws, ks.data() + at, len, true, pp, e, worst, sums);
+  }
+
+  // one contact at a time, the geometry as integrate/step.cpp's pair_geometry builds it
+  Seen seen;
+  double power = 0.0, released = 0.0;
+  const Particles& p = s.particles;
+  for (int m = 0; m < kPairs; ++m) {
+    const int i = 2 * m, j = 2 * m + 1;
+    contact::ContactInput c;
+    c.dt = model.dt;
+    const Vec3 d = p.x[i] - p.x[j];
+    const double dist = norm(d);
+    c.n = (1.0 / dist) * d;
+    c.delta = p.radius[i] + p.radius[j] - dist;
+    c.R_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+    c.m_star = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    c.m_min = std::min(p.mass[i], p.mass[j]);
+    const double a = p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i];
+    const double b = p.inertia[j] + p.mass[j] * p.radius[j] * p.radius[j];
+    if (R == RollingModel::type_c) c.I_r = a * b / (a + b);
+    if (R == RollingModel::type_a) c.I_s = p.inertia[i] * p.inertia[j] / (p.inertia[i] + p.inertia[j]);
+    const double r_i = p.radius[i] - 0.5 * c.delta, r_j = p.radius[j] - 0.5 * c.delta;
+    c.v = ws.v_eval[i] - ws.v_eval[j] - r_i * cross(ws.w_eval[i], c.n) -
+          r_j * cross(ws.w_eval[j], c.n);
+    c.w = ws.w_eval[i] - ws.w_eval[j];
+    c.v_step = p.v[i] - p.v[j] - r_i * cross(p.w[i], c.n) - r_j * cross(p.w[j], c.n);
+    c.w_step = p.w[i] - p.w[j];
+    c.g_adh = pp.g_adh;
+    contact::ContactHistory h = before[m];
+    const contact::ContactResult r = contact::evaluate_contact(pp, c, h);
+    power += r.power;
+    released += r.released;
+    const bool active = c.delta > 0.0 || r.F_normal != 0.0;
+
+    const contact::ContactHistory& got = s.contacts.history[m];
+    expect_same(got.xi, h.xi, "xi", m);
+    expect_same(got.m_roll, h.m_roll, "m_roll", m);
+    EXPECT_EQ(got.is_sliding, h.is_sliding) << m;
+    expect_same(got.e_spring, h.e_spring, "e_spring", m);
+    expect_same(s.contacts.delta[m], c.delta, "delta", m);
+    expect_same(s.contacts.F_normal[m], r.F_normal, "F_normal", m);
+    expect_same(s.contacts.F_t[m], norm(r.F_t), "F_t", m);
+    EXPECT_EQ(s.contacts.is_active[m] != 0, active) << m;
+    const Vec3 t_i = cross(-r_i * c.n, r.F_t) + r.torque_roll;
+    const Vec3 t_j = cross(r_j * c.n, -r.F_t) - r.torque_roll;
+    expect_same(sums.f[i], active ? r.force : Vec3{}, "force on i", m);
+    expect_same(sums.f[j], active ? -r.force : Vec3{}, "force on j", m);
+    expect_same(sums.t[i], active ? t_i : Vec3{}, "torque on i", m);
+    expect_same(sums.t[j], active ? t_j : Vec3{}, "torque on j", m);
+
+    if (c.delta <= 0.0) {
+      ++seen.gap;
+    } else {
+      ++(h.is_sliding ? seen.sliding : seen.sticking);
+      // the cap uses the repulsive force F_c = F_normal + the adhesion force
+      const double F_adh =
+          A == AdhesionModel::constant         ? pp.f_adh * pp.g_adh * c.m_min
+          : A == AdhesionModel::linear_gravity ? (pp.a_adh * (pp.g_adh / contact::kAdhesionG0) +
+                                                  pp.b_adh) * (c.m_min / pp.m_ref_adh)
+                                               : 0.0;
+      const double M_cap = pp.mu_r * c.R_star * (r.F_normal + F_adh);
+      if (R == RollingModel::type_c && norm(h.m_roll) >= M_cap * (1.0 - 1e-12)) ++seen.rolling_capped;
+    }
+  }
+  expect_same(e.power, power, "summed power", -1);
+  expect_same(e.released, released, "summed released energy", -1);
+  return seen;
+}
+
+template <RollingModel R, AdhesionModel A>
+void check_all_outcomes() {
+  Seen all;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    const Seen s = check_batches<R, A>(seed);
+    all.gap += s.gap;
+    all.sticking += s.sticking;
+    all.sliding += s.sliding;
+    all.rolling_capped += s.rolling_capped;
+  }
+  EXPECT_GT(all.gap, 10);
+  EXPECT_GT(all.sticking, 10);
+  EXPECT_GT(all.sliding, 10);
+  if (R == RollingModel::type_c) {
+    EXPECT_GT(all.rolling_capped, 5);
+  }
+}
+
+TEST(PairBatch, MatchesTheLawOneContactAtATimeTypeC) {
+  check_all_outcomes<RollingModel::type_c, AdhesionModel::none>();
+  check_all_outcomes<RollingModel::type_c, AdhesionModel::constant>();
+  check_all_outcomes<RollingModel::type_c, AdhesionModel::linear_gravity>();
+}
+
+TEST(PairBatch, MatchesTheLawOneContactAtATimeTypeA) {
+  check_all_outcomes<RollingModel::type_a, AdhesionModel::none>();
+  check_all_outcomes<RollingModel::type_a, AdhesionModel::constant>();
+  check_all_outcomes<RollingModel::type_a, AdhesionModel::linear_gravity>();
+}
+
+TEST(PairBatch, MatchesTheLawOneContactAtATimeNoRolling) {
+  check_all_outcomes<RollingModel::none, AdhesionModel::none>();
+  check_all_outcomes<RollingModel::none, AdhesionModel::constant>();
+  check_all_outcomes<RollingModel::none, AdhesionModel::linear_gravity>();
+}
+
+}  // namespace
+}  // namespace sg
