@@ -366,6 +366,8 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
   const Vec3 g_lab = lab_gravity(model, state.time);
   ws.power_body.resize(model.has_frame ? n : 0);
 
+  const bool one_material = model.n_materials() == 1;
+
   // pass 1: per block of particles, their own contacts; the partner's share is left in force and
   // torque_j for pass 2
   WorstOverlap worst;
@@ -395,8 +397,11 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
       // the contacts: pairs in reach go to the batch, the others are evaluated here
       for (int k = ws.i_start[i0]; k < ws.i_start[i1]; ++k) {
         const int i = cs.i[k], j = cs.j[k];
-        const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
-        const contact::PairParams& pp = model.pair(p.material[i], mj);
+        // (one material: one parameter set, no lookup)
+        const contact::PairParams& pp =
+            one_material ? model.pairs[0]
+                         : model.pair(p.material[i],
+                                      j >= 0 ? p.material[j] : model.walls[-(j + 1)].material);
         if (j >= 0) {
           // a candidate pair out of reach: no force, history reset (most candidates are these)
           const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;

@@ -67,5 +67,5 @@ namespace sg {
 inline constexpr int kMinParallel = 1024;
 // The force pass visits the particles in fixed blocks of this many, a block on one thread
 // (integrate/step.cpp); the gather index lists only the contacts between two blocks.
-inline constexpr int kParticleBlock = 256;
+inline constexpr int kParticleBlock = 512;
 }  // namespace sg
