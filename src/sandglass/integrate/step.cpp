@@ -377,6 +377,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
     WorstOverlap t_worst;
     Batch batch;
     BlockSums sums;
+    std::vector<int> to_batch, to_visit;
 #pragma omp for schedule(static) reduction(+ : n_truncated)
     for (int b = 0; b < n_blocks; ++b) {
       EnergyTerms e;
@@ -394,8 +395,32 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
         sums.f[i - i0] = f;
         sums.t[i - i0] = Vec3{};
       }
-      // the contacts: pairs in reach go to the batch, the others are evaluated here
-      for (int k = ws.i_start[i0]; k < ws.i_start[i1]; ++k) {
+      // the contacts, sorted without branches into the pairs in reach (to the batches), the others
+      // that need work (walls, pairs that just went out of reach, pairs under a local g), and the
+      // pairs out of reach that were already inactive (nothing to do: most candidates)
+      const int k0 = ws.i_start[i0], k1 = ws.i_start[i1];
+      to_batch.resize(k1 - k0);
+      to_visit.resize(k1 - k0);
+      int n_batch = 0, n_visit = 0;
+      for (int k = k0; k < k1; ++k) {
+        const int i = cs.i[k], j = cs.j[k];
+        bool batched = false, visit = true;
+        if (j >= 0) {
+          const contact::PairParams& pp = one_material ? model.pairs[0] : model.pair(p.material[i], p.material[j]);
+          const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
+          Vec3 d = p.x[i] - p.x[j];
+          if constexpr (kPeriodic) d = min_image(model.periodic, d);
+          const bool in_reach = !(norm2(d) > reach * reach);
+          batched = in_reach && !pp.g_adh_local;
+          visit = in_reach ? !batched : cs.is_active[k] != 0;
+        }
+        to_batch[n_batch] = k;
+        n_batch += batched;
+        to_visit[n_visit] = k;
+        n_visit += visit;
+      }
+      for (int q = 0; q < n_visit; ++q) {
+        const int k = to_visit[q];
         const int i = cs.i[k], j = cs.j[k];
         // (one material: one parameter set, no lookup)
         const contact::PairParams& pp =
@@ -403,28 +428,18 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
                          : model.pair(p.material[i],
                                       j >= 0 ? p.material[j] : model.walls[-(j + 1)].material);
         if (j >= 0) {
-          // a candidate pair out of reach: no force, history reset (most candidates are these)
+          // a pair out of reach (that was active, or it would not be here): no force, history reset
           const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
           Vec3 d = p.x[i] - p.x[j];
           if constexpr (kPeriodic) d = min_image(model.periodic, d);
           const double d2 = norm2(d);
           if (d2 > reach * reach) {
-            // an inactive candidate has no history (no spring energy) and no force already,
-            // and the sums skip it: nothing to write
-            if (!cs.is_active[k]) continue;
             e.released += cs.history[k].e_spring;
             cs.history[k] = contact::ContactHistory{};
             ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
             cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
             cs.F_normal[k] = cs.F_t[k] = 0.0;
             cs.is_active[k] = 0;
-            continue;
-          }
-          if (!pp.g_adh_local) {
-            if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
-              run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
-            batch.pp = &pp;
-            batch.k[batch.n++] = k;
             continue;
           }
         }
@@ -454,6 +469,16 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           sums.add(ws, k, i, j, ws.force[k], ws.torque_i[k], j >= 0 ? ws.torque_j[k] : Vec3{});
         const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
         t_worst.see(delta / r_min, k);
+      }
+      for (int q = 0; q < n_batch; ++q) {
+        const int k = to_batch[q];
+        const contact::PairParams& pp =
+            one_material ? model.pairs[0]
+                         : model.pair(p.material[cs.i[k]], p.material[cs.j[k]]);
+        if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
+          run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
+        batch.pp = &pp;
+        batch.k[batch.n++] = k;
       }
       run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
       ws.energy_blocks[b] = e;
