@@ -168,12 +168,133 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
   }
 }
 
+// Contacts ks[0 .. n) (1 <= n <= kLanes) of particles with plane walls (not meshes, not surfaces
+// of revolution) of material pair pp, whose adhesion g is the pair's constant one: the geometry of
+// integrate/step.cpp's wall_contact_geometry for a flat wall, in the same order of operations.
+template <contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, Workspace& ws,
+                                              const int* ks, int n, bool springs_move,
+                                              const contact::PairParams& pp, EnergyTerms& e,
+                                              WorstOverlap& worst, BlockSums& sums) {
+  constexpr int W = kLanes;
+  const Particles& p = state.particles;
+  Contacts& cs = state.contacts;
+  alignas(64) double x[3][W], pt[3][W], nv[3][W], R[W], m[W], I[W];
+  alignas(64) double ve[3][W], we[3][W], vs[3][W], wsp[3][W];
+  alignas(64) double tv[3][W], tw[3][W], tp[3][W], mv[3][W], mw[3][W], mp[3][W];
+  alignas(64) double hxi[3][W], hm[3][W], he[W];
+  alignas(64) int hs[W];
+  const auto put = [](double (&a)[3][W], int l, Vec3 v) { a[0][l] = v.x, a[1][l] = v.y, a[2][l] = v.z; };
+  const auto get = [](const double (&a)[3][W], int l) { return Vec3{a[0][l], a[1][l], a[2][l]}; };
+  for (int l = 0; l < W; ++l) {
+    const int k = ks[l < n ? l : n - 1];
+    const int i = cs.i[k], w = -(cs.j[k] + 1);
+    const WallFrame& now = ws.walls_now[w];
+    const motion::Twist& mid = ws.walls_mid[w].twist;
+    put(x, l, p.x[i]), put(pt, l, now.point), put(nv, l, now.normal);
+    R[l] = p.radius[i], m[l] = p.mass[i], I[l] = p.inertia[i];
+    put(ve, l, ws.v_eval[i]), put(we, l, ws.w_eval[i]);
+    put(vs, l, springs_move ? p.v[i] : Vec3{}), put(wsp, l, springs_move ? p.w[i] : Vec3{});
+    put(tv, l, now.twist.velocity), put(tw, l, now.twist.omega), put(tp, l, now.twist.pivot);
+    put(mv, l, mid.velocity), put(mw, l, mid.omega), put(mp, l, mid.pivot);
+    const contact::ContactHistory& h = cs.history[k];
+    put(hxi, l, h.xi), put(hm, l, h.m_roll);
+    he[l] = h.e_spring;
+    hs[l] = h.is_sliding;
+  }
+  alignas(64) double f[3][W], ti[3][W], del[W], Fn[W], Ft[W], pw[W], pe[W], rel[W];
+  const double dt = model.dt;
+  const double moves = springs_move ? 1.0 : 0.0;
+#pragma GCC ivdep
+  for (int l = 0; l < W; ++l) {
+    const Vec3 n_w = get(nv, l), xi_ = get(x, l);
+    contact::ContactInput c;
+    c.dt = dt;
+    c.n = n_w;
+    c.delta = R[l] - dot(xi_ - get(pt, l), n_w);
+    c.R_star = R[l];  // wall_R_star of a flat wall
+    c.R_roll = R[l];
+    c.m_star = m[l];
+    c.m_min = m[l];
+    if constexpr (kRolling == contact::RollingModel::type_c) c.I_r = I[l] + m[l] * R[l] * R[l];
+    if constexpr (kRolling == contact::RollingModel::type_a) c.I_s = I[l];
+    const double r_i = R[l] - 0.5 * c.delta;
+    const Vec3 x_c = xi_ - r_i * n_w;
+    const Vec3 omega_now = get(tw, l);
+    const Vec3 v_wall = get(tv, l) + cross(omega_now, x_c - get(tp, l));
+    c.v = get(ve, l) - v_wall - r_i * cross(get(we, l), n_w);
+    c.w = get(we, l) - omega_now;
+    const Vec3 v_mid = get(vs, l), omega_mid = get(mw, l);
+    const Vec3 x_mid = x_c - (0.5 * dt) * v_mid;
+    const Vec3 v_step =
+        v_mid - (get(mv, l) + cross(omega_mid, x_mid - get(mp, l))) - r_i * cross(get(wsp, l), n_w);
+    // (a select on springs_move would not vectorise; without it the springs stand still)
+    c.v_step = moves * v_step;
+    c.w_step = moves * (get(wsp, l) - omega_mid);
+    c.g_adh = pp.g_adh;
+    contact::ContactHistory h;
+    h.xi = get(hxi, l);
+    h.m_roll = get(hm, l);
+    h.is_sliding = hs[l];
+    h.e_spring = he[l];
+    const contact::ContactResult r = contact::evaluate_contact_as<kRolling, kAdhesion>(pp, c, h);
+    put(hxi, l, h.xi), put(hm, l, h.m_roll);
+    he[l] = h.e_spring;
+    hs[l] = h.is_sliding;
+    put(f, l, r.force);
+    put(ti, l, cross(-r_i * c.n, r.F_t) + r.torque_roll);
+    del[l] = c.delta;
+    Fn[l] = r.F_normal;
+    Ft[l] = norm(r.F_t);
+    pw[l] = r.power;
+    pe[l] = dot(r.force, v_wall) + dot(r.torque_roll, omega_now);
+    rel[l] = r.released;
+  }
+  for (int l = 0; l < n; ++l) {
+    const int k = ks[l];
+    contact::ContactHistory& h = cs.history[k];
+    h.xi = get(hxi, l);
+    h.m_roll = get(hm, l);
+    h.is_sliding = hs[l];
+    h.e_spring = he[l];
+    ws.force[k] = get(f, l);
+    ws.torque_i[k] = get(ti, l);
+    ws.torque_j[k] = Vec3{};
+    cs.delta[k] = del[l];
+    cs.F_normal[k] = Fn[l];
+    cs.F_t[k] = Ft[l];
+    const bool active = del[l] > 0.0 || Fn[l] != 0.0;
+    cs.is_active[k] = active;
+    if (active) sums.add(ws, k, cs.i[k], cs.j[k], ws.force[k], ws.torque_i[k], Vec3{});
+    e.power += pw[l];
+    e.power_ext += pe[l];
+    e.released += rel[l];
+    worst.see(del[l] / R[l], k);
+  }
+}
+
+// The batch kernels, for dispatch: Kernel::run(args...) is one of the *_lanes functions.
+template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+struct PairKernel {
+  template <class... Args>
+  SG_FORCE_INLINE static void run(Args&&... a) {
+    pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(a...);
+  }
+};
+template <contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+struct PlaneKernel {
+  template <class... Args>
+  SG_FORCE_INLINE static void run(Args&&... a) {
+    plane_batch_lanes<kRolling, kAdhesion>(a...);
+  }
+};
+
 // The same code compiled for wider vectors, chosen at run time from what the CPU has (x86-64
-// with GCC or Clang, when the build itself does not target AVX2 already). Without FMA: the
-// rounding of every operation stays that of the baseline build, so the results do not depend on
-// the CPU either.
+// with GCC or Clang, when the build itself does not target AVX2 already). No multiply-add is
+// contracted (-ffp-contract=off), so the rounding of every operation stays that of the baseline
+// build and the results do not depend on the CPU.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__)
-#define SG_PAIR_BATCH_DISPATCH 1
+#define SG_BATCH_DISPATCH 1
 enum class VectorLevel { baseline, avx2, avx512 };
 inline VectorLevel vector_level() {
   static const VectorLevel level = __builtin_cpu_supports("avx512f") ? VectorLevel::avx512
@@ -181,41 +302,45 @@ inline VectorLevel vector_level() {
                                                                      : VectorLevel::baseline;
   return level;
 }
-template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
-[[gnu::target("avx512f,prefer-vector-width=512")]] void pair_batch_avx512(
-    const Model& model, State& state, Workspace& ws, const int* ks, int n, bool springs_move,
-    const contact::PairParams& pp, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
-  pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
-                                                   worst, sums);
+template <class Kernel, class... Args>
+[[gnu::target("avx512f,prefer-vector-width=512")]] void run_avx512(Args&&... a) {
+  Kernel::run(a...);
 }
-template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
-[[gnu::target("avx2")]] void pair_batch_avx2(const Model& model, State& state, Workspace& ws,
-                                             const int* ks, int n, bool springs_move,
-                                             const contact::PairParams& pp, EnergyTerms& e,
-                                             WorstOverlap& worst, BlockSums& sums) {
-  pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
-                                                   worst, sums);
+template <class Kernel, class... Args>
+[[gnu::target("avx2")]] void run_avx2(Args&&... a) {
+  Kernel::run(a...);
 }
 #endif
+
+template <class Kernel, class... Args>
+void run_kernel(Args&&... a) {
+#ifdef SG_BATCH_DISPATCH
+  switch (vector_level()) {
+    case VectorLevel::avx512:
+      return run_avx512<Kernel>(a...);
+    case VectorLevel::avx2:
+      return run_avx2<Kernel>(a...);
+    case VectorLevel::baseline:
+      break;
+  }
+#endif
+  Kernel::run(a...);
+}
 
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 void pair_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
                 bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
                 WorstOverlap& worst, BlockSums& sums) {
-#ifdef SG_PAIR_BATCH_DISPATCH
-  switch (vector_level()) {
-    case VectorLevel::avx512:
-      return pair_batch_avx512<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n,
-                                                               springs_move, pp, e, worst, sums);
-    case VectorLevel::avx2:
-      return pair_batch_avx2<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n,
-                                                             springs_move, pp, e, worst, sums);
-    case VectorLevel::baseline:
-      break;
-  }
-#endif
-  pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(model, state, ws, ks, n, springs_move, pp, e,
-                                                   worst, sums);
+  run_kernel<PairKernel<kPeriodic, kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move,
+                                                         pp, e, worst, sums);
+}
+
+template <contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
+void plane_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
+                 bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
+                 WorstOverlap& worst, BlockSums& sums) {
+  run_kernel<PlaneKernel<kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp, e,
+                                               worst, sums);
 }
 
 }  // namespace sg

@@ -352,6 +352,15 @@ void run_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool s
   b.n = 0;
 }
 
+void run_plane_batch(const Model& model, State& state, Workspace& ws, Batch& b,
+                     bool springs_move, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
+  if (b.n == 0) return;
+  contact::with_models(*b.pp, [&]<contact::RollingModel R, contact::AdhesionModel A>() {
+    plane_batch<R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst, sums);
+  });
+  b.n = 0;
+}
+
 template <bool kPeriodic>
 Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool springs_move) {
   Particles& p = state.particles;
@@ -377,7 +386,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
     WorstOverlap t_worst;
     Batch batch;
     BlockSums sums;
-    std::vector<int> to_batch, to_visit;
+    std::vector<int> to_batch, to_visit, to_plane;
 #pragma omp for schedule(static) reduction(+ : n_truncated)
     for (int b = 0; b < n_blocks; ++b) {
       EnergyTerms e;
@@ -401,11 +410,18 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
       const int k0 = ws.i_start[i0], k1 = ws.i_start[i1];
       to_batch.resize(k1 - k0);
       to_visit.resize(k1 - k0);
-      int n_batch = 0, n_visit = 0;
+      to_plane.resize(k1 - k0);
+      int n_batch = 0, n_visit = 0, n_plane = 0;
       for (int k = k0; k < k1; ++k) {
         const int i = cs.i[k], j = cs.j[k];
-        bool batched = false, visit = true;
-        if (j >= 0) {
+        bool batched = false, planar = false, visit = true;
+        if (j < 0) {
+          const Wall& wall = model.walls[-(j + 1)];
+          const contact::PairParams& pp =
+              one_material ? model.pairs[0] : model.pair(p.material[i], wall.material);
+          planar = wall.mesh < 0 && !wall.is_frustum && !pp.g_adh_local;
+          visit = !planar;
+        } else {
           const contact::PairParams& pp = one_material ? model.pairs[0] : model.pair(p.material[i], p.material[j]);
           const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
           Vec3 d = p.x[i] - p.x[j];
@@ -416,6 +432,8 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
         }
         to_batch[n_batch] = k;
         n_batch += batched;
+        to_plane[n_plane] = k;
+        n_plane += planar;
         to_visit[n_visit] = k;
         n_visit += visit;
       }
@@ -481,6 +499,17 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
         batch.k[batch.n++] = k;
       }
       run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
+      for (int q = 0; q < n_plane; ++q) {
+        const int k = to_plane[q];
+        const contact::PairParams& pp =
+            one_material ? model.pairs[0]
+                         : model.pair(p.material[cs.i[k]], model.walls[-(cs.j[k] + 1)].material);
+        if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
+          run_plane_batch(model, state, ws, batch, springs_move, e, t_worst, sums);
+        batch.pp = &pp;
+        batch.k[batch.n++] = k;
+      }
+      run_plane_batch(model, state, ws, batch, springs_move, e, t_worst, sums);
       ws.energy_blocks[b] = e;
       for (int i = i0; i < i1; ++i) {
         p.f[i] = sums.f[i - i0];

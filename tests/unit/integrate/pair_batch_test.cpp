@@ -1,4 +1,4 @@
-// The vectorised pair batch (integrate/pair_batch.hpp) against the contact law evaluated one
+// The vectorised pair and plane-wall batches (integrate/pair_batch.hpp) against the contact law evaluated one
 // contact at a time (contact::evaluate_contact, as the wall contacts use it), for every rolling and
 // adhesion model, batches of 1 to kLanes contacts (the padded lanes), touching contacts that stick
 // and slide, rolling springs below and at their cap, and gaps within the adhesion reach. The build
@@ -183,6 +183,135 @@ Seen check_batches(uint64_t seed) {
   return seen;
 }
 
+// The same for plane walls (plane_batch): particles against three walls that translate and turn
+// (their twist now and at mid-step differ), the reference geometry as integrate/step.cpp's
+// wall_contact_geometry builds it for a flat wall.
+template <RollingModel R, AdhesionModel A>
+Seen check_plane_batches(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  const auto unit = [&] {
+    Vec3 d{u(rng), u(rng), u(rng)};
+    return (1.0 / norm(d)) * d;
+  };
+  const contact::PairParams pp = params(R, A);
+  Model model;
+  model.dt = 1e-6;
+  State s;
+  Workspace ws;
+  constexpr int kWalls = 3, kContacts = 3 * kLanes + 5;
+  for (int w = 0; w < kWalls; ++w) {
+    WallFrame now, mid;
+    now.point = mid.point = Vec3{1e-2 * u(rng), 1e-2 * u(rng), 1e-2 * u(rng)};
+    now.normal = mid.normal = unit();
+    now.twist = {1e-2 * unit(), 0.5 * unit(), now.point + 1e-2 * unit()};
+    mid.twist = {now.twist.velocity + 1e-4 * unit(), now.twist.omega + 1e-3 * unit(),
+                 now.twist.pivot};
+    ws.walls_now.push_back(now);
+    ws.walls_mid.push_back(mid);
+  }
+  s.contacts.resize(kContacts);
+  for (int m = 0; m < kContacts; ++m) {
+    const int w = m % kWalls;
+    const WallFrame& f = ws.walls_now[w];
+    const double Ri = 0.5e-3 + 1e-3 * u01(rng);
+    const double delta = m % 5 == 0 ? -pp.delta_adh * u01(rng) : 1e-2 * Ri * u01(rng);
+    // somewhere on the wall, its centre at Ri - delta from the plane
+    const Vec3 t = tangential(unit(), f.normal);
+    const double v = std::pow(10.0, -4.0 + 3.0 * u01(rng));
+    s.particles.add(0, Ri, 3827.0, f.point + 5e-3 * t + (Ri - delta) * f.normal, v * unit(),
+                    (v / 1e-3) * unit());
+    s.contacts.i[m] = m;
+    s.contacts.j[m] = -(w + 1);
+    s.contacts.mesh_set[m] = -1;
+    contact::ContactHistory& h = s.contacts.history[m];
+    h.xi = (1e-7 * std::pow(10.0, 2.0 * u01(rng))) * unit();
+    h.m_roll = (1e-8 * std::pow(10.0, 2.5 * u01(rng))) * unit();
+    h.is_sliding = m % 2;
+    h.e_spring = 1e-9 * u01(rng);
+  }
+  const int n_p = static_cast<int>(s.particles.size());
+  ws.v_eval.resize(n_p);
+  ws.w_eval.resize(n_p);
+  for (int q = 0; q < n_p; ++q) {
+    ws.v_eval[q] = s.particles.v[q] + Vec3{1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng)};
+    ws.w_eval[q] = s.particles.w[q] + Vec3{1e-2 * u(rng), 1e-2 * u(rng), 1e-2 * u(rng)};
+  }
+  const std::vector<contact::ContactHistory> before = s.contacts.history;
+  ws.force.resize(kContacts);
+  ws.torque_i.resize(kContacts);
+  ws.torque_j.resize(kContacts);
+  EnergyTerms e;
+  WorstOverlap worst;
+  BlockSums sums;
+  sums.i0 = 0;
+  sums.i1 = n_p;
+  for (int q = 0; q < n_p; ++q) sums.f[q] = sums.t[q] = Vec3{};
+  std::vector<int> ks(kContacts);
+  for (int m = 0; m < kContacts; ++m) ks[m] = m;
+  for (int at = 0, size = 1; at < kContacts; at += size, size = size % kLanes + 1) {
+    const int len = std::min(size, kContacts - at);
+    plane_batch<R, A>(model, s, ws, ks.data() + at, len, true, pp, e, worst, sums);
+  }
+
+  Seen seen;
+  double power = 0.0, power_ext = 0.0, released = 0.0;
+  const Particles& p = s.particles;
+  for (int m = 0; m < kContacts; ++m) {
+    const int i = m;
+    const WallFrame& now = ws.walls_now[m % kWalls];
+    const WallFrame& mid = ws.walls_mid[m % kWalls];
+    const double Ri = p.radius[i];
+    contact::ContactInput c;
+    c.dt = model.dt;
+    c.n = now.normal;
+    c.delta = Ri - dot(p.x[i] - now.point, now.normal);
+    c.R_star = Ri;
+    c.R_roll = Ri;
+    c.m_star = p.mass[i];
+    c.m_min = p.mass[i];
+    if (R == RollingModel::type_c) c.I_r = p.inertia[i] + p.mass[i] * Ri * Ri;
+    if (R == RollingModel::type_a) c.I_s = p.inertia[i];
+    const double r_i = Ri - 0.5 * c.delta;
+    const Vec3 x_c = p.x[i] - r_i * c.n;
+    const Vec3 v_wall = motion::velocity_of(now.twist, x_c);
+    c.v = ws.v_eval[i] - v_wall - r_i * cross(ws.w_eval[i], c.n);
+    c.w = ws.w_eval[i] - now.twist.omega;
+    const Vec3 x_mid = x_c - (0.5 * model.dt) * p.v[i];
+    c.v_step = p.v[i] - motion::velocity_of(mid.twist, x_mid) - r_i * cross(p.w[i], c.n);
+    c.w_step = p.w[i] - mid.twist.omega;
+    c.g_adh = pp.g_adh;
+    contact::ContactHistory h = before[m];
+    const contact::ContactResult r = contact::evaluate_contact(pp, c, h);
+    power += r.power;
+    power_ext += dot(r.force, v_wall) + dot(r.torque_roll, now.twist.omega);
+    released += r.released;
+    const bool active = c.delta > 0.0 || r.F_normal != 0.0;
+    const contact::ContactHistory& got = s.contacts.history[m];
+    expect_same(got.xi, h.xi, "xi", m);
+    expect_same(got.m_roll, h.m_roll, "m_roll", m);
+    EXPECT_EQ(got.is_sliding, h.is_sliding) << m;
+    expect_same(got.e_spring, h.e_spring, "e_spring", m);
+    expect_same(s.contacts.delta[m], c.delta, "delta", m);
+    expect_same(s.contacts.F_normal[m], r.F_normal, "F_normal", m);
+    expect_same(s.contacts.F_t[m], norm(r.F_t), "F_t", m);
+    EXPECT_EQ(s.contacts.is_active[m] != 0, active) << m;
+    // the wall's share stays in the workspace (wall loads, servos)
+    expect_same(ws.force[m], r.force, "force", m);
+    expect_same(ws.torque_i[m], cross(-r_i * c.n, r.F_t) + r.torque_roll, "torque", m);
+    expect_same(sums.f[i], active ? r.force : Vec3{}, "force on i", m);
+    if (c.delta <= 0.0) {
+      ++seen.gap;
+    } else {
+      ++(h.is_sliding ? seen.sliding : seen.sticking);
+    }
+  }
+  expect_same(e.power, power, "summed power", -1);
+  expect_same(e.power_ext, power_ext, "summed wall power", -1);
+  expect_same(e.released, released, "summed released energy", -1);
+  return seen;
+}
+
 template <RollingModel R, AdhesionModel A>
 void check_all_outcomes() {
   Seen all;
@@ -193,6 +322,16 @@ void check_all_outcomes() {
     all.sliding += s.sliding;
     all.rolling_capped += s.rolling_capped;
   }
+  Seen walls;
+  for (uint64_t seed = 11; seed <= 14; ++seed) {
+    const Seen s = check_plane_batches<R, A>(seed);
+    walls.gap += s.gap;
+    walls.sticking += s.sticking;
+    walls.sliding += s.sliding;
+  }
+  EXPECT_GT(walls.gap, 10);
+  EXPECT_GT(walls.sticking, 10);
+  EXPECT_GT(walls.sliding, 10);
   EXPECT_GT(all.gap, 10);
   EXPECT_GT(all.sticking, 10);
   EXPECT_GT(all.sliding, 10);
