@@ -34,12 +34,12 @@ struct WorstOverlap {
   }
 };
 
-// The forces and torques on the particles of one block [i0, i1) (workspace.hpp: kParticleBlock),
+// The forces and torques on the particles of one block [i0, i1) (workspace.hpp: particle_block),
 // summed as the contacts are evaluated. A contact's share for a partner in a later block is left
 // in the workspace for the gather pass.
 struct BlockSums {
   int i0 = 0, i1 = 0;
-  Vec3 f[kParticleBlock], t[kParticleBlock];
+  Vec3 f[kMaxParticleBlock], t[kMaxParticleBlock];
   void add(Workspace& ws, int k, int i, int j, Vec3 force, Vec3 torque_i, Vec3 torque_j) {
     f[i - i0] += force;
     t[i - i0] += torque_i;

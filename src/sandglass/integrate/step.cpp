@@ -329,7 +329,7 @@ OverlapReport report(const State& state, Worst w) {
   throw RunError(os.str());
 }
 
-// Pass 1 visits the particles in blocks of kParticleBlock (state/workspace.hpp), a block on one
+// Pass 1 visits the particles in blocks of ws.block (state/workspace.hpp), a block on one
 // thread: each particle's own contacts (those with contacts.i == it, contiguous in the list),
 // their force and torque summed on the block's particles as they are evaluated, and the energy
 // terms summed per block (account_energy adds the blocks in order). The blocks, and the order in
@@ -370,7 +370,8 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
   ws.force.resize(n_c);
   ws.torque_i.resize(n_c);
   ws.torque_j.resize(n_c);
-  const int n_blocks = (n + kParticleBlock - 1) / kParticleBlock;
+  const int B = ws.block;  // as the gather index was built for these n particles
+  const int n_blocks = (n + B - 1) / B;
   ws.energy_blocks.resize(n_blocks);
   const Vec3 g_lab = lab_gravity(model, state.time);
   ws.power_body.resize(model.has_frame ? n : 0);
@@ -390,7 +391,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
 #pragma omp for schedule(static) reduction(+ : n_truncated)
     for (int b = 0; b < n_blocks; ++b) {
       EnergyTerms e;
-      const int i0 = b * kParticleBlock, i1 = std::min(n, (b + 1) * kParticleBlock);
+      const int i0 = b * B, i1 = std::min(n, (b + 1) * B);
       sums.i0 = i0;
       sums.i1 = i1;
       for (int i = i0; i < i1; ++i) {

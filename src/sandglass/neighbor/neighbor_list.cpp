@@ -183,9 +183,9 @@ void build_gather_index(const State& state, Workspace& ws) {
   ws.i_start.assign(n + 1, 0);
   ws.j_start.assign(n + 1, 0);
   // (a pair within one block is summed in the force pass itself)
-  const auto across = [&](int k) {
-    return c.j[k] >= 0 && c.j[k] / kParticleBlock != c.i[k] / kParticleBlock;
-  };
+  ws.block = particle_block(n);
+  const int B = ws.block;
+  const auto across = [&](int k) { return c.j[k] >= 0 && c.j[k] / B != c.i[k] / B; };
   for (int k = 0; k < n_c; ++k) {
     ++ws.i_start[c.i[k] + 1];
     if (across(k)) ++ws.j_start[c.j[k] + 1];

@@ -10,6 +10,16 @@
 
 namespace sg {
 
+// The force pass visits the particles in fixed blocks, a block on one thread (integrate/step.cpp);
+// the gather index lists only the contacts between two blocks. For n particles the blocks hold
+// n / 8 particles (at least 8 blocks, for the threads to share), within 64 to 512: a function of
+// n alone, so the sums do not depend on the thread count.
+inline constexpr int kMaxParticleBlock = 512;
+inline int particle_block(int n) {
+  const int b = (n + 7) / 8;
+  return b < 64 ? 64 : b > kMaxParticleBlock ? kMaxParticleBlock : b;
+}
+
 // The energy terms of a force pass over some contacts.
 struct EnergyTerms {
   double power = 0.0;      // dissipative power (W)
@@ -37,9 +47,10 @@ struct Workspace {
   int64_t n_rebuilds = 0;
 
   // gather: contacts k with contacts.i[k] == p are [i_start[p], i_start[p+1]);
-  // contacts with contacts.j[k] == p and contacts.i[k] in another block of kParticleBlock
-  // particles are j_index[j_start[p] .. j_start[p+1])
+  // contacts with contacts.j[k] == p and contacts.i[k] in another block of `block` particles
+  // are j_index[j_start[p] .. j_start[p+1])
   std::vector<int> i_start, j_start, j_index;
+  int block = kMaxParticleBlock;  // particles per block of the gather index (particle_block)
 
   // per-contact results of the force pass, kept where a later pass needs them: force on i for
   // walls and for pairs across blocks, torque on i for walls, on j for pairs across blocks
@@ -65,7 +76,4 @@ struct Workspace {
 namespace sg {
 // Loops shorter than this run on one thread: an OpenMP region costs more than it saves there.
 inline constexpr int kMinParallel = 1024;
-// The force pass visits the particles in fixed blocks of this many, a block on one thread
-// (integrate/step.cpp); the gather index lists only the contacts between two blocks.
-inline constexpr int kParticleBlock = 512;
 }  // namespace sg

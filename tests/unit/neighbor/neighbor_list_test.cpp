@@ -52,7 +52,7 @@ std::vector<Pair> brute_force_pairs(const Model& model, const State& s) {
 
 // The gather index of the workspace matches the list: contacts of i are [i_start[i],
 // i_start[i+1]) and j_index lists exactly the contacts whose partner is j and whose i lies in
-// another block of kParticleBlock particles (a pair within one block is summed by the force pass
+// another block of particle_block(n) particles (a pair within one block is summed by the force pass
 // itself).
 void expect_gather_consistent(const State& s, const Workspace& ws) {
   const int n = static_cast<int>(s.particles.size());
@@ -62,7 +62,7 @@ void expect_gather_consistent(const State& s, const Workspace& ws) {
     for (int k = ws.i_start[q]; k < ws.i_start[q + 1]; ++k) ASSERT_EQ(s.contacts.i[k], q);
     std::vector<int> expected, got;
     for (size_t k = 0; k < s.contacts.size(); ++k)
-      if (s.contacts.j[k] == q && s.contacts.i[k] / kParticleBlock != q / kParticleBlock)
+      if (s.contacts.j[k] == q && s.contacts.i[k] / particle_block(n) != q / particle_block(n))
         expected.push_back(static_cast<int>(k));
     for (int t = ws.j_start[q]; t < ws.j_start[q + 1]; ++t) got.push_back(ws.j_index[t]);
     std::sort(got.begin(), got.end());
