@@ -53,6 +53,60 @@ struct Seen {
   int gap = 0, sticking = 0, sliding = 0, rolling_capped = 0;
 };
 
+// What the batches leave: the energy terms, the worst overlap, the sums on the particles.
+struct Batched {
+  EnergyTerms e;
+  WorstOverlap worst;
+  BlockSums sums;
+};
+
+// The inputs beside positions and velocities, the same for both kernels: predicted velocities
+// near v and w, and histories from far below to far above what the caps allow; the result arrays
+// sized. Returns the histories as they were.
+std::vector<contact::ContactHistory> randomise_inputs(State& s, Workspace& ws,
+                                                      std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  const auto unit = [&] {
+    Vec3 d{u(rng), u(rng), u(rng)};
+    return (1.0 / norm(d)) * d;
+  };
+  const int n_p = static_cast<int>(s.particles.size());
+  ws.v_eval.resize(n_p);
+  ws.w_eval.resize(n_p);
+  for (int q = 0; q < n_p; ++q) {
+    ws.v_eval[q] = s.particles.v[q] + Vec3{1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng)};
+    ws.w_eval[q] = s.particles.w[q] + Vec3{1e-2 * u(rng), 1e-2 * u(rng), 1e-2 * u(rng)};
+  }
+  const int n_c = static_cast<int>(s.contacts.size());
+  for (int m = 0; m < n_c; ++m) {
+    s.contacts.mesh_set[m] = -1;
+    contact::ContactHistory& h = s.contacts.history[m];
+    h.xi = (1e-7 * std::pow(10.0, 2.0 * u01(rng))) * unit();
+    h.m_roll = (1e-8 * std::pow(10.0, 2.5 * u01(rng))) * unit();
+    h.is_sliding = m % 2;
+    h.e_spring = 1e-9 * u01(rng);
+  }
+  ws.force.resize(n_c);
+  ws.torque_i.resize(n_c);
+  ws.torque_j.resize(n_c);
+  return s.contacts.history;
+}
+
+// Every contact of s through kernel(ks, n, e, worst, sums), in batches of 1, 2, ..., kLanes, 1, ...
+template <class Kernel>
+Batched run_in_batches(const State& s, Kernel&& kernel) {
+  Batched b;
+  b.sums.i0 = 0;
+  b.sums.i1 = static_cast<int>(s.particles.size());
+  for (int q = 0; q < b.sums.i1; ++q) b.sums.f[q] = b.sums.t[q] = Vec3{};
+  const int n_c = static_cast<int>(s.contacts.size());
+  std::vector<int> ks(n_c);
+  for (int m = 0; m < n_c; ++m) ks[m] = m;
+  for (int at = 0, size = 1; at < n_c; at += size, size = size % kLanes + 1)
+    kernel(ks.data() + at, std::min(size, n_c - at), b.e, b.worst, b.sums);
+  return b;
+}
+
 // n_pairs separate pairs (particles 2m and 2m + 1), each with its own contact m.
 template <RollingModel R, AdhesionModel A>
 Seen check_batches(uint64_t seed) {
@@ -78,43 +132,18 @@ Seen check_batches(uint64_t seed) {
     s.particles.add(0, Ri, 3827.0, o, v * unit(), w * unit());
     s.particles.add(0, Rj, 3827.0, o - (Ri + Rj - delta) * n, v * unit(), w * unit());
   }
-  const int n_p = static_cast<int>(s.particles.size());
-  ws.v_eval.resize(n_p);
-  ws.w_eval.resize(n_p);
-  for (int q = 0; q < n_p; ++q) {
-    ws.v_eval[q] = s.particles.v[q] + Vec3{1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng)};
-    ws.w_eval[q] = s.particles.w[q] + Vec3{1e-2 * u(rng), 1e-2 * u(rng), 1e-2 * u(rng)};
-  }
   s.contacts.resize(kPairs);
   for (int m = 0; m < kPairs; ++m) {
     s.contacts.i[m] = 2 * m;
     s.contacts.j[m] = 2 * m + 1;
-    s.contacts.mesh_set[m] = -1;
-    contact::ContactHistory& h = s.contacts.history[m];
-    // elongations and rolling torques from far below to far above what the caps allow
-    h.xi = (1e-7 * std::pow(10.0, 2.0 * u01(rng))) * unit();
-    h.m_roll = (1e-8 * std::pow(10.0, 2.5 * u01(rng))) * unit();
-    h.is_sliding = m % 2;
-    h.e_spring = 1e-9 * u01(rng);
   }
-  const std::vector<contact::ContactHistory> before = s.contacts.history;
-  ws.force.resize(kPairs);
-  ws.torque_i.resize(kPairs);
-  ws.torque_j.resize(kPairs);
-
-  // the batched pass: batches of 1, 2, ..., kLanes, 1, ... contacts
-  EnergyTerms e;
-  WorstOverlap worst;
-  BlockSums sums;
-  sums.i0 = 0;
-  sums.i1 = n_p;
-  for (int q = 0; q < n_p; ++q) sums.f[q] = sums.t[q] = Vec3{};
-  std::vector<int> ks(kPairs);
-  for (int m = 0; m < kPairs; ++m) ks[m] = m;
-  for (int at = 0, size = 1; at < kPairs; at += size, size = size % kLanes + 1) {
-    const int len = std::min(size, kPairs - at);
-    pair_batch<false, R, A>(model, s, ws, ks.data() + at, len, true, pp, e, worst, sums);
-  }
+  const std::vector<contact::ContactHistory> before = randomise_inputs(s, ws, rng);
+  const Batched batched = run_in_batches(s, [&](const int* ks, int n, EnergyTerms& e,
+                                          WorstOverlap& worst, BlockSums& sums) {
+    pair_batch<false, R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
+  });
+  const EnergyTerms& e = batched.e;
+  const BlockSums& sums = batched.sums;
 
   // one contact at a time, the geometry as integrate/step.cpp's pair_geometry builds it
   Seen seen;
@@ -223,36 +252,14 @@ Seen check_plane_batches(uint64_t seed) {
                     (v / 1e-3) * unit());
     s.contacts.i[m] = m;
     s.contacts.j[m] = -(w + 1);
-    s.contacts.mesh_set[m] = -1;
-    contact::ContactHistory& h = s.contacts.history[m];
-    h.xi = (1e-7 * std::pow(10.0, 2.0 * u01(rng))) * unit();
-    h.m_roll = (1e-8 * std::pow(10.0, 2.5 * u01(rng))) * unit();
-    h.is_sliding = m % 2;
-    h.e_spring = 1e-9 * u01(rng);
   }
-  const int n_p = static_cast<int>(s.particles.size());
-  ws.v_eval.resize(n_p);
-  ws.w_eval.resize(n_p);
-  for (int q = 0; q < n_p; ++q) {
-    ws.v_eval[q] = s.particles.v[q] + Vec3{1e-5 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng)};
-    ws.w_eval[q] = s.particles.w[q] + Vec3{1e-2 * u(rng), 1e-2 * u(rng), 1e-2 * u(rng)};
-  }
-  const std::vector<contact::ContactHistory> before = s.contacts.history;
-  ws.force.resize(kContacts);
-  ws.torque_i.resize(kContacts);
-  ws.torque_j.resize(kContacts);
-  EnergyTerms e;
-  WorstOverlap worst;
-  BlockSums sums;
-  sums.i0 = 0;
-  sums.i1 = n_p;
-  for (int q = 0; q < n_p; ++q) sums.f[q] = sums.t[q] = Vec3{};
-  std::vector<int> ks(kContacts);
-  for (int m = 0; m < kContacts; ++m) ks[m] = m;
-  for (int at = 0, size = 1; at < kContacts; at += size, size = size % kLanes + 1) {
-    const int len = std::min(size, kContacts - at);
-    plane_batch<R, A>(model, s, ws, ks.data() + at, len, true, pp, e, worst, sums);
-  }
+  const std::vector<contact::ContactHistory> before = randomise_inputs(s, ws, rng);
+  const Batched batched = run_in_batches(s, [&](const int* ks, int n, EnergyTerms& e,
+                                          WorstOverlap& worst, BlockSums& sums) {
+    plane_batch<R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
+  });
+  const EnergyTerms& e = batched.e;
+  const BlockSums& sums = batched.sums;
 
   Seen seen;
   double power = 0.0, power_ext = 0.0, released = 0.0;
