@@ -19,6 +19,15 @@ namespace sg {
 
 inline constexpr int kLanes = 8;
 
+// The lanes' loop: no dependence between iterations (each lane its own contact).
+#if defined(__clang__)
+#define SG_VECTORISE_LOOP _Pragma("clang loop vectorize(enable)")
+#elif defined(__GNUC__)
+#define SG_VECTORISE_LOOP _Pragma("GCC ivdep")
+#else
+#define SG_VECTORISE_LOOP
+#endif
+
 // The largest overlap / smaller radius seen by one thread, and its contact. Ties go to the lower
 // contact index, and NaN counts as the largest, so the result does not depend on the visiting order.
 struct WorstOverlap {
@@ -98,7 +107,7 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
   alignas(64) double fx[W], fy[W], fz[W], tix[W], tiy[W], tiz[W], tjx[W], tjy[W], tjz[W];
   alignas(64) double del[W], Fn[W], Ft[W], pw[W], rel[W];
   const double dt = model.dt;
-#pragma GCC ivdep
+SG_VECTORISE_LOOP
   for (int l = 0; l < W; ++l) {
     // the geometry of integrate/step.cpp's pair_geometry, in the same order of operations
     const Vec3 d{dx[l], dy[l], dz[l]};
@@ -205,7 +214,7 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
   alignas(64) double f[3][W], ti[3][W], del[W], Fn[W], Ft[W], pw[W], pe[W], rel[W];
   const double dt = model.dt;
   const double moves = springs_move ? 1.0 : 0.0;
-#pragma GCC ivdep
+SG_VECTORISE_LOOP
   for (int l = 0; l < W; ++l) {
     const Vec3 n_w = get(nv, l), xi_ = get(x, l);
     contact::ContactInput c;
@@ -295,6 +304,11 @@ struct PlaneKernel {
 // build and the results do not depend on the CPU.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__)
 #define SG_BATCH_DISPATCH 1
+#if defined(__clang__)
+#define SG_TARGET_AVX512 [[gnu::target("avx512f")]]
+#else
+#define SG_TARGET_AVX512 [[gnu::target("avx512f,prefer-vector-width=512")]]
+#endif
 enum class VectorLevel { baseline, avx2, avx512 };
 inline VectorLevel vector_level() {
   static const VectorLevel level = __builtin_cpu_supports("avx512f") ? VectorLevel::avx512
@@ -303,7 +317,7 @@ inline VectorLevel vector_level() {
   return level;
 }
 template <class Kernel, class... Args>
-[[gnu::target("avx512f,prefer-vector-width=512")]] void run_avx512(Args&&... a) {
+SG_TARGET_AVX512 void run_avx512(Args&&... a) {
   Kernel::run(a...);
 }
 template <class Kernel, class... Args>
