@@ -19,15 +19,16 @@ enum class AdhesionModel : int { none = 0, constant = 1, linear_gravity = 2 };
 inline constexpr double kAdhesionG0 = 9.80665;  // m/s^2, the G unit of linear_gravity
 
 // delta: overlap (m), negative for a gap. Returns the magnitude of the attraction (N).
-SG_FORCE_INLINE SG_HD inline double adhesion_constant(double f_adh, double g, double m_min, double delta_adh,
-                                      double delta) {
+SG_FORCE_INLINE SG_HD inline double adhesion_constant(double f_adh, double g, double m_min,
+                                                      double delta_adh, double delta) {
   return -delta <= delta_adh ? f_adh * g * m_min : 0.0;
 }
 
 // a, b (N); g local gravity (m/s^2); m_ref (kg), 0 for none.
-SG_FORCE_INLINE SG_HD inline double adhesion_linear_gravity(double a, double b, double m_ref, double g,
-                                            double m_min, double delta_adh, double delta) {
-  // (without branches: integrate/pair_batch.cpp vectorises the law; unused values may be inf)
+SG_FORCE_INLINE SG_HD inline double adhesion_linear_gravity(double a, double b, double m_ref,
+                                                            double g, double m_min,
+                                                            double delta_adh, double delta) {
+  // (without branches: integrate/pair_batch.hpp vectorises the law; unused values may be inf)
   const double F = a * (g / kAdhesionG0) + b;
   const double scaled = F * (m_min / m_ref);
   const double F_m = m_ref > 0.0 ? scaled : F;

@@ -77,7 +77,7 @@ struct ContactResult {
 
 // The law for a rolling model known at compile time. Written without branches (both the touching
 // and the gap outcome are computed, then one is selected), so that a loop over a batch of contacts
-// vectorises (integrate/pair_batch.cpp); the unused outcome may hold NaN or infinity.
+// vectorises (integrate/pair_batch.hpp); the unused outcome may hold NaN or infinity.
 template <RollingModel kRolling, AdhesionModel kAdhesion>
 SG_FORCE_INLINE SG_HD inline ContactResult evaluate_contact_as(const PairParams& p,
                                                                const ContactInput& c,
@@ -162,9 +162,8 @@ SG_HD inline decltype(auto) with_models(const PairParams& p, F&& f) {
 
 SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactInput& c,
                                             ContactHistory& h) {
-  return with_models(p, [&]<RollingModel R, AdhesionModel A>() {
-    return evaluate_contact_as<R, A>(p, c, h);
-  });
+  return with_models(
+      p, [&]<RollingModel R, AdhesionModel A>() { return evaluate_contact_as<R, A>(p, c, h); });
 }
 
 }  // namespace sg::contact

@@ -21,8 +21,8 @@ struct HertzResult {
 };
 
 // delta > 0 overlap (m), v_n normal velocity (m/s, > 0 opening).
-SG_FORCE_INLINE SG_HD inline HertzResult hertz_normal(double E_star, double R_star, double m_star, double gamma_n,
-                                      double delta, double v_n) {
+SG_FORCE_INLINE SG_HD inline HertzResult hertz_normal(double E_star, double R_star, double m_star,
+                                                      double gamma_n, double delta, double v_n) {
   HertzResult r;
   const double a = std::sqrt(R_star * delta);
   r.S_n = 2.0 * E_star * a;

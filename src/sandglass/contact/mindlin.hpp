@@ -20,10 +20,12 @@ struct TangentialResult {
 
 // xi and is_sliding are the contact's history, updated in place.
 // v_t_step: tangential velocity over the step (moves the spring); v_t: velocity for damping.
-SG_FORCE_INLINE SG_HD inline TangentialResult mindlin_tangential(double G_star, double R_star, double m_star,
-                                                 double gamma_t, double mu_s, double mu_d,
-                                                 double delta, double F_c, Vec3 n, Vec3 v_t_step,
-                                                 Vec3 v_t, double dt, Vec3& xi, int& is_sliding) {
+SG_FORCE_INLINE SG_HD inline TangentialResult mindlin_tangential(double G_star, double R_star,
+                                                                 double m_star, double gamma_t,
+                                                                 double mu_s, double mu_d,
+                                                                 double delta, double F_c, Vec3 n,
+                                                                 Vec3 v_t_step, Vec3 v_t, double dt,
+                                                                 Vec3& xi, int& is_sliding) {
   TangentialResult r;
   // rotate the old elongation into the current tangent plane, keeping its length
   // (lengths compared and rescaled as squares: one square root instead of two or three)
@@ -38,7 +40,7 @@ SG_FORCE_INLINE SG_HD inline TangentialResult mindlin_tangential(double G_star, 
   const Vec3 trial = -S_t * xi - gamma_t * std::sqrt(m_star * S_t) * v_t;
   const double trial_len2 = norm2(trial);
   const double cap = (is_sliding ? mu_d : mu_s) * F_c;
-  // without branches, so that a loop over contacts vectorises (integrate/pair_batch.cpp): both
+  // without branches, so that a loop over contacts vectorises (integrate/pair_batch.hpp): both
   // outcomes are computed, then one is selected (the unused one may divide by zero)
   const bool slides = trial_len2 > cap * cap;
   const double trial_len = std::sqrt(trial_len2);

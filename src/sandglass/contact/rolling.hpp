@@ -26,8 +26,8 @@ enum class RollingModel : int { none = 0, type_a = 1, type_c = 2 };
 
 // (Both laws are written without branches, so that a loop over contacts vectorises: every
 // outcome is computed and one selected; an unused one may divide by zero.)
-SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_s, Vec3 w_r,
-                                 double dt) {
+SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_s,
+                                                 Vec3 w_r, double dt) {
   const double w_len = norm(w_r);
   double M = mu_r * R_r * F_c;
   const double M_stop = 0.5 * I_s * w_len / dt;
@@ -36,9 +36,9 @@ SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double
   return select(w_len > 0.0, scale * w_r, Vec3{});
 }
 
-SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_c(double mu_r, double eta_r, double R_r, double F_c, double S_n,
-                                 double I_r, Vec3 n, Vec3 w_r_step, Vec3 w_r, double dt,
-                                 Vec3& m_k) {
+SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_c(double mu_r, double eta_r, double R_r, double F_c,
+                                                 double S_n, double I_r, Vec3 n, Vec3 w_r_step,
+                                                 Vec3 w_r, double dt, Vec3& m_k) {
   const double m_len2 = norm2(m_k);
   Vec3 m_t = tangential(m_k, n);
   const double m_t_len2 = norm2(m_t);

@@ -29,7 +29,8 @@ inline constexpr int kLanes = 8;
 #endif
 
 // The largest overlap / smaller radius seen by one thread, and its contact. Ties go to the lower
-// contact index, and NaN counts as the largest, so the result does not depend on the visiting order.
+// contact index, and NaN counts as the largest, so the result does not depend on the visiting
+// order.
 struct WorstOverlap {
   double ratio = 0.0;
   int k = -1;
@@ -107,7 +108,7 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
   alignas(64) double fx[W], fy[W], fz[W], tix[W], tiy[W], tiz[W], tjx[W], tjy[W], tjz[W];
   alignas(64) double del[W], Fn[W], Ft[W], pw[W], rel[W];
   const double dt = model.dt;
-SG_VECTORISE_LOOP
+  SG_VECTORISE_LOOP
   for (int l = 0; l < W; ++l) {
     // the geometry of integrate/step.cpp's pair_geometry, in the same order of operations
     const Vec3 d{dx[l], dy[l], dz[l]};
@@ -193,8 +194,10 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
   alignas(64) double tv[3][W], tw[3][W], tp[3][W], mv[3][W], mw[3][W], mp[3][W];
   alignas(64) double hxi[3][W], hm[3][W], he[W];
   alignas(64) int hs[W];
-  const auto put = [](double (&a)[3][W], int l, Vec3 v) { a[0][l] = v.x, a[1][l] = v.y, a[2][l] = v.z; };
-  const auto get = [](const double (&a)[3][W], int l) { return Vec3{a[0][l], a[1][l], a[2][l]}; };
+  const auto put = [](double(&a)[3][W], int l, Vec3 v) {
+    a[0][l] = v.x, a[1][l] = v.y, a[2][l] = v.z;
+  };
+  const auto get = [](const double(&a)[3][W], int l) { return Vec3{a[0][l], a[1][l], a[2][l]}; };
   for (int l = 0; l < W; ++l) {
     const int k = ks[l < n ? l : n - 1];
     const int i = cs.i[k], w = -(cs.j[k] + 1);
@@ -214,7 +217,7 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
   alignas(64) double f[3][W], ti[3][W], del[W], Fn[W], Ft[W], pw[W], pe[W], rel[W];
   const double dt = model.dt;
   const double moves = springs_move ? 1.0 : 0.0;
-SG_VECTORISE_LOOP
+  SG_VECTORISE_LOOP
   for (int l = 0; l < W; ++l) {
     const Vec3 n_w = get(nv, l), xi_ = get(x, l);
     contact::ContactInput c;
@@ -345,16 +348,16 @@ template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel
 void pair_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
                 bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
                 WorstOverlap& worst, BlockSums& sums) {
-  run_kernel<PairKernel<kPeriodic, kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move,
-                                                         pp, e, worst, sums);
+  run_kernel<PairKernel<kPeriodic, kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp,
+                                                         e, worst, sums);
 }
 
 template <contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 void plane_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
                  bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
                  WorstOverlap& worst, BlockSums& sums) {
-  run_kernel<PlaneKernel<kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp, e,
-                                               worst, sums);
+  run_kernel<PlaneKernel<kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp, e, worst,
+                                               sums);
 }
 
 }  // namespace sg

@@ -212,10 +212,9 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
     return -1.0;
   }
   const geometry::MeshContacts now =
-      n_kept <= kKept
-          ? geometry::select_mesh_contacts(
-                n_kept, [&](int q) { return kept[q].q; }, c, p.radius[i], pp.delta_adh)
-          : geometry::select_mesh_contacts(n_t, at, c, p.radius[i], pp.delta_adh);
+      n_kept <= kKept ? geometry::select_mesh_contacts(
+                            n_kept, [&](int q) { return kept[q].q; }, c, p.radius[i], pp.delta_adh)
+                      : geometry::select_mesh_contacts(n_t, at, c, p.radius[i], pp.delta_adh);
   if (now.is_truncated) ++n_truncated;  // a fifth distinct contact was dropped
   int match[geometry::kMaxMeshContacts];
   geometry::match_mesh_contacts(slots.normal, slots.n, now, 0.5, match);  // within 60 degrees
@@ -352,8 +351,8 @@ void run_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool s
   b.n = 0;
 }
 
-void run_plane_batch(const Model& model, State& state, Workspace& ws, Batch& b,
-                     bool springs_move, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
+void run_plane_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool springs_move,
+                     EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
   if (b.n == 0) return;
   contact::with_models(*b.pp, [&]<contact::RollingModel R, contact::AdhesionModel A>() {
     plane_batch<R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst, sums);
@@ -423,7 +422,8 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           planar = wall.mesh < 0 && !wall.is_frustum && !pp.g_adh_local;
           visit = !planar;
         } else {
-          const contact::PairParams& pp = one_material ? model.pairs[0] : model.pair(p.material[i], p.material[j]);
+          const contact::PairParams& pp =
+              one_material ? model.pairs[0] : model.pair(p.material[i], p.material[j]);
           const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
           Vec3 d = p.x[i] - p.x[j];
           if constexpr (kPeriodic) d = min_image(model.periodic, d);
@@ -492,8 +492,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
       for (int q = 0; q < n_batch; ++q) {
         const int k = to_batch[q];
         const contact::PairParams& pp =
-            one_material ? model.pairs[0]
-                         : model.pair(p.material[cs.i[k]], p.material[cs.j[k]]);
+            one_material ? model.pairs[0] : model.pair(p.material[cs.i[k]], p.material[cs.j[k]]);
         if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
           run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
         batch.pp = &pp;

@@ -1,16 +1,16 @@
-// The vectorised pair and plane-wall batches (integrate/pair_batch.hpp) against the contact law evaluated one
-// contact at a time (contact::evaluate_contact, as the wall contacts use it), for every rolling and
-// adhesion model, batches of 1 to kLanes contacts (the padded lanes), touching contacts that stick
-// and slide, rolling springs below and at their cap, and gaps within the adhesion reach. The build
-// contracts no multiply-add (-ffp-contract=off), so every result must be bit-identical, whatever
-// vector width the CPU gives the batch.
+// The vectorised pair and plane-wall batches (integrate/pair_batch.hpp) against the contact law
+// evaluated one contact at a time (contact::evaluate_contact, as the wall contacts use it), for
+// every rolling and adhesion model, batches of 1 to kLanes contacts (the padded lanes), touching
+// contacts that stick and slide, rolling springs below and at their cap, and gaps within the
+// adhesion reach. The build contracts no multiply-add (-ffp-contract=off), so every result must be
+// bit-identical, whatever vector width the CPU gives the batch.
+#include "sandglass/integrate/pair_batch.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include "sandglass/integrate/pair_batch.hpp"
 
 namespace sg {
 namespace {
@@ -138,10 +138,10 @@ Seen check_batches(uint64_t seed) {
     s.contacts.j[m] = 2 * m + 1;
   }
   const std::vector<contact::ContactHistory> before = randomise_inputs(s, ws, rng);
-  const Batched batched = run_in_batches(s, [&](const int* ks, int n, EnergyTerms& e,
-                                          WorstOverlap& worst, BlockSums& sums) {
-    pair_batch<false, R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
-  });
+  const Batched batched = run_in_batches(
+      s, [&](const int* ks, int n, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
+        pair_batch<false, R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
+      });
   const EnergyTerms& e = batched.e;
   const BlockSums& sums = batched.sums;
 
@@ -163,7 +163,8 @@ Seen check_batches(uint64_t seed) {
     const double a = p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i];
     const double b = p.inertia[j] + p.mass[j] * p.radius[j] * p.radius[j];
     if (R == RollingModel::type_c) c.I_r = a * b / (a + b);
-    if (R == RollingModel::type_a) c.I_s = p.inertia[i] * p.inertia[j] / (p.inertia[i] + p.inertia[j]);
+    if (R == RollingModel::type_a)
+      c.I_s = p.inertia[i] * p.inertia[j] / (p.inertia[i] + p.inertia[j]);
     const double r_i = p.radius[i] - 0.5 * c.delta, r_j = p.radius[j] - 0.5 * c.delta;
     c.v = ws.v_eval[i] - ws.v_eval[j] - r_i * cross(ws.w_eval[i], c.n) -
           r_j * cross(ws.w_eval[j], c.n);
@@ -199,12 +200,13 @@ Seen check_batches(uint64_t seed) {
       ++(h.is_sliding ? seen.sliding : seen.sticking);
       // the cap uses the repulsive force F_c = F_normal + the adhesion force
       const double F_adh =
-          A == AdhesionModel::constant         ? pp.f_adh * pp.g_adh * c.m_min
-          : A == AdhesionModel::linear_gravity ? (pp.a_adh * (pp.g_adh / contact::kAdhesionG0) +
-                                                  pp.b_adh) * (c.m_min / pp.m_ref_adh)
-                                               : 0.0;
+          A == AdhesionModel::constant ? pp.f_adh * pp.g_adh * c.m_min
+          : A == AdhesionModel::linear_gravity
+              ? (pp.a_adh * (pp.g_adh / contact::kAdhesionG0) + pp.b_adh) * (c.m_min / pp.m_ref_adh)
+              : 0.0;
       const double M_cap = pp.mu_r * c.R_star * (r.F_normal + F_adh);
-      if (R == RollingModel::type_c && norm(h.m_roll) >= M_cap * (1.0 - 1e-12)) ++seen.rolling_capped;
+      if (R == RollingModel::type_c && norm(h.m_roll) >= M_cap * (1.0 - 1e-12))
+        ++seen.rolling_capped;
     }
   }
   expect_same(e.power, power, "summed power", -1);
@@ -254,10 +256,10 @@ Seen check_plane_batches(uint64_t seed) {
     s.contacts.j[m] = -(w + 1);
   }
   const std::vector<contact::ContactHistory> before = randomise_inputs(s, ws, rng);
-  const Batched batched = run_in_batches(s, [&](const int* ks, int n, EnergyTerms& e,
-                                          WorstOverlap& worst, BlockSums& sums) {
-    plane_batch<R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
-  });
+  const Batched batched = run_in_batches(
+      s, [&](const int* ks, int n, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
+        plane_batch<R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
+      });
   const EnergyTerms& e = batched.e;
   const BlockSums& sums = batched.sums;
 
