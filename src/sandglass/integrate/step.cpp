@@ -299,9 +299,7 @@ pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j,
 }
 
 // The worst overlap of a force pass: overlap / smaller radius, and its contact.
-struct Worst {
-  double ratio = 0.0;
-  int k = -1;
+struct Worst : WorstOverlap {
   int n_truncated = 0;  // mesh entries that had more distinct contacts than kMaxMeshContacts
 };
 
@@ -341,21 +339,16 @@ struct Batch {
   const contact::PairParams* pp = nullptr;
 };
 
-template <bool kPeriodic>
+// Evaluate the batch b: pair_batch (kPlane false) or plane_batch, for its parameter set's models.
+template <bool kPeriodic, bool kPlane>
 void run_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool springs_move,
                EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
   if (b.n == 0) return;
   contact::with_models(*b.pp, [&]<contact::RollingModel R, contact::AdhesionModel A>() {
-    pair_batch<kPeriodic, R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst, sums);
-  });
-  b.n = 0;
-}
-
-void run_plane_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool springs_move,
-                     EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
-  if (b.n == 0) return;
-  contact::with_models(*b.pp, [&]<contact::RollingModel R, contact::AdhesionModel A>() {
-    plane_batch<R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst, sums);
+    if constexpr (kPlane)
+      plane_batch<R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst, sums);
+    else
+      pair_batch<kPeriodic, R, A>(model, state, ws, b.k, b.n, springs_move, *b.pp, e, worst, sums);
   });
   b.n = 0;
 }
@@ -379,7 +372,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
 
   // pass 1: per block of particles, their own contacts; the partner's share is left in force and
   // torque_j for pass 2
-  WorstOverlap worst;
+  Worst worst;
   int n_truncated = 0;
 #pragma omp parallel if (n_c + n > kMinParallel)
   {
@@ -489,27 +482,23 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
         const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
         t_worst.see(delta / r_min, k);
       }
-      for (int q = 0; q < n_batch; ++q) {
-        const int k = to_batch[q];
-        const contact::PairParams& pp =
-            one_material ? model.pairs[0] : model.pair(p.material[cs.i[k]], p.material[cs.j[k]]);
-        if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
-          run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
-        batch.pp = &pp;
-        batch.k[batch.n++] = k;
-      }
-      run_batch<kPeriodic>(model, state, ws, batch, springs_move, e, t_worst, sums);
-      for (int q = 0; q < n_plane; ++q) {
-        const int k = to_plane[q];
-        const contact::PairParams& pp =
-            one_material ? model.pairs[0]
-                         : model.pair(p.material[cs.i[k]], model.walls[-(cs.j[k] + 1)].material);
-        if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
-          run_plane_batch(model, state, ws, batch, springs_move, e, t_worst, sums);
-        batch.pp = &pp;
-        batch.k[batch.n++] = k;
-      }
-      run_plane_batch(model, state, ws, batch, springs_move, e, t_worst, sums);
+      // the listed contacts in batches of one parameter set each
+      const auto in_batches = [&]<bool kPlane>(const std::vector<int>& list, int n_list) {
+        for (int q = 0; q < n_list; ++q) {
+          const int k = list[q], j = cs.j[k];
+          const contact::PairParams& pp =
+              one_material ? model.pairs[0]
+                           : model.pair(p.material[cs.i[k]],
+                                        j >= 0 ? p.material[j] : model.walls[-(j + 1)].material);
+          if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
+            run_batch<kPeriodic, kPlane>(model, state, ws, batch, springs_move, e, t_worst, sums);
+          batch.pp = &pp;
+          batch.k[batch.n++] = k;
+        }
+        run_batch<kPeriodic, kPlane>(model, state, ws, batch, springs_move, e, t_worst, sums);
+      };
+      in_batches.template operator()<false>(to_batch, n_batch);
+      in_batches.template operator()<true>(to_plane, n_plane);
       ws.energy_blocks[b] = e;
       for (int i = i0; i < i1; ++i) {
         p.f[i] = sums.f[i - i0];
@@ -535,7 +524,8 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
     p.f[q] = f;
     p.torque[q] = t;
   }
-  return {worst.ratio, worst.k, n_truncated};
+  worst.n_truncated = n_truncated;
+  return worst;
 }
 
 Worst compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
