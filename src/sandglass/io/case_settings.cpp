@@ -149,9 +149,10 @@ void read_limits(const Reader& rd, const YAML::Node& root, Model& model, const P
   for (double r : p.radius) r_max = std::max(r_max, r);
   model.skin = 0.4 * r_max;
   if (const YAML::Node nb = root["neighbor"]; nb.IsDefined()) {
-    rd.check_keys(nb, "neighbor", {"skin"});
+    rd.check_keys(nb, "neighbor", {"skin", "sort"});
     model.skin = rd.number_or(nb, "neighbor", "skin", Dim::length, model.skin);
     require(rd, model.skin > 0.0, nb["skin"], "neighbor.skin", "must be > 0");
+    model.sort_particles = rd.flag_or(nb, "neighbor", "sort", model.sort_particles);
   }
   if (const YAML::Node g = root["guards"]; g.IsDefined()) {
     rd.check_keys(g, "guards", {"max_overlap_fraction", "max_speed"});

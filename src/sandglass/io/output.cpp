@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
@@ -42,6 +44,16 @@ std::FILE* open_csv(const std::string& path, const char* header, const uint64_t*
   if (!f) throw RunError("cannot write " + path);
   std::fputs(header, f);
   return f;
+}
+
+// The particles' indices in increasing id: the order of the output files (the engine keeps its
+// own order in memory, neighbor/neighbor_list.hpp).
+std::vector<int> by_id(const Particles& p) {
+  std::vector<int> order(p.size());
+  for (size_t q = 0; q < order.size(); ++q) order[q] = static_cast<int>(q);
+  if (!std::is_sorted(p.id.begin(), p.id.end()))
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return p.id[a] < p.id[b]; });
+  return order;
 }
 
 }  // namespace
@@ -119,7 +131,7 @@ void OutputWriter::record(const Model& model, const State& state,
   const double t = state.time;
   if (particles_) {
     fmt::memory_buffer b;
-    for (size_t q = 0; q < p.size(); ++q) {
+    for (const int q : by_id(p)) {
       const Vec3 x = p.x[q], v = p.v[q], w = p.w[q];
       fmt::format_to(std::back_inserter(b),
                      "{:.14g},{},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},"
@@ -131,11 +143,23 @@ void OutputWriter::record(const Model& model, const State& state,
   }
   if (contacts_) {
     const Contacts& c = state.contacts;
-    fmt::memory_buffer b;
+    // the active entries by stable particle ids, the smaller first (a wall stays -(wall + 1)),
+    // in (i, j) order: the list's own order follows the particles' order in memory
+    struct Row {
+      int64_t i, j;
+      size_t k;
+    };
+    std::vector<Row> rows;
     for (size_t k = 0; k < c.size(); ++k) {
       if (!c.is_active[k]) continue;
-      // stable particle ids; a wall stays -(wall + 1)
-      const int64_t i = p.id[c.i[k]], j = c.j[k] >= 0 ? p.id[c.j[k]] : c.j[k];
+      int64_t i = p.id[c.i[k]], j = c.j[k] >= 0 ? p.id[c.j[k]] : c.j[k];
+      if (j >= 0 && j < i) std::swap(i, j);
+      rows.push_back({i, j, k});
+    }
+    std::sort(rows.begin(), rows.end(),
+              [](const Row& a, const Row& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+    fmt::memory_buffer b;
+    for (const auto& [i, j, k] : rows) {
       if (c.mesh_set[k] >= 0) {  // one row per distinct contact with the mesh
         const MeshSlots& m = state.mesh_slots[c.mesh_set[k]];
         for (int q = 0; q < m.n; ++q)
@@ -198,6 +222,7 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
   (void)model;
   const Particles& p = state.particles;
   const size_t n = p.size();
+  const std::vector<int> order = by_id(p);  // point k is particle order[k]
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
   fmt::format_to(out,
@@ -206,7 +231,7 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
                  "NumberOfCells=\"{}\">\n<Points>\n<DataArray type=\"Float64\" "
                  "NumberOfComponents=\"3\" format=\"ascii\">\n",
                  n, n);
-  for (size_t q = 0; q < n; ++q)
+  for (const int q : order)
     fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", p.x[q].x, p.x[q].y, p.x[q].z);
   fmt::format_to(out,
                  "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" "
@@ -221,7 +246,7 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
                  "</DataArray>\n</Cells>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
   auto scalar = [&](const char* name, const char* type, auto get) {
     fmt::format_to(out, "<DataArray type=\"{}\" Name=\"{}\" format=\"ascii\">\n", type, name);
-    for (size_t q = 0; q < n; ++q) fmt::format_to(out, "{:.10g}\n", get(q));
+    for (const int q : order) fmt::format_to(out, "{:.10g}\n", get(static_cast<size_t>(q)));
     fmt::format_to(out, "</DataArray>\n");
   };
   auto vector = [&](const char* name, const std::vector<Vec3>& v) {
@@ -229,7 +254,7 @@ void OutputWriter::write_vtu(const Model& model, const State& state) {
                    "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" "
                    "format=\"ascii\">\n",
                    name);
-    for (size_t q = 0; q < n; ++q)
+    for (const int q : order)
       fmt::format_to(out, "{:.10g} {:.10g} {:.10g}\n", v[q].x, v[q].y, v[q].z);
     fmt::format_to(out, "</DataArray>\n");
   };

@@ -33,7 +33,7 @@ struct InteractionDef {
   contact::AdhesionModel adhesion = contact::AdhesionModel::none;
   double adhesion_fraction = 0.0;
   double adhesion_distance = 0.0;
-  bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
+  bool adhesion_gravity_earth = false;        // false: |gravity| of the case; true: 9.80665 m/s^2
   double adhesion_a = 0.0, adhesion_b = 0.0;  // linear_gravity (N)
   double adhesion_reference_mass = 0.0;       // linear_gravity (kg); 0: none
 };
@@ -52,6 +52,9 @@ struct Model {
   double contact_time = 0.0;  // shortest Hertz pair contact time at impact_speed (s); 0: none
   double t_end = 0.0;         // s
   double skin = 0.0;          // Verlet skin (m)
+  // neighbor.sort: reorder the particles along a space-filling curve at each neighbour rebuild
+  // (neighbor/neighbor_list.hpp), so that neighbours sit together in memory
+  bool sort_particles = true;
   double max_adhesion_distance = 0.0;  // largest delta_adh of any pair (m)
   double max_overlap_fraction = 0.1;   // guard: overlap / smaller radius
   double max_speed = 100.0;            // guard: m/s; beyond it energy grew without a source

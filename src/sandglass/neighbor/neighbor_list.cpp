@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
+#include <utility>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/geometry/frustum.hpp"
@@ -161,6 +163,51 @@ void assign_mesh_triangles(const Model& model, const State& state, const std::ve
   }
 }
 
+// The bits of v (21 of them) spread to every third bit: the x, y or z part of a Morton code.
+uint64_t spread_bits(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffull;
+  v = (v | v << 16) & 0x1f0000ff0000ffull;
+  v = (v | v << 8) & 0x100f00f00f00f00full;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+
+// Reorder the particles by the Morton code of their cell (ws.cell), ties in index order, with
+// their per-particle scratch. Returns false when they were in that order already.
+bool sort_by_cell(State& state, Workspace& ws) {
+  const int n = static_cast<int>(state.particles.size());
+  int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX};
+  for (int k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ws.cell[3 * k + a]);
+  // cells beyond 2^21 from the lowest share codes (still sorted, only less local)
+  const auto part = [&](int k, int a) {
+    return spread_bits(
+        static_cast<uint64_t>(std::min<int64_t>(ws.cell[3 * k + a] - lo[a], 0x1fffff)));
+  };
+  std::vector<std::pair<uint64_t, int>> key(n);
+#pragma omp parallel for schedule(static) if (n > kMinParallel)
+  for (int k = 0; k < n; ++k) key[k] = {part(k, 0) | part(k, 1) << 1 | part(k, 2) << 2, k};
+  if (std::is_sorted(key.begin(), key.end())) return false;
+  std::sort(key.begin(), key.end());
+  std::vector<int> order(n);
+  for (int q = 0; q < n; ++q) order[q] = key[q].second;
+  permute_particles(state, order);
+  const auto follow = [&](auto& a) {
+    if (a.size() != static_cast<size_t>(n)) return;
+    auto out = a;
+    for (int q = 0; q < n; ++q) out[q] = a[order[q]];
+    a.swap(out);
+  };
+  follow(ws.v_eval);
+  follow(ws.w_eval);
+  follow(ws.wrapped);
+  follow(ws.wrap_shift);
+  follow(ws.power_body);
+  return true;
+}
+
 }  // namespace
 
 void restore_mesh_candidates(const Model& model, const State& state, Workspace& ws) {
@@ -276,17 +323,21 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   };
 
   ws.cell.resize(3 * static_cast<size_t>(n));
+  const auto find_cells = [&] {
+#pragma omp parallel for schedule(static) if (n > kMinParallel)
+    for (int k = 0; k < n; ++k) {
+      ws.cell[3 * k] = coord(p.x[k].x, 0);
+      ws.cell[3 * k + 1] = coord(p.x[k].y, 1);
+      ws.cell[3 * k + 2] = coord(p.x[k].z, 2);
+    }
+  };
+  find_cells();
+  if (model.sort_particles && n >= kMinSortParticles && sort_by_cell(state, ws)) find_cells();
   std::vector<uint32_t> bucket_of(n);
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
-  for (int k = 0; k < n; ++k) {
-    const int64_t ix = coord(p.x[k].x, 0);
-    const int64_t iy = coord(p.x[k].y, 1);
-    const int64_t iz = coord(p.x[k].z, 2);
-    ws.cell[3 * k] = ix;
-    ws.cell[3 * k + 1] = iy;
-    ws.cell[3 * k + 2] = iz;
-    bucket_of[k] = static_cast<uint32_t>(cell_hash(ix, iy, iz, mask));
-  }
+  for (int k = 0; k < n; ++k)
+    bucket_of[k] = static_cast<uint32_t>(
+        cell_hash(ws.cell[3 * k], ws.cell[3 * k + 1], ws.cell[3 * k + 2], mask));
   // counting sort by bucket; stable, so each bucket lists particles in increasing index
   ws.bucket_start.assign(n_buckets + 1, 0);
   for (int k = 0; k < n; ++k) ++ws.bucket_start[bucket_of[k] + 1];

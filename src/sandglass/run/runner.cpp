@@ -220,7 +220,6 @@ RunSummary drive(Case& c, Workspace& ws, OutputWriter& writer, const RunOptions&
       if (!c.pours.empty() && insert::pour_due(model, c.pours, state) > 0)
         rebuild_neighbors(model, state, ws);
       step(model, state, ws);
-      particle_steps += static_cast<double>(state.particles.size());
       have_loads = false;
       const int64_t s = state.step;
       particle_steps += static_cast<double>(state.particles.size());

@@ -59,6 +59,54 @@ void remove_particles(State& s, const std::vector<char>& keep) {
   s.mesh_slots = std::move(slots);
 }
 
+namespace {
+// out[q] = v[from[q]] for every q
+template <class T>
+void gather(std::vector<T>& v, const std::vector<int>& from) {
+  std::vector<T> out(from.size());
+  for (size_t q = 0; q < from.size(); ++q) out[q] = v[static_cast<size_t>(from[q])];
+  v.swap(out);
+}
+}  // namespace
+
+void permute_particles(State& s, const std::vector<int>& order) {
+  Particles& p = s.particles;
+  const int n = static_cast<int>(p.size());
+  Particles::each_array(p, [&](auto& a) { gather(a, order); });
+  std::vector<int> rank(n);
+  for (int q = 0; q < n; ++q) rank[order[q]] = q;
+  // contacts: new keys, then a counting sort by i and each particle's few entries sorted by j
+  Contacts& c = s.contacts;
+  const int n_c = static_cast<int>(c.size());
+  std::vector<char> flip(n_c, 0);
+  std::vector<int> start(n + 1, 0);
+  for (int k = 0; k < n_c; ++k) {
+    int i = rank[c.i[k]], j = c.j[k] >= 0 ? rank[c.j[k]] : c.j[k];
+    if (j >= 0 && j < i) {
+      std::swap(i, j);
+      flip[k] = 1;
+    }
+    c.i[k] = i;
+    c.j[k] = j;
+    ++start[i + 1];
+  }
+  for (int q = 0; q < n; ++q) start[q + 1] += start[q];
+  std::vector<int> from(n_c);
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int k = 0; k < n_c; ++k) from[fill[c.i[k]]++] = k;
+  }
+  for (int q = 0; q < n; ++q)
+    std::sort(from.begin() + start[q], from.begin() + start[q + 1],
+              [&](int a, int b) { return c.j[a] < c.j[b]; });
+  for (int k = 0; k < n_c; ++k)
+    if (flip[k]) {
+      c.history[k].xi = -c.history[k].xi;
+      c.history[k].m_roll = -c.history[k].m_roll;
+    }
+  Contacts::each_array(c, [&](auto& a) { gather(a, from); });
+}
+
 void Contacts::resize(size_t n) {
   each_array(*this, [n](auto& a) { a.resize(n); });
   std::fill(mesh_set.begin(), mesh_set.end(), -1);  // not a mesh entry until one is made

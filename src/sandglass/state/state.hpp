@@ -96,7 +96,7 @@ struct State {
   std::vector<double> wall_offset_rate;  // its rate (m/s)
   int64_t n_removed = 0;                 // particles removed at the domain boundary
   EnergyLedger energy;
-  std::vector<InsertProgress> inserts;   // one per pouring insert block
+  std::vector<InsertProgress> inserts;  // one per pouring insert block
   // steps x particles at which a particle had more distinct contacts with one mesh than
   // MeshSlots::kMax and the farthest were dropped (reported as a warning in summary.json)
   int64_t n_mesh_truncated = 0;
@@ -107,6 +107,12 @@ struct State {
 // Remove the particles with keep[q] == 0: the arrays are compacted in order, and contacts with a
 // removed particle are dropped (the others keep their history, renumbered).
 void remove_particles(State& s, const std::vector<char>& keep);
+
+// Reorder the particles: index q then holds the particle that was at order[q] (a permutation).
+// Contacts are renumbered and sorted by (i, j) again; each pair keeps i < j, and a pair whose two
+// particles swap places takes the history as seen from the other side (-xi, -m_roll). The mesh
+// slots stay with their entries.
+void permute_particles(State& s, const std::vector<int>& order);
 
 // FNV-1a hash of positions, velocities and angular velocities: equal hashes, equal states.
 uint64_t state_hash(const State& s);

@@ -1039,6 +1039,12 @@ TEST(CaseFileCli, RunWritesAllOutputs) {
   EXPECT_NEAR(json_number("simulated_time"), 2.05e-3, 1e-12);
   EXPECT_GE(json_number("wall_seconds"), 0.0);
   EXPECT_GE(json_number("particle_steps_per_second"), 0.0);
+  // the rate is the particle-steps done (1 x 205) over the wall time, both printed to 6 digits
+  // (each step was once counted twice)
+  if (json_number("wall_seconds") > 0.0) {
+    EXPECT_NEAR(json_number("particle_steps_per_second") * json_number("wall_seconds"), 205.0,
+                205.0 * 2e-5);
+  }
   EXPECT_TRUE(contains(summary, "\"status\": \"completed\"")) << summary;
 
   // the record times: t = 0, every 1e-4 s, and the end time 2.05e-3 s

@@ -15,6 +15,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -341,6 +342,48 @@ TEST_F(Checkpoints, SinkRemovalsResumeBitIdentical) {
   EXPECT_FALSE(contains(summary, "\"removed\": 0,")) << summary;  // some fell through
   const fs::path out = root / "sink_sigint";
   interrupt_and_resume(sink_case, out, SIGINT);
+  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
+  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+}
+
+// 1,100 spheres thrown into a wider box (more than kMinSortParticles, so the neighbour rebuilds
+// re-sort them along the Morton curve and the checkpoint holds a state in that order), 3,000
+// steps with a checkpoint every 7.5 ms; with the fall case's models.
+TEST_F(Checkpoints, SortedParticlesResumeBitIdentical) {
+  std::string t = kFall;
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(t.find(from), std::string::npos) << from;
+    t.replace(t.find(from), from.size(), to);
+  };
+  swap("time: {end: 0.12, step: 1.0e-5}", "time: {end: 0.03, step: 1.0e-5}");
+  swap("    min: [-6.5 mm, -6.5 mm, 1 mm]\n    max: [6.5 mm, 6.5 mm, 22 mm]\n    spacing: 2.5 mm\n"
+       "    jitter: 0.2 mm\n    seed: 3\n    count: 200\n",
+       "    min: [-11 mm, -11 mm, 1 mm]\n    max: [11 mm, 11 mm, 36 mm]\n    spacing: 2.3 mm\n"
+       "    jitter: 0.1 mm\n    seed: 3\n    count: 1100\n");
+  for (const char* w : {"-7.5 mm, 0, 0]", "7.5 mm, 0, 0]", "0, -7.5 mm, 0]", "0, 7.5 mm, 0]"}) {
+    std::string to = w;
+    to.replace(to.find("7.5"), 3, "12");
+    swap(std::string("point: [") + w, std::string("point: [") + to);
+  }
+  swap("domain: {min: [-8 mm, -8 mm, -1 mm], max: [8 mm, 8 mm, 30 mm]}",
+       "domain: {min: [-13 mm, -13 mm, -1 mm], max: [13 mm, 13 mm, 40 mm]}");
+  swap("output: {directory: res, interval: 6 ms, vtk: false}",
+       "output: {directory: res, interval: 3 ms, vtk: false}");
+  swap("checkpoint: {interval: 30 ms}", "checkpoint: {interval: 7.5 ms}");
+  const fs::path crowd_case = root / "crowd.yaml";
+  spit(crowd_case, t);
+  const fs::path ref = root / "crowd_reference";
+  const fs::path log = root / "crowd_reference.log";
+  ASSERT_EQ(run_cli({"run", crowd_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
+                    log),
+            0)
+      << slurp(log);
+  EXPECT_TRUE(contains(slurp(ref / "summary.json"), "\"n_particles\": 1100")) << slurp(ref / "summary.json");
+  // the checkpoint's particles are not in id order: the sort ran
+  const Checkpoint k = read_checkpoint((ref / kCheckpointFile).string());
+  EXPECT_FALSE(std::is_sorted(k.state.particles.id.begin(), k.state.particles.id.end()));
+  const fs::path out = root / "crowd_sigint";
+  interrupt_and_resume(crowd_case, out, SIGINT, 3000);
   for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
   EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
 }
