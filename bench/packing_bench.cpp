@@ -49,8 +49,8 @@ size_t bytes_in_use(const State& s, const Workspace& ws) {
   return b(p.x) + b(p.v) + b(p.w) + b(p.f) + b(p.torque) + b(p.radius) + b(p.mass) + b(p.inertia) +
          b(p.material) + b(c.i) + b(c.j) + b(c.history) + b(c.delta) + b(c.F_normal) + b(c.F_t) +
          b(c.is_active) + b(ws.cell) + b(ws.bucket_start) + b(ws.bucket_particle) + b(ws.count) +
-         b(ws.x_at_build) + b(ws.i_start) + b(ws.j_start) + b(ws.j_index) + b(ws.force) +
-         b(ws.torque_i) + b(ws.torque_j) + b(ws.v_eval) + b(ws.w_eval);
+         b(ws.x_at_build) + b(ws.i_start) + b(ws.j_start) + b(ws.slot) + b(ws.kept_force) +
+         b(ws.kept_torque) + b(ws.v_eval) + b(ws.w_eval);
 }
 
 void run_bench(benchmark::State& bs, test::Sim& sim) {

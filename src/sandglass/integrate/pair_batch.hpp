@@ -45,21 +45,28 @@ struct WorstOverlap {
 };
 
 // The forces and torques on the particles of one block [i0, i1) (workspace.hpp: particle_block),
-// summed as the contacts are evaluated. A contact's share for a partner in a later block is left
-// in the workspace for the gather pass.
+// summed as the contacts are evaluated. What a later pass needs goes to the contact's slot
+// (workspace.hpp): a wall entry's force and torque, and the partner's share of a pair whose
+// partner lies in a later block; an inactive pair's slot gets zeros (it carries no force).
 struct BlockSums {
   int i0 = 0, i1 = 0;
   Vec3 f[kMaxParticleBlock], t[kMaxParticleBlock];
-  void add(Workspace& ws, int k, int i, int j, Vec3 force, Vec3 torque_i, Vec3 torque_j) {
+  // contact k between particle i of the block and j (a particle > i, or a wall when j < 0)
+  void put(Workspace& ws, int k, int i, int j, bool active, Vec3 force, Vec3 torque_i,
+           Vec3 torque_j) {
+    if (j < 0) {
+      ws.kept_force[ws.slot[k]] = force;
+      ws.kept_torque[ws.slot[k]] = torque_i;
+    } else if (j >= i1) {
+      ws.kept_force[ws.slot[k]] = active ? force : Vec3{};
+      ws.kept_torque[ws.slot[k]] = active ? torque_j : Vec3{};
+    }
+    if (!active) return;
     f[i - i0] += force;
     t[i - i0] += torque_i;
-    if (j < 0) return;
-    if (j < i1) {
+    if (j >= 0 && j < i1) {
       f[j - i0] -= force;
       t[j - i0] += torque_j;
-    } else {
-      ws.force[k] = force;
-      ws.torque_j[k] = torque_j;
     }
   }
 };
@@ -168,10 +175,8 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
     cs.F_t[k] = Ft[l];
     const bool active = del[l] > 0.0 || Fn[l] != 0.0;
     cs.is_active[k] = active;
-    // inactive contacts carry no force
-    if (active)
-      sums.add(ws, k, cs.i[k], cs.j[k], {fx[l], fy[l], fz[l]}, {tix[l], tiy[l], tiz[l]},
-               {tjx[l], tjy[l], tjz[l]});
+    sums.put(ws, k, cs.i[k], cs.j[k], active, {fx[l], fy[l], fz[l]}, {tix[l], tiy[l], tiz[l]},
+             {tjx[l], tjy[l], tjz[l]});
     e.power += pw[l];
     e.released += rel[l];
     worst.see(del[l] / std::min(Ri[l], Rj[l]), k);
@@ -269,15 +274,12 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
     h.m_roll = get(hm, l);
     h.is_sliding = hs[l];
     h.e_spring = he[l];
-    ws.force[k] = get(f, l);
-    ws.torque_i[k] = get(ti, l);
-    ws.torque_j[k] = Vec3{};
     cs.delta[k] = del[l];
     cs.F_normal[k] = Fn[l];
     cs.F_t[k] = Ft[l];
     const bool active = del[l] > 0.0 || Fn[l] != 0.0;
     cs.is_active[k] = active;
-    if (active) sums.add(ws, k, cs.i[k], cs.j[k], ws.force[k], ws.torque_i[k], Vec3{});
+    sums.put(ws, k, cs.i[k], cs.j[k], active, get(f, l), get(ti, l), Vec3{});
     e.power += pw[l];
     e.power_ext += pe[l];
     e.released += rel[l];

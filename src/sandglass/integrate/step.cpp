@@ -165,11 +165,16 @@ Vec3 frame_acceleration(const Model& model, double t, Vec3 x, Vec3 v) {
   return -cross(w, cross(w, r)) - 2.0 * cross(w, v) - cross(dw, r);
 }
 
+// What one contact does to its particles: the force on i (j gets -force) and the torques.
+struct Shares {
+  Vec3 force, torque_i, torque_j;
+};
+
 // Contact entry k of particle i with a mesh wall: select the distinct contacts among its
 // candidate triangles, carry each one's history by matching normals, and evaluate the law for
-// each. Writes the summed force and torque of the entry; returns the largest overlap.
+// each. Gives the summed force and torque of the entry; returns the largest overlap.
 double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool springs_move,
-                  const contact::PairParams& pp, int& n_truncated, EnergyTerms& e) {
+                  const contact::PairParams& pp, int& n_truncated, EnergyTerms& e, Shares& out) {
   const Particles& p = state.particles;
   Contacts& cs = state.contacts;
   const int i = cs.i[k], w = -(cs.j[k] + 1);
@@ -205,7 +210,7 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
   }
   MeshSlots& slots = state.mesh_slots[set];
   if (n_kept == 0 && slots.n == 0) {  // nothing within reach, before or now
-    ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
+    out = Shares{};
     cs.delta[k] = -1.0;
     cs.F_normal[k] = cs.F_t[k] = 0.0;
     cs.is_active[k] = 0;
@@ -259,9 +264,7 @@ double mesh_entry(const Model& model, State& state, Workspace& ws, int k, bool s
     slots.delta[q] = slots.F_normal[q] = slots.F_t[q] = 0.0;
   }
   slots.n = now.n;
-  ws.force[k] = force;
-  ws.torque_i[k] = torque;
-  ws.torque_j[k] = {};
+  out = {force, torque, {}};
   e.power += power;
   e.power_ext += p_wall;
   e.released += released;
@@ -279,16 +282,16 @@ template <bool kPeriodic>
 [[gnu::flatten]]
 #endif
 double
-pair_entry(const Model& model, State& state, Workspace& ws, int k, int i, int j, bool springs_move,
-           const contact::PairParams& pp, EnergyTerms& e) {
+pair_entry(const Model& model, State& state, const Workspace& ws, int k, int i, int j,
+           bool springs_move, const contact::PairParams& pp, EnergyTerms& e, Shares& out) {
   Contacts& cs = state.contacts;
   const Geometry g = pair_geometry<kPeriodic>(model, state, ws, i, j, springs_move, pp);
   contact::ContactInput in = g.in;
   in.g_adh = adhesion_g(model, state, pp, g, state.particles.x[i]);
   const contact::ContactResult r = contact::evaluate_contact(pp, in, cs.history[k]);
-  ws.force[k] = r.force;
-  ws.torque_i[k] = cross(-g.r_i * in.n, r.F_t) + r.torque_roll;
-  ws.torque_j[k] = cross(g.r_j * in.n, -r.F_t) - r.torque_roll;
+  out.force = r.force;
+  out.torque_i = cross(-g.r_i * in.n, r.F_t) + r.torque_roll;
+  out.torque_j = cross(g.r_j * in.n, -r.F_t) - r.torque_roll;
   e.power += r.power;
   e.released += r.released;
   cs.delta[k] = in.delta;
@@ -359,9 +362,6 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
   Contacts& cs = state.contacts;
   const int n = static_cast<int>(p.size());
   const int n_c = static_cast<int>(cs.size());
-  ws.force.resize(n_c);
-  ws.torque_i.resize(n_c);
-  ws.torque_j.resize(n_c);
   const int B = ws.block;  // as the gather index was built for these n particles
   const int n_blocks = (n + B - 1) / B;
   ws.energy_blocks.resize(n_blocks);
@@ -448,25 +448,24 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           if (d2 > reach * reach) {
             e.released += cs.history[k].e_spring;
             cs.history[k] = contact::ContactHistory{};
-            ws.force[k] = ws.torque_i[k] = ws.torque_j[k] = Vec3{};
             cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
             cs.F_normal[k] = cs.F_t[k] = 0.0;
             cs.is_active[k] = 0;
+            sums.put(ws, k, i, j, false, {}, {}, {});
             continue;
           }
         }
         double delta;
+        Shares out;
         if (j >= 0) {
-          delta = pair_entry<kPeriodic>(model, state, ws, k, i, j, springs_move, pp, e);
+          delta = pair_entry<kPeriodic>(model, state, ws, k, i, j, springs_move, pp, e, out);
         } else if (cs.mesh_set[k] >= 0) {
-          delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated, e);
+          delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated, e, out);
         } else {
           Geometry g = contact_geometry(model, state, ws, k, springs_move, pp);
           g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
           const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
-          ws.force[k] = r.force;
-          ws.torque_i[k] = cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll;
-          ws.torque_j[k] = Vec3{};
+          out = {r.force, cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll, {}};
           e.power += r.power;
           e.power_ext += wall_power(g, r);
           e.released += r.released;
@@ -476,9 +475,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
           delta = g.in.delta;
         }
-        // inactive candidates carry no force
-        if (cs.is_active[k])
-          sums.add(ws, k, i, j, ws.force[k], ws.torque_i[k], j >= 0 ? ws.torque_j[k] : Vec3{});
+        sums.put(ws, k, i, j, cs.is_active[k] != 0, out.force, out.torque_i, out.torque_j);
         const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
         t_worst.see(delta / r_min, k);
       }
@@ -510,16 +507,14 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
   }
 
   // pass 2: per particle, the contacts from earlier blocks where it is the partner, in list order
-  // (inactive candidates may hold stale values: skipped)
+  // (their kept slots; an inactive one holds zeros)
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
     if (ws.j_start[q] == ws.j_start[q + 1]) continue;
     Vec3 f = p.f[q], t = p.torque[q];
     for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
-      const int k = ws.j_index[s];
-      if (!cs.is_active[k]) continue;
-      f -= ws.force[k];
-      t += ws.torque_j[k];
+      f -= ws.kept_force[s];
+      t += ws.kept_torque[s];
     }
     p.f[q] = f;
     p.torque[q] = t;
@@ -727,13 +722,14 @@ std::vector<WallLoad> wall_loads(const Model& model, const State& state, const W
   std::vector<WallLoad> loads(model.walls.size());
   const Contacts& cs = state.contacts;
   const Particles& p = state.particles;
-  for (size_t k = 0; k < cs.size() && k < ws.force.size(); ++k) {
+  for (size_t k = 0; k < cs.size() && k < ws.slot.size(); ++k) {
     if (cs.j[k] >= 0) continue;
     const int w = -(cs.j[k] + 1);
     const Vec3 arm = p.x[cs.i[k]] - ws.walls_now[w].point;
     // the reaction of the particle's contact force and torque (torque_i is about its centre)
-    loads[w].force -= ws.force[k];
-    loads[w].torque -= cross(arm, ws.force[k]) + ws.torque_i[k];
+    const Vec3 f = ws.kept_force[ws.slot[k]];
+    loads[w].force -= f;
+    loads[w].torque -= cross(arm, f) + ws.kept_torque[ws.slot[k]];
   }
   return loads;
 }

@@ -241,10 +241,14 @@ void build_gather_index(const State& state, Workspace& ws) {
     ws.i_start[i + 1] += ws.i_start[i];
     ws.j_start[i + 1] += ws.j_start[i];
   }
-  ws.j_index.resize(ws.j_start[n]);
+  // slots: the pairs across blocks by partner, then the wall entries
+  ws.slot.resize(n_c);
+  int next_wall = ws.j_start[n];
   std::vector<int> fill(ws.j_start.begin(), ws.j_start.end() - 1);
   for (int k = 0; k < n_c; ++k)
-    if (across(k)) ws.j_index[fill[c.j[k]]++] = k;
+    ws.slot[k] = c.j[k] < 0 ? next_wall++ : across(k) ? fill[c.j[k]]++ : -1;
+  ws.kept_force.assign(next_wall, Vec3{});
+  ws.kept_torque.assign(next_wall, Vec3{});
 }
 
 void remove_keeping_list(State& state, Workspace& ws, const std::vector<char>& keep) {

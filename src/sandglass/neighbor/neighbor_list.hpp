@@ -31,7 +31,9 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws);
 // surviving candidates stay valid (removing particles brings none closer), so no rebuild is due.
 void remove_keeping_list(State& state, Workspace& ws, const std::vector<char>& keep);
 
-// Index of each particle's contacts for the force gather (from the sorted contact list).
+// Index of each particle's contacts for the force gather, and the slots of the results kept for
+// later passes (state/workspace.hpp), from the sorted contact list; the kept results start at
+// zero.
 void build_gather_index(const State& state, Workspace& ws);
 
 // Candidate triangles of the mesh entries of a restored contact list (resume from a checkpoint):

@@ -46,17 +46,17 @@ struct Workspace {
   bool has_list = false;
   int64_t n_rebuilds = 0;
 
-  // gather: contacts k with contacts.i[k] == p are [i_start[p], i_start[p+1]);
-  // contacts with contacts.j[k] == p and contacts.i[k] in another block of `block` particles
-  // are j_index[j_start[p] .. j_start[p+1])
-  std::vector<int> i_start, j_start, j_index;
+  // gather: contacts k with contacts.i[k] == p are [i_start[p], i_start[p+1]).
+  // The results a later pass needs are kept per slot: the share of the partner j for a pair whose
+  // particles lie in two blocks of `block` particles (force on i, torque on j; the gather pass
+  // subtracts and adds them), and the force and torque on the particle for each wall entry (wall
+  // loads, servos). slot[k] is contact k's slot, -1 for a pair within one block. The pairs' slots
+  // come first, grouped by partner: those of particle p are [j_start[p], j_start[p+1]), in
+  // contact order; the walls' follow, in contact order. A slot of a contact without force holds
+  // zeros.
+  std::vector<int> i_start, j_start, slot;
   int block = kMaxParticleBlock;  // particles per block of the gather index (particle_block)
-
-  // per-contact results of the force pass, kept where a later pass needs them: force on i for
-  // walls and for pairs across blocks, torque on i for walls, on j for pairs across blocks
-  std::vector<Vec3> force;
-  std::vector<Vec3> torque_i;
-  std::vector<Vec3> torque_j;
+  std::vector<Vec3> kept_force, kept_torque;
   // energy bookkeeping of the force pass (contact::ContactResult::power, released), summed per
   // block of particles (integrate/step.cpp: kParticleBlock)
   std::vector<EnergyTerms> energy_blocks;

@@ -19,7 +19,7 @@ void update_servos(const Model& model, State& state, const Workspace& ws) {
   for (size_t k = 0; k < cs.size(); ++k)
     if (cs.j[k] < 0) {
       const int w = -(cs.j[k] + 1);
-      push[w] += dot(ws.force[k], ws.walls_now[w].normal);
+      push[w] += dot(ws.kept_force[ws.slot[k]], ws.walls_now[w].normal);
       if (cs.delta[k] > 0.0)
         stiffness[w] += 2.0 * model.pair(p.material[cs.i[k]], model.walls[w].material).E_star *
                         std::sqrt(p.radius[cs.i[k]] * cs.delta[k]);

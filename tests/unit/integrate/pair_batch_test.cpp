@@ -86,9 +86,13 @@ std::vector<contact::ContactHistory> randomise_inputs(State& s, Workspace& ws,
     h.is_sliding = m % 2;
     h.e_spring = 1e-9 * u01(rng);
   }
-  ws.force.resize(n_c);
-  ws.torque_i.resize(n_c);
-  ws.torque_j.resize(n_c);
+  // a slot for each wall entry (pairs lie in one block: none)
+  ws.slot.assign(n_c, -1);
+  int n_slots = 0;
+  for (int m = 0; m < n_c; ++m)
+    if (s.contacts.j[m] < 0) ws.slot[m] = n_slots++;
+  ws.kept_force.assign(n_slots, Vec3{});
+  ws.kept_torque.assign(n_slots, Vec3{});
   return s.contacts.history;
 }
 
@@ -306,8 +310,9 @@ Seen check_plane_batches(uint64_t seed) {
     expect_same(s.contacts.F_t[m], norm(r.F_t), "F_t", m);
     EXPECT_EQ(s.contacts.is_active[m] != 0, active) << m;
     // the wall's share stays in the workspace (wall loads, servos)
-    expect_same(ws.force[m], r.force, "force", m);
-    expect_same(ws.torque_i[m], cross(-r_i * c.n, r.F_t) + r.torque_roll, "torque", m);
+    expect_same(ws.kept_force[ws.slot[m]], r.force, "force", m);
+    expect_same(ws.kept_torque[ws.slot[m]], cross(-r_i * c.n, r.F_t) + r.torque_roll, "torque",
+                m);
     expect_same(sums.f[i], active ? r.force : Vec3{}, "force on i", m);
     if (c.delta <= 0.0) {
       ++seen.gap;

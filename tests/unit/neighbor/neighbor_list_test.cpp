@@ -51,9 +51,10 @@ std::vector<Pair> brute_force_pairs(const Model& model, const State& s) {
 }
 
 // The gather index of the workspace matches the list: contacts of i are [i_start[i],
-// i_start[i+1]) and j_index lists exactly the contacts whose partner is j and whose i lies in
-// another block of particle_block(n) particles (a pair within one block is summed by the force pass
-// itself).
+// i_start[i+1]); the slots [j_start[j], j_start[j+1]) belong to exactly the contacts whose partner
+// is j and whose i lies in another block of particle_block(n) particles (a pair within one block
+// is summed by the force pass itself), in contact order; each wall entry has a slot of its own
+// after those, and the other pairs none.
 void expect_gather_consistent(const State& s, const Workspace& ws) {
   const int n = static_cast<int>(s.particles.size());
   ASSERT_EQ(ws.i_start.size(), static_cast<size_t>(n + 1));
@@ -64,11 +65,25 @@ void expect_gather_consistent(const State& s, const Workspace& ws) {
     for (size_t k = 0; k < s.contacts.size(); ++k)
       if (s.contacts.j[k] == q && s.contacts.i[k] / particle_block(n) != q / particle_block(n))
         expected.push_back(static_cast<int>(k));
-    for (int t = ws.j_start[q]; t < ws.j_start[q + 1]; ++t) got.push_back(ws.j_index[t]);
-    std::sort(got.begin(), got.end());
+    for (size_t k = 0; k < s.contacts.size(); ++k)
+      if (ws.slot[k] >= ws.j_start[q] && ws.slot[k] < ws.j_start[q + 1]) {
+        ASSERT_GE(s.contacts.j[k], 0);
+        got.push_back(static_cast<int>(k));
+        EXPECT_EQ(ws.slot[k], ws.j_start[q] + static_cast<int>(got.size()) - 1);  // in order
+      }
     ASSERT_EQ(got, expected) << "particle " << q;
   }
   ASSERT_EQ(ws.i_start[n], static_cast<int>(s.contacts.size()));
+  int next_wall = ws.j_start[n];
+  for (size_t k = 0; k < s.contacts.size(); ++k) {
+    if (s.contacts.j[k] < 0) {
+      EXPECT_EQ(ws.slot[k], next_wall++) << k;
+    } else if (ws.slot[k] >= 0) {
+      EXPECT_LT(ws.slot[k], ws.j_start[n]) << k;
+    }
+  }
+  EXPECT_EQ(ws.kept_force.size(), static_cast<size_t>(next_wall));
+  EXPECT_EQ(ws.kept_torque.size(), static_cast<size_t>(next_wall));
 }
 
 Model model_with_walls(double skin, double delta_adh) {
