@@ -561,6 +561,10 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
 }  // namespace
 
 namespace {
+// The energies of some particles and of their contacts (defined with energies below).
+template <class Of>
+Energies energies_of(const Model& model, const State& state, Of&& of);
+
 // Sum the per-block and per-particle powers of the last force pass in a fixed order (so the
 // ledger does not depend on the thread count) and, when accumulate, advance the ledger over the
 // step by the trapezoid rule (the released spring energy is already per step).
@@ -639,13 +643,14 @@ void step(const Model& model, State& state, Workspace& ws) {
 #pragma omp parallel for reduction(+ : n_bad, n_out, n_wrapped) schedule(static) \
     if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
-    const Vec3 a = p.f[q] / p.mass[q];
-    const Vec3 alpha = p.torque[q] / p.inertia[q];
-    p.v[q] += h * a;
-    p.w[q] += h * alpha;
+    // the half-step changes of velocity, as the closing kick writes them (two divisions, not six)
+    const Vec3 dv = (h / p.mass[q]) * p.f[q];
+    const Vec3 dw = (h / p.inertia[q]) * p.torque[q];
+    p.v[q] += dv;
+    p.w[q] += dw;
     p.x[q] += dt * p.v[q];
-    ws.v_eval[q] = p.v[q] + h * a;
-    ws.w_eval[q] = p.w[q] + h * alpha;
+    ws.v_eval[q] = p.v[q] + dv;
+    ws.w_eval[q] = p.w[q] + dw;
     if (box.any) {
       const Vec3 sh = wrap_shift(box, p.x[q]);
       if (sh.x != 0.0 || sh.y != 0.0 || sh.z != 0.0) {
@@ -684,9 +689,10 @@ void step(const Model& model, State& state, Workspace& ws) {
       keep[q] = !(x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z);
     }
     // the energy they and their contacts hold leaves with them: booked as external work
-    const double before = model.track_energy ? energies(model, state).total() : 0.0;
+    if (model.track_energy)
+      state.energy.external_work -=
+          energies_of(model, state, [&](size_t q) { return keep[q] == 0; }).total();
     remove_keeping_list(state, ws, keep);
-    if (model.track_energy) state.energy.external_work -= before - energies(model, state).total();
     // the predicted velocities follow the compacted arrays (f is still the last step's force)
     const size_t m = p.size();
     ws.v_eval.resize(m);
@@ -734,10 +740,15 @@ std::vector<WallLoad> wall_loads(const Model& model, const State& state, const W
   return loads;
 }
 
-Energies energies(const Model& model, const State& state) {
+namespace {
+// The energies of the particles q with of(q) and of the contacts with of(i) or of(j) for a
+// particle partner (what leaves with those particles).
+template <class Of>
+Energies energies_of(const Model& model, const State& state, Of&& of) {
   Energies e;
   const Particles& p = state.particles;
   for (size_t q = 0; q < p.size(); ++q) {
+    if (!of(q)) continue;
     e.kinetic += 0.5 * p.mass[q] * norm2(p.v[q]) + 0.5 * p.inertia[q] * norm2(p.w[q]);
     e.potential -= p.mass[q] * dot(model.gravity, p.x[q]);
   }
@@ -745,6 +756,7 @@ Energies energies(const Model& model, const State& state) {
   const Vec3 g_lab = lab_gravity(model, state.time);
   for (size_t k = 0; k < cs.size(); ++k) {
     const int i = cs.i[k], j = cs.j[k];
+    if (!of(static_cast<size_t>(i)) && !(j >= 0 && of(static_cast<size_t>(j)))) continue;
     const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
     const contact::PairParams& pp = model.pair(p.material[i], mj);
     if (cs.delta[k] <= 0.0 && pp.adhesion == contact::AdhesionModel::none) continue;
@@ -796,6 +808,11 @@ Energies energies(const Model& model, const State& state) {
     e.adhesion += adhesion(cs.delta[k], n);
   }
   return e;
+}
+}  // namespace
+
+Energies energies(const Model& model, const State& state) {
+  return energies_of(model, state, [](size_t) { return true; });
 }
 
 double energy_balance(const Model& model, const State& state) {

@@ -336,7 +336,11 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
     }
   };
   find_cells();
-  if (model.sort_particles && n >= kMinSortParticles && sort_by_cell(state, ws)) find_cells();
+  // (every kSortEvery-th rebuild: between two, the order changes little; the count is part of
+  // a checkpoint, so a resumed run sorts at the same steps)
+  if (model.sort_particles && n >= kMinSortParticles && ws.n_rebuilds % kSortEvery == 0 &&
+      sort_by_cell(state, ws))
+    find_cells();
   std::vector<uint32_t> bucket_of(n);
 #pragma omp parallel for schedule(static) if (n > kMinParallel)
   for (int k = 0; k < n; ++k)

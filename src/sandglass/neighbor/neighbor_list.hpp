@@ -15,16 +15,19 @@ namespace sg {
 // Below this many particles the rebuild leaves their order alone (model.sort_particles): their
 // data fits in the cache in any order.
 inline constexpr int kMinSortParticles = 1024;
+// The particles are re-sorted at every kSortEvery-th rebuild (the first included).
+inline constexpr int kSortEvery = 4;
 
 // True when some particle moved more than skin/2 since the last rebuild, or came more than
 // skin/2 closer to a moving wall.
 bool needs_rebuild(const Model& model, const State& state, const Workspace& ws);
 
 // Rebuild state.contacts (keeping history of surviving pairs) and the gather index in ws. With
-// model.sort_particles (and at least kMinSortParticles particles) the particles are first put in
-// the Morton order of their cells (state/state.hpp: permute_particles), so that a block of the
-// force pass is a compact piece of space and its partners sit near it in memory; the order then
-// depends on the positions alone, never on the thread count. Outputs list particles by id.
+// model.sort_particles (and at least kMinSortParticles particles), every kSortEvery-th rebuild
+// first puts the particles in the Morton order of their cells (state/state.hpp:
+// permute_particles), so that a block of the force pass is a compact piece of space and its
+// partners sit near it in memory; the order depends on the positions alone, never on the thread
+// count. Outputs list particles by id.
 void rebuild_neighbors(const Model& model, State& state, Workspace& ws);
 
 // Remove the particles with keep[q] == 0 (state/state.hpp) and keep the neighbour list: the
