@@ -388,8 +388,10 @@ TEST(CaseFile, WallVelocityAndNormalisedNormal) {
 
 TEST(CaseFile, DomainSkinGuards) {
   std::string t = kBase + "domain: {min: [-1 mm, -1 mm, -1 mm], max: [1 mm, 1 mm, 5 mm]}\n" +
-                  "neighbor: {skin: 50 um}\nguards: {max_overlap_fraction: 0.05}\n";
+                  "neighbor: {skin: 50 um, sort: false}\nguards: {max_overlap_fraction: 0.05}\n";
   const Case c = load(t);
+  EXPECT_TRUE(load(kBase).model.sort_particles);  // the default
+  EXPECT_FALSE(c.model.sort_particles);
   EXPECT_TRUE(c.model.has_domain);
   EXPECT_DOUBLE_EQ(c.model.domain_min.x, -1e-3);
   EXPECT_DOUBLE_EQ(c.model.domain_max.z, 5e-3);
@@ -866,6 +868,7 @@ TEST(CaseFileErrors, DomainSkinGuardValues) {
   EXPECT_INPUT_ERROR(kBase + "domain: {min: [-1, -1, 1], max: [1, 1, 2]}\n", "domain", 22);
   EXPECT_INPUT_ERROR(kBase + "domain: {max: [1, 1, 1]}\n", "domain.min", 22);
   EXPECT_INPUT_ERROR(kBase + "neighbor: {skin: 0}\n", "neighbor.skin", 22);
+  EXPECT_INPUT_ERROR(kBase + "neighbor: {sort: sometimes}\n", "neighbor.sort", 22);
   EXPECT_INPUT_ERROR(kBase + "guards: {max_overlap_fraction: 0}\n",
                      "guards.max_overlap_fraction", 22);
   EXPECT_INPUT_ERROR(kBase + "guards: {max_overlap_fraction: 1.5}\n",
