@@ -1,8 +1,13 @@
 #include "sandglass/integrate/step.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/geometry/frustum.hpp"
@@ -356,6 +361,33 @@ void run_batch(const Model& model, State& state, Workspace& ws, Batch& b, bool s
   b.n = 0;
 }
 
+// This thread's run of blocks [begin, end) when the blocks of the given costs are cut into one
+// run per thread of about equal cost (a block goes where the middle of its cost falls).
+std::pair<int, int> share_of_blocks(const std::vector<double>& cost) {
+  const int n_blocks = static_cast<int>(cost.size());
+#ifdef _OPENMP
+  const int T = omp_get_num_threads(), t = omp_get_thread_num();
+#else
+  const int T = 1, t = 0;
+#endif
+  if (T == 1) return {0, n_blocks};
+  double total = 0.0;
+  for (double c : cost) total += c;
+  const double lo = total * t / T, hi = total * (t + 1) / T;
+  int begin = n_blocks, end = n_blocks;
+  double before = 0.0;
+  for (int b = 0; b < n_blocks; ++b) {
+    const double mid = before + 0.5 * cost[b];
+    if (begin == n_blocks && mid >= lo) begin = b;
+    if (mid >= hi && t + 1 < T) {
+      end = b;
+      break;
+    }
+    before += cost[b];
+  }
+  return {begin, std::max(begin, end)};
+}
+
 template <bool kPeriodic>
 Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool springs_move) {
   Particles& p = state.particles;
@@ -370,18 +402,29 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
 
   const bool one_material = model.n_materials() == 1;
 
-  // pass 1: per block of particles, their own contacts; the partner's share is left in force and
-  // torque_j for pass 2
+  // the blocks' costs for sharing them out: each block's time in the last pass, its candidate
+  // count before the first (or when the blocks change)
+  if (ws.block_cost.size() != static_cast<size_t>(n_blocks)) {
+    ws.block_cost.resize(n_blocks);
+    for (int b = 0; b < n_blocks; ++b)
+      ws.block_cost[b] = ws.i_start[std::min(n, (b + 1) * B)] - ws.i_start[b * B] + 1.0;
+  }
+  ws.block_time.resize(n_blocks);
+
+  // pass 1: per block of particles, their own contacts; the partner's share is left in its slot
+  // for pass 2. Each thread takes a run of blocks of about equal cost (which thread takes a block
+  // changes no result: the sums are per block).
   Worst worst;
   int n_truncated = 0;
-#pragma omp parallel if (n_c + n > kMinParallel)
+#pragma omp parallel if (n_c + n > kMinParallel) reduction(+ : n_truncated)
   {
     WorstOverlap t_worst;
     Batch batch;
     BlockSums sums;
     std::vector<int> to_batch, to_visit, to_plane;
-#pragma omp for schedule(static) reduction(+ : n_truncated)
-    for (int b = 0; b < n_blocks; ++b) {
+    const auto [b_begin, b_end] = share_of_blocks(ws.block_cost);
+    for (int b = b_begin; b < b_end; ++b) {
+      const auto t0 = std::chrono::steady_clock::now();
       EnergyTerms e;
       const int i0 = b * B, i1 = std::min(n, (b + 1) * B);
       sums.i0 = i0;
@@ -501,6 +544,8 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
         p.f[i] = sums.f[i - i0];
         p.torque[i] = sums.t[i - i0];
       }
+      ws.block_time[b] =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
 #pragma omp critical
     worst.see(t_worst.ratio, t_worst.k);
@@ -519,6 +564,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
     p.f[q] = f;
     p.torque[q] = t;
   }
+  ws.block_cost.swap(ws.block_time);
   worst.n_truncated = n_truncated;
   return worst;
 }

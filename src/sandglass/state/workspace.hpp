@@ -60,6 +60,9 @@ struct Workspace {
   // energy bookkeeping of the force pass (contact::ContactResult::power, released), summed per
   // block of particles (integrate/step.cpp: kParticleBlock)
   std::vector<EnergyTerms> energy_blocks;
+  // per block: its cost for sharing the blocks out among the threads (its time in the last
+  // pass, s), and this pass's times
+  std::vector<double> block_cost, block_time;
   std::vector<double> power_body;  // per particle: the rotating frame's power (W), if any
 
   // velocities at the evaluation time (v_{n+1/2} + dt/2 a_n)
