@@ -75,4 +75,16 @@ inline InteractionDef interaction(int a, int b, double e, double mu_s = 0.0, dou
   return d;
 }
 
+// Restitution 0.5, friction 0.5, Type C rolling resistance mu_r = 0.1 and constant adhesion
+// f = 0.5 within 10 um, between material mat and itself: every contact history in play.
+inline InteractionDef sticky_rolling(int mat) {
+  InteractionDef d = interaction(mat, mat, 0.5, 0.5);
+  d.rolling = contact::RollingModel::type_c;
+  d.rolling_coefficient = 0.1;
+  d.adhesion = contact::AdhesionModel::constant;
+  d.adhesion_fraction = 0.5;
+  d.adhesion_distance = 1e-5;
+  return d;
+}
+
 }  // namespace sg::test

@@ -90,13 +90,7 @@ struct Bed {
     const int mat = sim.add_material(alumina());
     sim.model.gravity = {0, 0, -9.81};
     sim.model.sort_particles = sort;
-    InteractionDef d = interaction(mat, mat, 0.5, 0.5);
-    d.rolling = contact::RollingModel::type_c;
-    d.rolling_coefficient = 0.1;
-    d.adhesion = contact::AdhesionModel::constant;
-    d.adhesion_fraction = 0.5;
-    d.adhesion_distance = 1e-5;
-    sim.set_interactions({d});
+    sim.set_interactions({sticky_rolling(mat)});
     const double pitch = 2.05e-3, L = 8 * pitch;
     sim.add_plane(mat, {0, 0, 0}, {0, 0, 1});
     sim.add_plane(mat, {0, 0, 0}, {1, 0, 0});

@@ -273,6 +273,27 @@ void interrupt_and_resume(const fs::path& fall_case, const fs::path& out, int si
   for (const char* f : kCsv) EXPECT_FALSE(fs::exists(out / (std::string(f) + ".part"))) << f;
 }
 
+// The case text as root/NAME.yaml, run uninterrupted into root/NAME_reference (one thread).
+void run_reference(const fs::path& root, const std::string& text, const std::string& name) {
+  spit(root / (name + ".yaml"), text);
+  const fs::path log = root / (name + "_reference.log");
+  ASSERT_EQ(run_cli({"run", (root / (name + ".yaml")).string(), "--out",
+                     (root / (name + "_reference")).string(), "--threads", "1", "--quiet"},
+                    log),
+            0)
+      << slurp(log);
+}
+
+// root/NAME.yaml interrupted by SIGINT at its first checkpoint and resumed: every CSV and the final
+// checkpoint byte-identical to root/NAME_reference.
+void expect_resume_matches_reference(const fs::path& root, const std::string& name,
+                                     int64_t steps) {
+  const fs::path ref = root / (name + "_reference"), out = root / (name + "_sigint");
+  interrupt_and_resume(root / (name + ".yaml"), out, SIGINT, steps);
+  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
+  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+}
+
 TEST_F(Checkpoints, SigintThenResumeIsBitIdentical) {
   const fs::path out = root / "sigint";
   interrupt_and_resume(fall_case, out, SIGINT);
@@ -305,18 +326,8 @@ const std::string kPress = [] {
 }();
 
 TEST_F(Checkpoints, MovingAndServoWallsResumeBitIdentical) {
-  const fs::path press_case = root / "press.yaml";
-  spit(press_case, kPress);
-  const fs::path ref = root / "press_reference";
-  const fs::path log = root / "press_reference.log";
-  ASSERT_EQ(run_cli({"run", press_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
-                    log),
-            0)
-      << slurp(log);
-  const fs::path out = root / "press_sigint";
-  interrupt_and_resume(press_case, out, SIGINT);
-  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
-  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+  ASSERT_NO_FATAL_FAILURE(run_reference(root, kPress, "press"));
+  expect_resume_matches_reference(root, "press", 12000);
 }
 
 // The fall case over a slotted floor (two mesh boxes with a 3 mm gap) above a domain sink:
@@ -330,20 +341,10 @@ TEST_F(Checkpoints, SinkRemovalsResumeBitIdentical) {
   const std::string dom = "domain: {min: [-8 mm, -8 mm, -1 mm], max: [8 mm, 8 mm, 30 mm]}";
   t.replace(t.find(dom), dom.size(),
             "domain: {min: [-8 mm, -8 mm, -5 mm], max: [8 mm, 8 mm, 30 mm], outside: remove}");
-  const fs::path sink_case = root / "sink.yaml";
-  spit(sink_case, t);
-  const fs::path ref = root / "sink_reference";
-  const fs::path log = root / "sink_reference.log";
-  ASSERT_EQ(run_cli({"run", sink_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
-                    log),
-            0)
-      << slurp(log);
-  const std::string summary = slurp(ref / "summary.json");
+  ASSERT_NO_FATAL_FAILURE(run_reference(root, t, "sink"));
+  const std::string summary = slurp(root / "sink_reference" / "summary.json");
   EXPECT_FALSE(contains(summary, "\"removed\": 0,")) << summary;  // some fell through
-  const fs::path out = root / "sink_sigint";
-  interrupt_and_resume(sink_case, out, SIGINT);
-  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
-  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+  expect_resume_matches_reference(root, "sink", 12000);
 }
 
 // 1,100 spheres thrown into a wider box (more than kMinSortParticles, so the neighbour rebuilds
@@ -370,22 +371,13 @@ TEST_F(Checkpoints, SortedParticlesResumeBitIdentical) {
   swap("output: {directory: res, interval: 6 ms, vtk: false}",
        "output: {directory: res, interval: 3 ms, vtk: false}");
   swap("checkpoint: {interval: 30 ms}", "checkpoint: {interval: 7.5 ms}");
-  const fs::path crowd_case = root / "crowd.yaml";
-  spit(crowd_case, t);
+  ASSERT_NO_FATAL_FAILURE(run_reference(root, t, "crowd"));
   const fs::path ref = root / "crowd_reference";
-  const fs::path log = root / "crowd_reference.log";
-  ASSERT_EQ(run_cli({"run", crowd_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
-                    log),
-            0)
-      << slurp(log);
   EXPECT_TRUE(contains(slurp(ref / "summary.json"), "\"n_particles\": 1100")) << slurp(ref / "summary.json");
   // the checkpoint's particles are not in id order: the sort ran
   const Checkpoint k = read_checkpoint((ref / kCheckpointFile).string());
   EXPECT_FALSE(std::is_sorted(k.state.particles.id.begin(), k.state.particles.id.end()));
-  const fs::path out = root / "crowd_sigint";
-  interrupt_and_resume(crowd_case, out, SIGINT, 3000);
-  for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
-  EXPECT_EQ(compare_files(ref / kCheckpointFile, out / kCheckpointFile), "equal");
+  expect_resume_matches_reference(root, "crowd", 3000);
 }
 
 // The fall case with its particles poured instead of filled: 1.6 g at 20 g/s in batches every
