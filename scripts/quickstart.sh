@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release -G Ninja >/dev/null
 # the engine alone (the tests and benchmarks are scripts/test.sh's): a shorter first build
-cmake --build --preset release -j "$(nproc)" --target sandglass
+cmake --build --preset release -j "$(nproc)" --target sandglass-cli
 ./build/release/sandglass study "$@"
 if [ "$#" -eq 0 ]; then
   echo "report: $(pwd)/out/study/report.html"
