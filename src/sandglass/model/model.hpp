@@ -52,7 +52,7 @@ struct Model {
   double contact_time = 0.0;  // shortest Hertz pair contact time at impact_speed (s); 0: none
   double t_end = 0.0;         // s
   double skin = 0.0;          // Verlet skin (m)
-  // neighbor.sort: reorder the particles along a space-filling curve at each neighbour rebuild
+  // neighbor.sort: reorder the particles along a space-filling curve every kSortEvery-th rebuild
   // (neighbor/neighbor_list.hpp), so that neighbours sit together in memory
   bool sort_particles = true;
   double max_adhesion_distance = 0.0;  // largest delta_adh of any pair (m)
