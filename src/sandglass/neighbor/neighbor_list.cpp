@@ -194,11 +194,9 @@ bool sort_by_cell(State& state, Workspace& ws) {
   std::vector<int> order(n);
   for (int q = 0; q < n; ++q) order[q] = key[q].second;
   permute_particles(state, order);
+  // the per-particle scratch that lives across the rebuild (sized for these particles)
   const auto follow = [&](auto& a) {
-    if (a.size() != static_cast<size_t>(n)) return;
-    auto out = a;
-    for (int q = 0; q < n; ++q) out[q] = a[order[q]];
-    a.swap(out);
+    if (a.size() == static_cast<size_t>(n)) gather_by(a, order);
   };
   follow(ws.v_eval);
   follow(ws.w_eval);

@@ -59,20 +59,10 @@ void remove_particles(State& s, const std::vector<char>& keep) {
   s.mesh_slots = std::move(slots);
 }
 
-namespace {
-// out[q] = v[from[q]] for every q
-template <class T>
-void gather(std::vector<T>& v, const std::vector<int>& from) {
-  std::vector<T> out(from.size());
-  for (size_t q = 0; q < from.size(); ++q) out[q] = v[static_cast<size_t>(from[q])];
-  v.swap(out);
-}
-}  // namespace
-
 void permute_particles(State& s, const std::vector<int>& order) {
   Particles& p = s.particles;
   const int n = static_cast<int>(p.size());
-  Particles::each_array(p, [&](auto& a) { gather(a, order); });
+  Particles::each_array(p, [&](auto& a) { gather_by(a, order); });
   std::vector<int> rank(n);
   for (int q = 0; q < n; ++q) rank[order[q]] = q;
   // contacts: new keys, then a counting sort by i and each particle's few entries sorted by j
@@ -104,7 +94,7 @@ void permute_particles(State& s, const std::vector<int>& order) {
       c.history[k].xi = -c.history[k].xi;
       c.history[k].m_roll = -c.history[k].m_roll;
     }
-  Contacts::each_array(c, [&](auto& a) { gather(a, from); });
+  Contacts::each_array(c, [&](auto& a) { gather_by(a, from); });
 }
 
 void Contacts::resize(size_t n) {

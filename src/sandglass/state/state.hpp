@@ -114,6 +114,15 @@ void remove_particles(State& s, const std::vector<char>& keep);
 // slots stay with their entries.
 void permute_particles(State& s, const std::vector<int>& order);
 
+// v becomes v[from[0]], v[from[1]], ... (the step of permute_particles for one array; also for
+// per-particle scratch that must follow the particles).
+template <class T>
+void gather_by(std::vector<T>& v, const std::vector<int>& from) {
+  std::vector<T> out(from.size());
+  for (size_t q = 0; q < from.size(); ++q) out[q] = v[static_cast<size_t>(from[q])];
+  v.swap(out);
+}
+
 // FNV-1a hash of positions, velocities and angular velocities: equal hashes, equal states.
 uint64_t state_hash(const State& s);
 
