@@ -463,9 +463,12 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
           Vec3 d = p.x[i] - p.x[j];
           if constexpr (kPeriodic) d = min_image(model.periodic, d);
-          const bool in_reach = !(norm2(d) > reach * reach);
-          batched = in_reach && !pp.g_adh_local;
-          visit = in_reach ? !batched : cs.is_active[k] != 0;
+          // (bitwise, not branches: whether a candidate is in reach is a coin toss the branch
+          // predictor loses)
+          const int in_reach = !(norm2(d) > reach * reach);
+          const int local = pp.g_adh_local != 0, active = cs.is_active[k] != 0;
+          batched = in_reach & (1 - local);
+          visit = (in_reach & local) | ((1 - in_reach) & active);
         }
         to_batch[n_batch] = k;
         n_batch += batched;
