@@ -909,5 +909,61 @@ TEST(MeshWall, SpinningMeshFloorCarriesSphereLikePlane) {
                {r, 0, 0}, Omega * r, 6600, -15 * kMm, 15 * kMm, -15 * kMm, 15 * kMm);
 }
 
+// ---------------------------------------------------------------------------------------------
+// A lid coming down onto a sphere at rest on a floor: a flat mesh of 2.5 mm cells 5 mm above the
+// sphere, lowered at 0.2 m/s by 5.02 mm (to press the sphere by 0.02 mm), beside the same lid as
+// an analytic plane. A moving mesh needs a new neighbour list only once a particle can touch it
+// (neighbor_list.cpp: needs_rebuild): while the lid is far, its ~25 skin/2 strides rebuild
+// nothing (the plane's approach test counts each), and the contact, when it comes, is the plane's.
+TEST(MeshWall, DescendingMeshLidMeetsSphereLikePlaneWithoutRebuildsOnTheWay) {
+  single_thread();
+  const double delta0 = hertz_overlap(sphere_mass() * kG);
+  const double V = 0.2, gap = 5 * kMm, press = 0.02 * kMm;
+  const double z_lid = 2 * kR - delta0 + gap, t0 = 1e-3, t1 = t0 + (gap + press) / V;
+  TriangleMesh lid = flat_grid(-5 * kMm, 5 * kMm, -5 * kMm, 5 * kMm, 4, 4);
+  for (Vec3& v : lid.vertices) v.z = z_lid;
+  const motion::Schedule down =
+      motion::make_schedule({motion::Segment::translate(t0, t1, {0, 0, -V}, motion::Frame::world)});
+  SceneDef d;
+  d.mu = 0.5;
+  d.x = {0.3 * kMm, -0.2 * kMm, kR - delta0};
+  Sim a = make_sim(d, [&](Sim& sim, int mat) {
+    add_plane_wall(sim, mat, {0, 0, 0}, {0, 0, 1});
+    add_mesh_wall(sim, mat, lid, down);
+  });
+  Sim b = make_sim(d, [&](Sim& sim, int mat) {
+    add_plane_wall(sim, mat, {0, 0, 0}, {0, 0, 1});
+    add_plane_wall(sim, mat, {0, 0, z_lid}, {0, 0, -1}, down);
+  });
+  ASSERT_EQ(a.model.dt, b.model.dt);
+  const int n_steps = static_cast<int>(std::ceil((t1 + 2e-3) / a.model.dt));
+  Worst err;
+  int64_t rebuilds_before_touch = -1;
+  for (int s = 0; s < n_steps; ++s) {
+    a.run(1);
+    b.run(1);
+    err.add(state_error(a, b, kR, V).worst(), s);
+    if (rebuilds_before_touch < 0 && slots_of(a.state, 1).n > 0)
+      rebuilds_before_touch = a.ws.n_rebuilds;
+  }
+  const MeshSlots ms = slots_of(a.state, 1);
+  const PlaneContact pc = plane_contact(b.state, 1);
+  std::printf("[lid] %d steps; err %.3g (step %lld); rebuilds mesh %lld (%lld at first touch), "
+              "plane %lld; lid force mesh %.6g N, plane %.6g N\n",
+              n_steps, err.value, static_cast<long long>(err.step),
+              static_cast<long long>(a.ws.n_rebuilds),
+              static_cast<long long>(rebuilds_before_touch),
+              static_cast<long long>(b.ws.n_rebuilds), ms.n > 0 ? ms.F_normal[0] : 0.0,
+              pc.F_normal);
+  ASSERT_EQ(ms.n, 1) << "the lid should press the sphere";
+  ASSERT_TRUE(pc.is_touching);
+  EXPECT_GT(pc.F_normal, 0.0);
+  EXPECT_LE(std::fabs(ms.F_normal[0] - pc.F_normal), 1e-10 * pc.F_normal);
+  EXPECT_LE(err.value, 1e-10) << "at step " << err.step;
+  // the first build, and the one when the lid came within reach
+  EXPECT_LE(rebuilds_before_touch, 2);
+  EXPECT_GE(b.ws.n_rebuilds, 20);  // the plane's approach test: one per skin/2 of the 5 mm
+}
+
 }  // namespace
 }  // namespace sg::test

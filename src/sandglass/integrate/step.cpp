@@ -444,38 +444,48 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
       // that need work (walls, pairs that just went out of reach, pairs under a local g), and the
       // pairs out of reach that were already inactive (nothing to do: most candidates)
       const int k0 = ws.i_start[i0], k1 = ws.i_start[i1];
-      to_batch.resize(k1 - k0);
-      to_visit.resize(k1 - k0);
-      to_plane.resize(k1 - k0);
+      if (to_batch.size() < static_cast<size_t>(k1 - k0)) {
+        to_batch.resize(k1 - k0);
+        to_visit.resize(k1 - k0);
+        to_plane.resize(k1 - k0);
+      }
+      int* const batch_out = to_batch.data();
+      int* const visit_out = to_visit.data();
+      int* const plane_out = to_plane.data();
       int n_batch = 0, n_visit = 0, n_plane = 0;
-      for (int k = k0; k < k1; ++k) {
-        const int i = cs.i[k], j = cs.j[k];
-        bool batched = false, planar = false, visit = true;
-        if (j < 0) {
-          const Wall& wall = model.walls[-(j + 1)];
+      for (int i = i0; i < i1; ++i) {
+        int k = ws.i_start[i];
+        const int k_end = ws.i_start[i + 1];
+        // its walls first (j < 0), then its partners j > i (neighbor_list.cpp)
+        for (; k < k_end && cs.j[k] < 0; ++k) {
+          const Wall& wall = model.walls[-(cs.j[k] + 1)];
           const contact::PairParams& pp =
               one_material ? model.pairs[0] : model.pair(p.material[i], wall.material);
-          planar = wall.mesh < 0 && !wall.is_frustum && !pp.g_adh_local;
-          visit = !planar;
-        } else {
+          const bool planar = wall.mesh < 0 && !wall.is_frustum && !pp.g_adh_local;
+          plane_out[n_plane] = k;
+          n_plane += planar;
+          visit_out[n_visit] = k;
+          n_visit += !planar;
+        }
+        const Vec3 x_i = p.x[i];
+        const double R_i = p.radius[i];
+        const int m_i = p.material[i];
+        // (bitwise, not branches: whether a candidate is in reach is a coin toss the branch
+        // predictor loses)
+        for (; k < k_end; ++k) {
+          const int j = cs.j[k];
           const contact::PairParams& pp =
-              one_material ? model.pairs[0] : model.pair(p.material[i], p.material[j]);
-          const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
-          Vec3 d = p.x[i] - p.x[j];
+              one_material ? model.pairs[0] : model.pair(m_i, p.material[j]);
+          const double reach = R_i + p.radius[j] + pp.delta_adh;
+          Vec3 d = x_i - p.x[j];
           if constexpr (kPeriodic) d = min_image(model.periodic, d);
-          // (bitwise, not branches: whether a candidate is in reach is a coin toss the branch
-          // predictor loses)
           const int in_reach = !(norm2(d) > reach * reach);
           const int local = pp.g_adh_local != 0, active = cs.is_active[k] != 0;
-          batched = in_reach & (1 - local);
-          visit = (in_reach & local) | ((1 - in_reach) & active);
+          batch_out[n_batch] = k;
+          n_batch += in_reach & (1 - local);
+          visit_out[n_visit] = k;
+          n_visit += (in_reach & local) | ((1 - in_reach) & active);
         }
-        to_batch[n_batch] = k;
-        n_batch += batched;
-        to_plane[n_plane] = k;
-        n_plane += planar;
-        to_visit[n_visit] = k;
-        n_visit += visit;
       }
       for (int q = 0; q < n_visit; ++q) {
         const int k = to_visit[q];

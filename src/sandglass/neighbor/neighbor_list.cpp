@@ -40,6 +40,21 @@ bool wrap_moves_walls(const Model& model) {
   return false;
 }
 
+// True when some particle may touch a wall inside the box [lo, hi] now: its centre lies within
+// its radius plus the adhesion distance extra of the box.
+bool any_particle_near(const Particles& p, Vec3 lo, Vec3 hi, double extra) {
+  const int n = static_cast<int>(p.size());
+  int near = 0;
+#pragma omp parallel for reduction(| : near) schedule(static) if (n > kMinParallel)
+  for (int k = 0; k < n; ++k) {
+    const double r = p.radius[k] + extra;
+    const Vec3 x = p.x[k];
+    near |= x.x >= lo.x - r && x.x <= hi.x + r && x.y >= lo.y - r && x.y <= hi.y + r &&
+            x.z >= lo.z - r && x.z <= hi.z + r;
+  }
+  return near != 0;
+}
+
 }  // namespace
 
 bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) {
@@ -66,11 +81,20 @@ bool needs_rebuild(const Model& model, const State& state, const Workspace& ws) 
     const WallFrame& b = ws.walls_build[w];
     const WallFrame c = wall_frame(wall, state.time, offset_of(state, w));
     if (wall.mesh >= 0) {
-      // a mesh: the largest displacement of its material since the build, at its vertices
+      // a mesh: the largest displacement of its material since the build, at its vertices; a
+      // mesh that has moved that far needs a new list only if a particle can touch it now (a plug
+      // dropping away from the grains, a stirrer above the bed need none)
       double d2 = 0.0;
-      for (const Vec3& v : model.meshes[wall.mesh].vertices)
-        d2 = std::max(d2, norm2(motion::apply(c.pose, v) - motion::apply(b.pose, v)));
-      if (moved + std::sqrt(d2) > 0.5 * model.skin) return true;
+      Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+      for (const Vec3& v : model.meshes[wall.mesh].vertices) {
+        const Vec3 now = motion::apply(c.pose, v);
+        d2 = std::max(d2, norm2(now - motion::apply(b.pose, v)));
+        lo = {std::min(lo.x, now.x), std::min(lo.y, now.y), std::min(lo.z, now.z)};
+        hi = {std::max(hi.x, now.x), std::max(hi.y, now.y), std::max(hi.z, now.z)};
+      }
+      if (moved + std::sqrt(d2) > 0.5 * model.skin &&
+          any_particle_near(p, lo, hi, model.max_adhesion_distance))
+        return true;
     } else if (wall.is_frustum) {
       // a surface of revolution: the shift of its base plus the tilt of its axis over its extent
       // (a turn about its own axis leaves the surface in place)

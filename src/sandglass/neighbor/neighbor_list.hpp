@@ -19,7 +19,8 @@ inline constexpr int kMinSortParticles = 1024;
 inline constexpr int kSortEvery = 4;
 
 // True when some particle moved more than skin/2 since the last rebuild, or came more than
-// skin/2 closer to a moving wall.
+// skin/2 closer to a moving wall; a mesh wall that moved that far counts only while a particle
+// can touch it (its centre within radius + adhesion distance of the mesh's box).
 bool needs_rebuild(const Model& model, const State& state, const Workspace& ws);
 
 // Rebuild state.contacts (keeping history of surviving pairs) and the gather index in ws. With
