@@ -14,3 +14,11 @@
 #else
 #define SG_FORCE_INLINE
 #endif
+
+// SG_PREFETCH_W(p): a hint that the cache line at p is about to be read and written (no effect on
+// results; nothing where the compiler has no such builtin).
+#if defined(__GNUC__) || defined(__clang__)
+#define SG_PREFETCH_W(p) __builtin_prefetch((p), 1, 3)
+#else
+#define SG_PREFETCH_W(p) ((void)(p))
+#endif

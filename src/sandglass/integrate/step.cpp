@@ -481,6 +481,10 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
           if constexpr (kPeriodic) d = min_image(model.periodic, d);
           const int in_reach = !(norm2(d) > reach * reach);
           const int local = pp.g_adh_local != 0, active = cs.is_active[k] != 0;
+          // the history of a pair in reach is read and written below: ask for its line now, so
+          // that the loads of the batches find it (one in three candidates is in reach, too
+          // sparse for the hardware's stream prefetch)
+          SG_PREFETCH_W(&cs.history[in_reach ? k : k_end - 1]);
           batch_out[n_batch] = k;
           n_batch += in_reach & (1 - local);
           visit_out[n_visit] = k;

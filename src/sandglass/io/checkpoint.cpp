@@ -30,8 +30,8 @@ struct Out {
     static_assert(std::is_trivially_copyable_v<T>);
     buf.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
-  template <class T>
-  void vec(const std::vector<T>& v) {
+  template <class T, class A>
+  void vec(const std::vector<T, A>& v) {
     pod<uint64_t>(v.size());
     if (!v.empty()) buf.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
@@ -63,8 +63,8 @@ struct In {
     at += sizeof(T);
     return v;
   }
-  template <class T>
-  void vec(std::vector<T>& v) {
+  template <class T, class A>
+  void vec(std::vector<T, A>& v) {
     const uint64_t n = pod<uint64_t>();
     if (n > (buf.size() - at) / sizeof(T)) throw RunError(file + ": checkpoint is corrupt");
     v.resize(n);

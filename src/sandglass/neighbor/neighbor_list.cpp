@@ -412,10 +412,11 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
           const int64_t qx = neighbour_cell(cx + dx, 0), qy = neighbour_cell(cy + dy, 1),
                         qz = neighbour_cell(cz + dz, 2);
           const uint64_t b = cell_hash(qx, qy, qz, mask);
-          for (int s = ws.bucket_start[b]; s < ws.bucket_start[b + 1]; ++s) {
+          // (a bucket lists its particles in increasing index: from the top down to i)
+          for (int s = ws.bucket_start[b + 1] - 1; s >= ws.bucket_start[b]; --s) {
             const int j = ws.bucket_particle[s];
-            if (j <= i || ws.cell[3 * j] != qx || ws.cell[3 * j + 1] != qy ||
-                ws.cell[3 * j + 2] != qz)
+            if (j <= i) break;
+            if (ws.cell[3 * j] != qx || ws.cell[3 * j + 1] != qy || ws.cell[3 * j + 2] != qz)
               continue;
             const double cut = p.radius[i] + p.radius[j] + reach;
             const Vec3 d = box.any ? min_image(box, p.x[i] - p.x[j]) : p.x[i] - p.x[j];
@@ -468,7 +469,8 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   for (int i = 0; i < n; ++i) ws.i_start[i + 1] = ws.i_start[i] + ws.count[i];
   const int n_new = ws.i_start[n];
 
-  Contacts fresh;
+  // (in the storage of the list before the last: every field of every entry is written below)
+  Contacts& fresh = ws.spare;
   fresh.resize(n_new);
   const Contacts& old = state.contacts;
   const int n_old = static_cast<int>(old.size());
@@ -482,7 +484,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   // mesh entries get their slots in list order
   int n_slots = 0;
   for (int k = 0; k < n_new; ++k)
-    if (fresh.j[k] < 0 && model.walls[-(fresh.j[k] + 1)].mesh >= 0) fresh.mesh_set[k] = n_slots++;
+    fresh.mesh_set[k] = fresh.j[k] < 0 && model.walls[-(fresh.j[k] + 1)].mesh >= 0 ? n_slots++ : -1;
   std::vector<MeshSlots> slots(n_slots);
 
   // carry history: both lists are sorted by (i, j); each particle's old entries are found by
@@ -502,10 +504,14 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
         fresh.is_active[k] = old.is_active[o];
         if (fresh.mesh_set[k] >= 0 && old.mesh_set[o] >= 0)
           slots[fresh.mesh_set[k]] = state.mesh_slots[old.mesh_set[o]];
+      } else {
+        fresh.history[k] = contact::ContactHistory{};
+        fresh.delta[k] = fresh.F_normal[k] = fresh.F_t[k] = 0.0;
+        fresh.is_active[k] = 0;
       }
     }
   }
-  state.contacts = std::move(fresh);
+  std::swap(state.contacts, fresh);
   state.mesh_slots = std::move(slots);
   // the candidate triangles of the mesh entries, as visit found them
   {

@@ -23,8 +23,8 @@ void Particles::add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 
 }
 
 namespace {
-template <class T>
-void compact(std::vector<T>& v, const std::vector<char>& keep) {
+template <class Vector>
+void compact(Vector& v, const std::vector<char>& keep) {
   size_t out = 0;
   for (size_t q = 0; q < v.size(); ++q)
     if (keep[q]) v[out++] = v[q];

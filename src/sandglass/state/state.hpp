@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sandglass/contact/contact_law.hpp"
+#include "sandglass/core/aligned.hpp"
 #include "sandglass/core/vec3.hpp"
 
 namespace sg {
@@ -51,7 +52,8 @@ struct MeshSlots {
 struct Contacts {
   std::vector<int> i, j;
   std::vector<int> mesh_set;  // index into State::mesh_slots for a mesh-wall entry, else -1
-  std::vector<contact::ContactHistory> history;
+  // (64 bytes each, each on its own cache line)
+  std::vector<contact::ContactHistory, LineAligned<contact::ContactHistory>> history;
   std::vector<double> delta;     // overlap of the last evaluation (m), negative = gap
   std::vector<double> F_normal;  // net signed normal force (N)
   std::vector<double> F_t;       // |tangential force| (N)
@@ -114,11 +116,11 @@ void remove_particles(State& s, const std::vector<char>& keep);
 // slots stay with their entries.
 void permute_particles(State& s, const std::vector<int>& order);
 
-// v becomes v[from[0]], v[from[1]], ... (the step of permute_particles for one array; also for
-// per-particle scratch that must follow the particles).
-template <class T>
-void gather_by(std::vector<T>& v, const std::vector<int>& from) {
-  std::vector<T> out(from.size());
+// v becomes v[from[0]], v[from[1]], ... (the step of permute_particles for one array, a vector of
+// any element and allocator; also for per-particle scratch that must follow the particles).
+template <class Vector>
+void gather_by(Vector& v, const std::vector<int>& from) {
+  Vector out(from.size());
   for (size_t q = 0; q < from.size(); ++q) out[q] = v[static_cast<size_t>(from[q])];
   v.swap(out);
 }

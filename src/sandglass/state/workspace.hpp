@@ -7,6 +7,7 @@
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/model/model.hpp"
 #include "sandglass/neighbor/mesh_grid.hpp"
+#include "sandglass/state/state.hpp"
 
 namespace sg {
 
@@ -64,6 +65,10 @@ struct Workspace {
   // pass, s), and this pass's times
   std::vector<double> block_cost, block_time;
   std::vector<double> power_body;  // per particle: the rotating frame's power (W), if any
+
+  // the contact list before the last rebuild: its storage holds the next one (no allocation and
+  // no zeroing of a fresh list at every rebuild)
+  Contacts spare;
 
   // velocities at the evaluation time (v_{n+1/2} + dt/2 a_n)
   std::vector<Vec3> v_eval, w_eval;

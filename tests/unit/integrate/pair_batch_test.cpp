@@ -63,8 +63,7 @@ struct Batched {
 // The inputs beside positions and velocities, the same for both kernels: predicted velocities
 // near v and w, and histories from far below to far above what the caps allow; the result arrays
 // sized. Returns the histories as they were.
-std::vector<contact::ContactHistory> randomise_inputs(State& s, Workspace& ws,
-                                                      std::mt19937_64& rng) {
+auto randomise_inputs(State& s, Workspace& ws, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
   const auto unit = [&] {
     Vec3 d{u(rng), u(rng), u(rng)};
@@ -141,7 +140,7 @@ Seen check_batches(uint64_t seed) {
     s.contacts.i[m] = 2 * m;
     s.contacts.j[m] = 2 * m + 1;
   }
-  const std::vector<contact::ContactHistory> before = randomise_inputs(s, ws, rng);
+  const auto before = randomise_inputs(s, ws, rng);
   const Batched batched = run_in_batches(
       s, [&](const int* ks, int n, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
         pair_batch<false, R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
@@ -259,7 +258,7 @@ Seen check_plane_batches(uint64_t seed) {
     s.contacts.i[m] = m;
     s.contacts.j[m] = -(w + 1);
   }
-  const std::vector<contact::ContactHistory> before = randomise_inputs(s, ws, rng);
+  const auto before = randomise_inputs(s, ws, rng);
   const Batched batched = run_in_batches(
       s, [&](const int* ks, int n, EnergyTerms& e, WorstOverlap& worst, BlockSums& sums) {
         plane_batch<R, A>(model, s, ws, ks, n, true, pp, e, worst, sums);
@@ -311,8 +310,7 @@ Seen check_plane_batches(uint64_t seed) {
     EXPECT_EQ(s.contacts.is_active[m] != 0, active) << m;
     // the wall's share stays in the workspace (wall loads, servos)
     expect_same(ws.kept_force[ws.slot[m]], r.force, "force", m);
-    expect_same(ws.kept_torque[ws.slot[m]], cross(-r_i * c.n, r.F_t) + r.torque_roll, "torque",
-                m);
+    expect_same(ws.kept_torque[ws.slot[m]], cross(-r_i * c.n, r.F_t) + r.torque_roll, "torque", m);
     expect_same(sums.f[i], active ? r.force : Vec3{}, "force on i", m);
     if (c.delta <= 0.0) {
       ++seen.gap;
