@@ -383,8 +383,15 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   bin_meshes(model, ws, h, max_radius(p));
 
   // visit every candidate of particle i: walls first (j < 0), then particles j > i; the
-  // candidate triangles of each mesh entry go to near_mesh(w, triangles)
-  auto visit = [&](int i, auto&& emit, auto&& near_mesh) {
+  // candidate triangles of each mesh entry go to near_mesh(w, triangles). around holds the
+  // particles of the 27 cells about one cell, gathered once for all the particles of that cell
+  // (after the Morton sort, consecutive particles mostly share a cell).
+  struct Around {
+    bool valid = false;
+    int64_t cx = 0, cy = 0, cz = 0;
+    std::vector<int> list, hit;  // hit: scratch of visit
+  };
+  auto visit = [&](int i, Around& around, auto&& emit, auto&& near_mesh) {
     for (int w = 0; w < n_walls; ++w) {
       if (model.walls[w].mesh >= 0) {
         thread_local std::vector<int> near;
@@ -406,23 +413,35 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
       if (d < p.radius[i] + reach) emit(-(w + 1));
     }
     const int64_t cx = ws.cell[3 * i], cy = ws.cell[3 * i + 1], cz = ws.cell[3 * i + 2];
-    for (int64_t dz = -1; dz <= 1; ++dz)
-      for (int64_t dy = -1; dy <= 1; ++dy)
-        for (int64_t dx = -1; dx <= 1; ++dx) {
-          const int64_t qx = neighbour_cell(cx + dx, 0), qy = neighbour_cell(cy + dy, 1),
-                        qz = neighbour_cell(cz + dz, 2);
-          const uint64_t b = cell_hash(qx, qy, qz, mask);
-          // (a bucket lists its particles in increasing index: from the top down to i)
-          for (int s = ws.bucket_start[b + 1] - 1; s >= ws.bucket_start[b]; --s) {
-            const int j = ws.bucket_particle[s];
-            if (j <= i) break;
-            if (ws.cell[3 * j] != qx || ws.cell[3 * j + 1] != qy || ws.cell[3 * j + 2] != qz)
-              continue;
-            const double cut = p.radius[i] + p.radius[j] + reach;
-            const Vec3 d = box.any ? min_image(box, p.x[i] - p.x[j]) : p.x[i] - p.x[j];
-            if (norm2(d) < cut * cut) emit(j);
+    if (!around.valid || around.cx != cx || around.cy != cy || around.cz != cz) {
+      around.list.clear();
+      for (int64_t dz = -1; dz <= 1; ++dz)
+        for (int64_t dy = -1; dy <= 1; ++dy)
+          for (int64_t dx = -1; dx <= 1; ++dx) {
+            const int64_t qx = neighbour_cell(cx + dx, 0), qy = neighbour_cell(cy + dy, 1),
+                          qz = neighbour_cell(cz + dz, 2);
+            const uint64_t b = cell_hash(qx, qy, qz, mask);
+            for (int s = ws.bucket_start[b]; s < ws.bucket_start[b + 1]; ++s) {
+              const int j = ws.bucket_particle[s];
+              if (ws.cell[3 * j] == qx && ws.cell[3 * j + 1] == qy && ws.cell[3 * j + 2] == qz)
+                around.list.push_back(j);
+            }
           }
-        }
+      around.valid = true;
+      around.cx = cx, around.cy = cy, around.cz = cz;
+    }
+    // (without branches: j > i is a coin toss the branch predictor loses)
+    const Vec3 x_i = p.x[i];
+    const double R_i = p.radius[i];
+    around.hit.resize(std::max(around.hit.size(), around.list.size()));
+    int n_hit = 0;
+    for (const int j : around.list) {
+      const double cut = R_i + p.radius[j] + reach;
+      const Vec3 d = box.any ? min_image(box, x_i - p.x[j]) : x_i - p.x[j];
+      around.hit[n_hit] = j;
+      n_hit += static_cast<int>(j > i) & static_cast<int>(norm2(d) < cut * cut);
+    }
+    for (int q = 0; q < n_hit; ++q) emit(around.hit[q]);
   };
 
   // one pass: each thread visits a static block of particles into its own buffer (in particle
@@ -448,6 +467,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
     const int t = 0;
 #endif
     std::vector<int>& out = found[t];
+    Around around;
     out.reserve(static_cast<size_t>(12) * static_cast<size_t>(n / n_threads + 1));
 #pragma omp for schedule(static) nowait
     for (int i = 0; i < n; ++i) {
@@ -455,7 +475,7 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
       last[t] = i + 1;
       const size_t at = out.size();
       visit(
-          i, [&](int j) { out.push_back(j); },
+          i, around, [&](int j) { out.push_back(j); },
           [&](int w, const std::vector<int>& tri) {
             const int from = static_cast<int>(near_tri[t].size());
             near_tri[t].insert(near_tri[t].end(), tri.begin(), tri.end());
