@@ -43,14 +43,15 @@ void setup_model(test::Sim& sim, bool with_adhesion) {
 }
 
 size_t bytes_in_use(const State& s, const Workspace& ws) {
-  auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  const Particles& p = s.particles;
-  const Contacts& c = s.contacts;
-  return b(p.x) + b(p.v) + b(p.w) + b(p.f) + b(p.torque) + b(p.radius) + b(p.mass) + b(p.inertia) +
-         b(p.material) + b(c.i) + b(c.j) + b(c.history) + b(c.delta) + b(c.F_normal) + b(c.F_t) +
-         b(c.is_active) + b(ws.cell) + b(ws.bucket_start) + b(ws.bucket_particle) + b(ws.count) +
-         b(ws.x_at_build) + b(ws.i_start) + b(ws.j_start) + b(ws.slot) + b(ws.kept_force) +
-         b(ws.kept_torque) + b(ws.v_eval) + b(ws.w_eval);
+  size_t bytes = 0;
+  const auto b = [&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
+  Particles::each_array(s.particles, b);
+  Contacts::each_array(s.contacts, b);
+  Contacts::each_array(ws.spare, b);  // the list before the last rebuild, kept for its storage
+  b(ws.cell), b(ws.bucket_start), b(ws.bucket_particle), b(ws.count), b(ws.x_at_build);
+  b(ws.i_start), b(ws.j_start), b(ws.slot), b(ws.kept_force), b(ws.kept_torque), b(ws.v_eval);
+  b(ws.w_eval);
+  return bytes;
 }
 
 void run_bench(benchmark::State& bs, test::Sim& sim) {
