@@ -503,8 +503,8 @@ void rebuild_neighbors(const Model& model, State& state, Workspace& ws) {
   }
   // mesh entries get their slots in list order
   int n_slots = 0;
-  for (int k = 0; k < n_new; ++k)
-    fresh.mesh_set[k] = fresh.j[k] < 0 && model.walls[-(fresh.j[k] + 1)].mesh >= 0 ? n_slots++ : -1;
+  for (int k = 0; k < n_new; ++k)  // (resize set every entry to -1, not a mesh entry)
+    if (fresh.j[k] < 0 && model.walls[-(fresh.j[k] + 1)].mesh >= 0) fresh.mesh_set[k] = n_slots++;
   std::vector<MeshSlots> slots(n_slots);
 
   // carry history: both lists are sorted by (i, j); each particle's old entries are found by
