@@ -309,6 +309,10 @@ pair_entry(const Model& model, State& state, const Workspace& ws, int k, int i, 
 // The worst overlap of a force pass: overlap / smaller radius, and its contact.
 struct Worst : WorstOverlap {
   int n_truncated = 0;  // mesh entries that had more distinct contacts than kMaxMeshContacts
+  // the closing kick's checks (compute_forces with a kick): particles whose velocity is not
+  // finite, the largest squared speed (m^2/s^2)
+  int n_nan = 0;
+  double v2_max = 0.0;
 };
 
 OverlapReport report(const State& state, Worst w) {
@@ -389,7 +393,8 @@ std::pair<int, int> share_of_blocks(const std::vector<double>& cost) {
 }
 
 template <bool kPeriodic>
-Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool springs_move) {
+Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool springs_move,
+                       double kick) {
   Particles& p = state.particles;
   Contacts& cs = state.contacts;
   const int n = static_cast<int>(p.size());
@@ -569,26 +574,42 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
   }
 
   // pass 2: per particle, the contacts from earlier blocks where it is the partner, in list order
-  // (their kept slots; an inactive one holds zeros)
-#pragma omp parallel for schedule(static) if (n > kMinParallel)
+  // (their kept slots; an inactive one holds zeros); then, with a kick, the step's closing
+  // half-kick of the velocities (one pass over the particles instead of two)
+  int n_nan = 0;
+  double v2_max = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : n_nan) reduction(max : v2_max) \
+    if (n > kMinParallel)
   for (int q = 0; q < n; ++q) {
-    if (ws.j_start[q] == ws.j_start[q + 1]) continue;
     Vec3 f = p.f[q], t = p.torque[q];
-    for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
-      f -= ws.kept_force[s];
-      t += ws.kept_torque[s];
+    if (ws.j_start[q] != ws.j_start[q + 1]) {
+      for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
+        f -= ws.kept_force[s];
+        t += ws.kept_torque[s];
+      }
+      p.f[q] = f;
+      p.torque[q] = t;
     }
-    p.f[q] = f;
-    p.torque[q] = t;
+    if (kick > 0.0) {
+      p.v[q] += (kick / p.mass[q]) * f;
+      p.w[q] += (kick / p.inertia[q]) * t;
+      const Vec3 v = p.v[q];
+      if (!std::isfinite(v.x + v.y + v.z)) ++n_nan;
+      v2_max = std::max(v2_max, norm2(v));
+    }
   }
   ws.block_cost.swap(ws.block_time);
   worst.n_truncated = n_truncated;
+  worst.n_nan = n_nan;
+  worst.v2_max = v2_max;
   return worst;
 }
 
-Worst compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move) {
-  return model.periodic.any ? compute_forces_t<true>(model, state, ws, springs_move)
-                            : compute_forces_t<false>(model, state, ws, springs_move);
+// The force pass; with kick > 0 (s) it ends with v += kick f/m, w += kick torque/I.
+Worst compute_forces(const Model& model, State& state, Workspace& ws, bool springs_move,
+                     double kick = 0.0) {
+  return model.periodic.any ? compute_forces_t<true>(model, state, ws, springs_move, kick)
+                            : compute_forces_t<false>(model, state, ws, springs_move, kick);
 }
 
 [[noreturn]] void fail_state(const Model& model, const State& state) {
@@ -767,24 +788,15 @@ void step(const Model& model, State& state, Workspace& ws) {
   }
   update_wall_frames(model, state, ws);
   if (needs_rebuild(model, state, ws)) rebuild_neighbors(model, state, ws);
-  const Worst worst = compute_forces(model, state, ws, true);
+  // the forces and the closing half-kick (neither the checks below nor the servos read the
+  // velocities)
+  const Worst worst = compute_forces(model, state, ws, true, h);
   if (worst.ratio > model.max_overlap_fraction) fail_overlap(model, state, worst);
   account_energy(model, state, ws, true);
   state.n_mesh_truncated += worst.n_truncated;
   update_servos(model, state, ws);
-  const int n_now = static_cast<int>(p.size());  // after removals
-  int n_nan = 0;
-  double v2_max = 0.0;
-#pragma omp parallel for reduction(+ : n_nan) reduction(max : v2_max) schedule(static) \
-    if (n_now > kMinParallel)
-  for (int q = 0; q < n_now; ++q) {
-    p.v[q] += (h / p.mass[q]) * p.f[q];
-    p.w[q] += (h / p.inertia[q]) * p.torque[q];
-    const Vec3 v = p.v[q];
-    if (!std::isfinite(v.x + v.y + v.z)) ++n_nan;
-    v2_max = std::max(v2_max, norm2(v));
-  }
-  if (n_nan > 0 || v2_max > model.max_speed * model.max_speed) fail_state(model, state);
+  if (worst.n_nan > 0 || worst.v2_max > model.max_speed * model.max_speed)
+    fail_state(model, state);
 }
 
 std::vector<WallLoad> wall_loads(const Model& model, const State& state, const Workspace& ws) {
