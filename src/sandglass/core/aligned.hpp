@@ -1,13 +1,22 @@
 #pragma once
 // An allocator whose blocks start on a cache line (64 bytes), for arrays of records that are one
 // line long (state/state.hpp: the contact history): each record is then one line to load, not
-// two, while the record type keeps its natural alignment.
+// two, while the record type keeps its natural alignment. A large block (>= kHugeBlock) starts on
+// a 2 MiB boundary and asks Linux for transparent huge pages (madvise; the default of Debian's
+// kernels, which give none unless asked): the records of a large bed are read in an order no
+// 4 KiB translation buffer covers.
 #include <cstddef>
 #include <new>
+#include <vector>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace sg {
 
 inline constexpr std::size_t kCacheLine = 64;
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+inline constexpr std::size_t kHugeBlock = std::size_t{1} << 20;
 
 template <class T>
 struct LineAligned {
@@ -15,14 +24,25 @@ struct LineAligned {
   LineAligned() = default;
   template <class U>
   LineAligned(const LineAligned<U>&) {}  // NOLINT: rebinding is implicit by design
-  T* allocate(std::size_t n) {
-    return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{kCacheLine}));
+  static std::align_val_t alignment(std::size_t bytes) {
+    return std::align_val_t{bytes >= kHugeBlock ? kHugePage : kCacheLine};
   }
-  void deallocate(T* p, std::size_t) { ::operator delete (p, std::align_val_t{kCacheLine}); }
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    void* p = ::operator new (bytes, alignment(bytes));
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (bytes >= kHugeBlock) madvise(p, bytes / kHugePage * kHugePage, MADV_HUGEPAGE);  // a hint
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) { ::operator delete (p, alignment(n * sizeof(T))); }
   template <class U>
   bool operator==(const LineAligned<U>&) const {
     return true;
   }
 };
+
+template <class T>
+using LineVector = std::vector<T, LineAligned<T>>;
 
 }  // namespace sg

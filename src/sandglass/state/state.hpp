@@ -50,14 +50,15 @@ struct MeshSlots {
 };
 
 struct Contacts {
-  std::vector<int> i, j;
-  std::vector<int> mesh_set;  // index into State::mesh_slots for a mesh-wall entry, else -1
+  // (every array in LineAligned storage: a large one in huge pages)
+  LineVector<int> i, j;
+  LineVector<int> mesh_set;  // index into State::mesh_slots for a mesh-wall entry, else -1
   // (64 bytes each, each on its own cache line)
-  std::vector<contact::ContactHistory, LineAligned<contact::ContactHistory>> history;
-  std::vector<double> delta;     // overlap of the last evaluation (m), negative = gap
-  std::vector<double> F_normal;  // net signed normal force (N)
-  std::vector<double> F_t;       // |tangential force| (N)
-  std::vector<char> is_active;   // touching or held by adhesion
+  LineVector<contact::ContactHistory> history;
+  LineVector<double> delta;     // overlap of the last evaluation (m), negative = gap
+  LineVector<double> F_normal;  // net signed normal force (N)
+  LineVector<double> F_t;       // |tangential force| (N)
+  LineVector<char> is_active;   // touching or held by adhesion
 
   size_t size() const { return i.size(); }
   void resize(size_t n);
