@@ -21,6 +21,7 @@ sandglass_test(unit_tests unit
   unit/neighbor/neighbor_list_test.cpp
   unit/neighbor/mesh_grid_test.cpp
   unit/neighbor/particle_order_test.cpp
+  unit/core/aligned_test.cpp
   unit/integrate/determinism_test.cpp
   unit/integrate/pair_batch_test.cpp
   unit/io/export_walls_test.cpp
