@@ -2,9 +2,9 @@
 // An allocator whose blocks start on a cache line (64 bytes), for arrays of records that are one
 // line long (state/state.hpp: the contact history): each record is then one line to load, not
 // two, while the record type keeps its natural alignment. A large block (>= kHugeBlock) starts on
-// a 2 MiB boundary and asks Linux for transparent huge pages (madvise; the default of Debian's
-// kernels, which give none unless asked): the records of a large bed are read in an order no
-// 4 KiB translation buffer covers.
+// a 2 MiB boundary, and its whole 2 MiB pages are marked for transparent huge pages (Debian's
+// kernels run them in `madvise` mode: none unless asked). The records of a large bed are read
+// in an order that no 4 KiB translation buffer covers.
 #include <cstddef>
 #include <new>
 #include <vector>
