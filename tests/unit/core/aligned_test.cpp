@@ -24,9 +24,9 @@ TEST(LineAligned, SmallBlocksStartOnACacheLine) {
 
 TEST(LineAligned, LargeBlocksStartOnAHugePageAndKeepTheirContents) {
   LineVector<double> v;
-  const size_t n = kHugeBlock / sizeof(double) * 3 + 7;  // grows across the threshold
+  const size_t n = kHugePage / sizeof(double) * 3 + 7;  // grows across the threshold
   for (size_t q = 0; q < n; ++q) v.push_back(static_cast<double>(q));
-  EXPECT_GE(v.capacity() * sizeof(double), kHugeBlock);
+  EXPECT_GE(v.capacity() * sizeof(double), kHugePage);
   EXPECT_EQ(address(v.data()) % kHugePage, 0u);
   for (size_t q = 0; q < n; q += 4099) ASSERT_EQ(v[q], static_cast<double>(q)) << q;
   EXPECT_EQ(v.back(), static_cast<double>(n - 1));
