@@ -28,6 +28,27 @@ inline constexpr int kLanes = 8;
 #define SG_VECTORISE_LOOP
 #endif
 
+// The same code compiled for wider vectors, chosen at run time from what the CPU has (x86-64
+// with GCC or Clang, when the build itself does not target AVX2 already). No multiply-add is
+// contracted (-ffp-contract=off), so the rounding of every operation stays that of the baseline
+// build and the results do not depend on the CPU.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__)
+#define SG_BATCH_DISPATCH 1
+#if defined(__clang__)
+#define SG_TARGET_AVX512 [[gnu::target("avx512f,avx512vl")]]
+#else
+#define SG_TARGET_AVX512 [[gnu::target("avx512f,avx512vl,prefer-vector-width=512")]]
+#endif
+enum class VectorLevel { baseline, avx2, avx512 };
+inline VectorLevel vector_level() {
+  static const VectorLevel level =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") ? VectorLevel::avx512
+      : __builtin_cpu_supports("avx2")                                         ? VectorLevel::avx2
+                                                                               : VectorLevel::baseline;
+  return level;
+}
+#endif
+
 // The largest overlap / smaller radius seen by one thread, and its contact. Ties go to the lower
 // contact index, and NaN counts as the largest, so the result does not depend on the visiting
 // order.
@@ -71,46 +92,79 @@ struct BlockSums {
   }
 };
 
-// Contacts ks[0 .. n) (1 <= n <= kLanes): particle pairs i < j of material pair pp, whose adhesion
-// g is the pair's constant one (not the centrifuge's local g).
-template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
-SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, Workspace& ws,
-                                             const int* ks, int n, bool springs_move,
-                                             const contact::PairParams& pp, EnergyTerms& e,
-                                             WorstOverlap& worst, BlockSums& sums) {
-  constexpr int W = kLanes;
-  const Particles& p = state.particles;
-  Contacts& cs = state.contacts;
-  // inputs, one array per scalar
+// The inputs of a batch of particle-pair contacts, one array per scalar: lane l holds contact
+// ks[min(l, n - 1)] (pair_batch_lanes).
+struct PairLanes {
+  static constexpr int W = kLanes;
   alignas(64) double dx[W], dy[W], dz[W], Ri[W], Rj[W], mi[W], mj[W], Ii[W], Ij[W];
   alignas(64) double vex[W], vey[W], vez[W], weix[W], weiy[W], weiz[W], wejx[W], wejy[W], wejz[W];
   alignas(64) double vsx[W], vsy[W], vsz[W], wsix[W], wsiy[W], wsiz[W], wsjx[W], wsjy[W], wsjz[W];
   alignas(64) double hx[W], hy[W], hz[W], hmx[W], hmy[W], hmz[W], he[W];
   alignas(64) int hs[W];
-  for (int l = 0; l < W; ++l) {
+};
+
+// Fill the lanes one scalar at a time (any CPU).
+template <bool kPeriodic>
+SG_FORCE_INLINE inline void gather_pair_lanes(const Model& model, const State& state,
+                                              const Workspace& ws, const int* ks, int n,
+                                              bool springs_move, PairLanes& L) {
+  const Particles& p = state.particles;
+  const Contacts& cs = state.contacts;
+  for (int l = 0; l < kLanes; ++l) {
     const int k = ks[l < n ? l : n - 1];
     const int i = cs.i[k], j = cs.j[k];
     Vec3 d = p.x[i] - p.x[j];
     if constexpr (kPeriodic) d = min_image(model.periodic, d);
-    dx[l] = d.x, dy[l] = d.y, dz[l] = d.z;
-    Ri[l] = p.radius[i], Rj[l] = p.radius[j];
-    mi[l] = p.mass[i], mj[l] = p.mass[j];
-    Ii[l] = p.inertia[i], Ij[l] = p.inertia[j];
+    L.dx[l] = d.x, L.dy[l] = d.y, L.dz[l] = d.z;
+    L.Ri[l] = p.radius[i], L.Rj[l] = p.radius[j];
+    L.mi[l] = p.mass[i], L.mj[l] = p.mass[j];
+    L.Ii[l] = p.inertia[i], L.Ij[l] = p.inertia[j];
     const Vec3 ve = ws.v_eval[i] - ws.v_eval[j];
-    vex[l] = ve.x, vey[l] = ve.y, vez[l] = ve.z;
-    weix[l] = ws.w_eval[i].x, weiy[l] = ws.w_eval[i].y, weiz[l] = ws.w_eval[i].z;
-    wejx[l] = ws.w_eval[j].x, wejy[l] = ws.w_eval[j].y, wejz[l] = ws.w_eval[j].z;
+    L.vex[l] = ve.x, L.vey[l] = ve.y, L.vez[l] = ve.z;
+    L.weix[l] = ws.w_eval[i].x, L.weiy[l] = ws.w_eval[i].y, L.weiz[l] = ws.w_eval[i].z;
+    L.wejx[l] = ws.w_eval[j].x, L.wejy[l] = ws.w_eval[j].y, L.wejz[l] = ws.w_eval[j].z;
     const Vec3 vs = springs_move ? p.v[i] - p.v[j] : Vec3{};
     const Vec3 wi = springs_move ? p.w[i] : Vec3{}, wj = springs_move ? p.w[j] : Vec3{};
-    vsx[l] = vs.x, vsy[l] = vs.y, vsz[l] = vs.z;
-    wsix[l] = wi.x, wsiy[l] = wi.y, wsiz[l] = wi.z;
-    wsjx[l] = wj.x, wsjy[l] = wj.y, wsjz[l] = wj.z;
+    L.vsx[l] = vs.x, L.vsy[l] = vs.y, L.vsz[l] = vs.z;
+    L.wsix[l] = wi.x, L.wsiy[l] = wi.y, L.wsiz[l] = wi.z;
+    L.wsjx[l] = wj.x, L.wsjy[l] = wj.y, L.wsjz[l] = wj.z;
     const contact::ContactHistory& h = cs.history[k];
-    hx[l] = h.xi.x, hy[l] = h.xi.y, hz[l] = h.xi.z;
-    hmx[l] = h.m_roll.x, hmy[l] = h.m_roll.y, hmz[l] = h.m_roll.z;
-    he[l] = h.e_spring;
-    hs[l] = h.is_sliding;
+    L.hx[l] = h.xi.x, L.hy[l] = h.xi.y, L.hz[l] = h.xi.z;
+    L.hmx[l] = h.m_roll.x, L.hmy[l] = h.m_roll.y, L.hmz[l] = h.m_roll.z;
+    L.he[l] = h.e_spring;
+    L.hs[l] = h.is_sliding;
   }
+}
+
+#ifdef SG_BATCH_DISPATCH
+// The same with AVX-512 (integrate/pair_gather_avx512.hpp): whole vectors loaded and transposed.
+// And the updated histories of lanes [0, n) stored back.
+template <bool kPeriodic>
+SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const State& state,
+                                               const Workspace& ws, const int* ks, int n,
+                                               bool springs_move, PairLanes& L);
+SG_TARGET_AVX512 inline void store_pair_histories_avx512(State& state, const int* ks, int n,
+                                                  const PairLanes& L);
+#endif
+
+// Contacts ks[0 .. n) (1 <= n <= kLanes): particle pairs i < j of material pair pp, whose adhesion
+// g is the pair's constant one (not the centrifuge's local g). kWide: the lanes are filled and
+// the histories stored by the AVX-512 code (the same values).
+template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion,
+          bool kWide>
+SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, Workspace& ws,
+                                             const int* ks, int n, bool springs_move,
+                                             const contact::PairParams& pp, EnergyTerms& e,
+                                             WorstOverlap& worst, BlockSums& sums) {
+  constexpr int W = kLanes;
+  Contacts& cs = state.contacts;
+  PairLanes L;
+#ifdef SG_BATCH_DISPATCH
+  if constexpr (kWide)
+    gather_pair_lanes_avx512<kPeriodic>(model, state, ws, ks, n, springs_move, L);
+  else
+#endif
+    gather_pair_lanes<kPeriodic>(model, state, ws, ks, n, springs_move, L);
   // results
   alignas(64) double fx[W], fy[W], fz[W], tix[W], tiy[W], tiz[W], tjx[W], tjy[W], tjz[W];
   alignas(64) double del[W], Fn[W], Ft[W], pw[W], rel[W];
@@ -118,40 +172,41 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
   SG_VECTORISE_LOOP
   for (int l = 0; l < W; ++l) {
     // the geometry of integrate/step.cpp's pair_geometry, in the same order of operations
-    const Vec3 d{dx[l], dy[l], dz[l]};
+    const Vec3 d{L.dx[l], L.dy[l], L.dz[l]};
     const double dist = norm(d);
     const double inv_dist = 1.0 / dist;
     contact::ContactInput c;
     c.dt = dt;
     c.n = select(dist > 0.0, inv_dist * d, Vec3{0, 0, 1});
-    c.delta = Ri[l] + Rj[l] - dist;
-    c.R_star = Ri[l] * Rj[l] / (Ri[l] + Rj[l]);
-    c.m_star = mi[l] * mj[l] / (mi[l] + mj[l]);
-    c.m_min = std::min(mi[l], mj[l]);
+    c.delta = L.Ri[l] + L.Rj[l] - dist;
+    c.R_star = L.Ri[l] * L.Rj[l] / (L.Ri[l] + L.Rj[l]);
+    c.m_star = L.mi[l] * L.mj[l] / (L.mi[l] + L.mj[l]);
+    c.m_min = std::min(L.mi[l], L.mj[l]);
     if constexpr (kRolling == contact::RollingModel::type_c) {
-      const double a = Ii[l] + mi[l] * Ri[l] * Ri[l], b = Ij[l] + mj[l] * Rj[l] * Rj[l];
+      const double a = L.Ii[l] + L.mi[l] * L.Ri[l] * L.Ri[l];
+      const double b = L.Ij[l] + L.mj[l] * L.Rj[l] * L.Rj[l];
       c.I_r = a * b / (a + b);
     }
     if constexpr (kRolling == contact::RollingModel::type_a)
-      c.I_s = Ii[l] * Ij[l] / (Ii[l] + Ij[l]);
-    const double r_i = Ri[l] - 0.5 * c.delta, r_j = Rj[l] - 0.5 * c.delta;
-    const Vec3 wei{weix[l], weiy[l], weiz[l]}, wej{wejx[l], wejy[l], wejz[l]};
-    c.v = Vec3{vex[l], vey[l], vez[l]} - r_i * cross(wei, c.n) - r_j * cross(wej, c.n);
+      c.I_s = L.Ii[l] * L.Ij[l] / (L.Ii[l] + L.Ij[l]);
+    const double r_i = L.Ri[l] - 0.5 * c.delta, r_j = L.Rj[l] - 0.5 * c.delta;
+    const Vec3 wei{L.weix[l], L.weiy[l], L.weiz[l]}, wej{L.wejx[l], L.wejy[l], L.wejz[l]};
+    c.v = Vec3{L.vex[l], L.vey[l], L.vez[l]} - r_i * cross(wei, c.n) - r_j * cross(wej, c.n);
     c.w = wei - wej;
-    const Vec3 wsi{wsix[l], wsiy[l], wsiz[l]}, wsj{wsjx[l], wsjy[l], wsjz[l]};
-    c.v_step = Vec3{vsx[l], vsy[l], vsz[l]} - r_i * cross(wsi, c.n) - r_j * cross(wsj, c.n);
+    const Vec3 wsi{L.wsix[l], L.wsiy[l], L.wsiz[l]}, wsj{L.wsjx[l], L.wsjy[l], L.wsjz[l]};
+    c.v_step = Vec3{L.vsx[l], L.vsy[l], L.vsz[l]} - r_i * cross(wsi, c.n) - r_j * cross(wsj, c.n);
     c.w_step = wsi - wsj;
     c.g_adh = pp.g_adh;
     contact::ContactHistory h;
-    h.xi = {hx[l], hy[l], hz[l]};
-    h.m_roll = {hmx[l], hmy[l], hmz[l]};
-    h.is_sliding = hs[l];
-    h.e_spring = he[l];
+    h.xi = {L.hx[l], L.hy[l], L.hz[l]};
+    h.m_roll = {L.hmx[l], L.hmy[l], L.hmz[l]};
+    h.is_sliding = L.hs[l];
+    h.e_spring = L.he[l];
     const contact::ContactResult r = contact::evaluate_contact_as<kRolling, kAdhesion>(pp, c, h);
-    hx[l] = h.xi.x, hy[l] = h.xi.y, hz[l] = h.xi.z;
-    hmx[l] = h.m_roll.x, hmy[l] = h.m_roll.y, hmz[l] = h.m_roll.z;
-    he[l] = h.e_spring;
-    hs[l] = h.is_sliding;
+    L.hx[l] = h.xi.x, L.hy[l] = h.xi.y, L.hz[l] = h.xi.z;
+    L.hmx[l] = h.m_roll.x, L.hmy[l] = h.m_roll.y, L.hmz[l] = h.m_roll.z;
+    L.he[l] = h.e_spring;
+    L.hs[l] = h.is_sliding;
     fx[l] = r.force.x, fy[l] = r.force.y, fz[l] = r.force.z;
     const Vec3 ti = cross(-r_i * c.n, r.F_t) + r.torque_roll;
     const Vec3 tj = cross(r_j * c.n, -r.F_t) - r.torque_roll;
@@ -163,13 +218,18 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
     pw[l] = r.power;
     rel[l] = r.released;
   }
+#ifdef SG_BATCH_DISPATCH
+  if constexpr (kWide) store_pair_histories_avx512(state, ks, n, L);
+#endif
   for (int l = 0; l < n; ++l) {
     const int k = ks[l];
-    contact::ContactHistory& h = cs.history[k];
-    h.xi = {hx[l], hy[l], hz[l]};
-    h.m_roll = {hmx[l], hmy[l], hmz[l]};
-    h.is_sliding = hs[l];
-    h.e_spring = he[l];
+    if constexpr (!kWide) {
+      contact::ContactHistory& h = cs.history[k];
+      h.xi = {L.hx[l], L.hy[l], L.hz[l]};
+      h.m_roll = {L.hmx[l], L.hmy[l], L.hmz[l]};
+      h.is_sliding = L.hs[l];
+      h.e_spring = L.he[l];
+    }
     cs.delta[k] = del[l];
     cs.F_normal[k] = Fn[l];
     cs.F_t[k] = Ft[l];
@@ -179,7 +239,7 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
              {tjx[l], tjy[l], tjz[l]});
     e.power += pw[l];
     e.released += rel[l];
-    worst.see(del[l] / std::min(Ri[l], Rj[l]), k);
+    worst.see(del[l] / std::min(L.Ri[l], L.Rj[l]), k);
   }
 }
 
@@ -287,47 +347,31 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
   }
 }
 
-// The batch kernels, for dispatch: Kernel::run(args...) is one of the *_lanes functions.
+// The batch kernels, for dispatch: Kernel::run<kWide>(args...) is one of the *_lanes functions
+// (kWide: on a CPU with AVX-512).
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 struct PairKernel {
-  template <class... Args>
+  template <bool kWide, class... Args>
   SG_FORCE_INLINE static void run(Args&&... a) {
-    pair_batch_lanes<kPeriodic, kRolling, kAdhesion>(a...);
+    pair_batch_lanes<kPeriodic, kRolling, kAdhesion, kWide>(a...);
   }
 };
 template <contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 struct PlaneKernel {
-  template <class... Args>
+  template <bool kWide, class... Args>
   SG_FORCE_INLINE static void run(Args&&... a) {
     plane_batch_lanes<kRolling, kAdhesion>(a...);
   }
 };
 
-// The same code compiled for wider vectors, chosen at run time from what the CPU has (x86-64
-// with GCC or Clang, when the build itself does not target AVX2 already). No multiply-add is
-// contracted (-ffp-contract=off), so the rounding of every operation stays that of the baseline
-// build and the results do not depend on the CPU.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__)
-#define SG_BATCH_DISPATCH 1
-#if defined(__clang__)
-#define SG_TARGET_AVX512 [[gnu::target("avx512f")]]
-#else
-#define SG_TARGET_AVX512 [[gnu::target("avx512f,prefer-vector-width=512")]]
-#endif
-enum class VectorLevel { baseline, avx2, avx512 };
-inline VectorLevel vector_level() {
-  static const VectorLevel level = __builtin_cpu_supports("avx512f") ? VectorLevel::avx512
-                                   : __builtin_cpu_supports("avx2")  ? VectorLevel::avx2
-                                                                     : VectorLevel::baseline;
-  return level;
-}
+#ifdef SG_BATCH_DISPATCH
 template <class Kernel, class... Args>
 SG_TARGET_AVX512 void run_avx512(Args&&... a) {
-  Kernel::run(a...);
+  Kernel::template run<true>(a...);
 }
 template <class Kernel, class... Args>
 [[gnu::target("avx2")]] void run_avx2(Args&&... a) {
-  Kernel::run(a...);
+  Kernel::template run<false>(a...);
 }
 #endif
 
@@ -343,7 +387,7 @@ void run_kernel(Args&&... a) {
       break;
   }
 #endif
-  Kernel::run(a...);
+  Kernel::template run<false>(a...);
 }
 
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
@@ -363,3 +407,6 @@ void plane_batch(const Model& model, State& state, Workspace& ws, const int* ks,
 }
 
 }  // namespace sg
+
+// the AVX-512 lanes (gather_pair_lanes_avx512, store_pair_histories_avx512)
+#include "sandglass/integrate/pair_gather_avx512.hpp"

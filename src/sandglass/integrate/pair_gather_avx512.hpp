@@ -1,0 +1,161 @@
+#pragma once
+// The lanes of a batch of particle-pair contacts (integrate/pair_batch.hpp: PairLanes) filled and
+// their histories stored back with AVX-512: each particle's vectors and each contact's history
+// are loaded whole, one lane per row, and the rows transposed into the lanes' arrays in
+// registers. The scalar gather_pair_lanes stores each of the ~300 numbers of a batch one at a time
+// and the lanes' loop reloads them; this moves the same numbers in about a tenth of the
+// instructions. Only data moves here: the lanes hold the very values that the scalar code puts
+// there, so the results do not depend on which of the two ran.
+#include "sandglass/integrate/pair_batch.hpp"
+
+#ifdef SG_BATCH_DISPATCH
+#include <immintrin.h>
+
+#include <cstddef>
+
+// (GCC 12 warns of the deliberately undefined vectors inside its own intrinsics)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace sg {
+namespace wide {
+
+// rows[l] = (a_l, b_l, c_l, d_l), l < 8  ->  A = (a_0 .. a_7), B, C and (when D) D
+SG_TARGET_AVX512 inline void columns4(const __m256d (&rows)[8], double* A, double* B, double* C,
+                                      double* D = nullptr) {
+  __m512d z[4];
+  for (int l = 0; l < 4; ++l)
+    z[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(rows[l]), rows[l + 4], 1);
+  // (a0 a1 c0 c1 | a4 a5 c4 c5), (b0 b1 d0 d1 | b4 b5 d4 d5), and the same for lanes 2, 3, 6, 7
+  const __m512d t0 = _mm512_unpacklo_pd(z[0], z[1]), t1 = _mm512_unpackhi_pd(z[0], z[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(z[2], z[3]), t3 = _mm512_unpackhi_pd(z[2], z[3]);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  _mm512_store_pd(A, _mm512_permutex2var_pd(t0, lo, t2));
+  _mm512_store_pd(B, _mm512_permutex2var_pd(t1, lo, t3));
+  _mm512_store_pd(C, _mm512_permutex2var_pd(t0, hi, t2));
+  if (D) _mm512_store_pd(D, _mm512_permutex2var_pd(t1, hi, t3));
+}
+
+// The 8 x 8 transpose: out[c][l] = in[l][c].
+SG_TARGET_AVX512 inline void transpose8(const __m512d (&in)[8], __m512d (&out)[8]) {
+  __m512d t[8], u[8];
+  for (int q = 0; q < 4; ++q) {
+    t[2 * q] = _mm512_unpacklo_pd(in[2 * q], in[2 * q + 1]);      // columns 0 2 4 6 of two rows
+    t[2 * q + 1] = _mm512_unpackhi_pd(in[2 * q], in[2 * q + 1]);  // columns 1 3 5 7
+  }
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  for (int h = 0; h < 2; ++h) {  // rows 0-3, then 4-7
+    __m512d* const tq = t + 4 * h;
+    u[4 * h + 0] = _mm512_permutex2var_pd(tq[0], lo, tq[2]);  // columns 0 and 4 of four rows
+    u[4 * h + 1] = _mm512_permutex2var_pd(tq[0], hi, tq[2]);  // columns 2 and 6
+    u[4 * h + 2] = _mm512_permutex2var_pd(tq[1], lo, tq[3]);  // columns 1 and 5
+    u[4 * h + 3] = _mm512_permutex2var_pd(tq[1], hi, tq[3]);  // columns 3 and 7
+  }
+  const int column[4] = {0, 2, 1, 3};
+  for (int q = 0; q < 4; ++q) {
+    out[column[q]] = _mm512_shuffle_f64x2(u[q], u[4 + q], 0x44);      // lower halves
+    out[column[q] + 4] = _mm512_shuffle_f64x2(u[q], u[4 + q], 0xEE);  // upper halves
+  }
+}
+
+SG_TARGET_AVX512 inline __m256d load3(const Vec3& v) {
+  return _mm256_maskz_loadu_pd(0x7, &v.x);
+}
+
+}  // namespace wide
+
+// ContactHistory as eight doubles: xi, m_roll, is_sliding (an int in the low half of the seventh,
+// the padding zero), e_spring.
+static_assert(sizeof(contact::ContactHistory) == 64 &&
+              offsetof(contact::ContactHistory, m_roll) == 24 &&
+              offsetof(contact::ContactHistory, is_sliding) == 48 &&
+              offsetof(contact::ContactHistory, e_spring) == 56);
+
+template <bool kPeriodic>
+SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const State& state,
+                                                      const Workspace& ws, const int* ks, int n,
+                                                      bool springs_move, PairLanes& L) {
+  constexpr int W = kLanes;
+  const Particles& p = state.particles;
+  const Contacts& cs = state.contacts;
+  alignas(32) int ii[W], jj[W];
+  int kk[W];
+  for (int l = 0; l < W; ++l) {
+    const int k = ks[l < n ? l : n - 1];
+    kk[l] = k;
+    ii[l] = cs.i[k];
+    jj[l] = cs.j[k];
+  }
+  const __m256i vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(ii));
+  const __m256i vj = _mm256_load_si256(reinterpret_cast<const __m256i*>(jj));
+  _mm512_store_pd(L.Ri, _mm512_i32gather_pd(vi, p.radius.data(), 8));
+  _mm512_store_pd(L.Rj, _mm512_i32gather_pd(vj, p.radius.data(), 8));
+  _mm512_store_pd(L.mi, _mm512_i32gather_pd(vi, p.mass.data(), 8));
+  _mm512_store_pd(L.mj, _mm512_i32gather_pd(vj, p.mass.data(), 8));
+  _mm512_store_pd(L.Ii, _mm512_i32gather_pd(vi, p.inertia.data(), 8));
+  _mm512_store_pd(L.Ij, _mm512_i32gather_pd(vj, p.inertia.data(), 8));
+  __m256d r[W];
+  for (int l = 0; l < W; ++l)
+    r[l] = _mm256_sub_pd(wide::load3(p.x[ii[l]]), wide::load3(p.x[jj[l]]));
+  wide::columns4(r, L.dx, L.dy, L.dz);
+  if constexpr (kPeriodic) {
+    for (int l = 0; l < W; ++l) {
+      const Vec3 d = min_image(model.periodic, Vec3{L.dx[l], L.dy[l], L.dz[l]});
+      L.dx[l] = d.x, L.dy[l] = d.y, L.dz[l] = d.z;
+    }
+  }
+  for (int l = 0; l < W; ++l)
+    r[l] = _mm256_sub_pd(wide::load3(ws.v_eval[ii[l]]), wide::load3(ws.v_eval[jj[l]]));
+  wide::columns4(r, L.vex, L.vey, L.vez);
+  for (int l = 0; l < W; ++l) r[l] = wide::load3(ws.w_eval[ii[l]]);
+  wide::columns4(r, L.weix, L.weiy, L.weiz);
+  for (int l = 0; l < W; ++l) r[l] = wide::load3(ws.w_eval[jj[l]]);
+  wide::columns4(r, L.wejx, L.wejy, L.wejz);
+  if (springs_move) {
+    for (int l = 0; l < W; ++l)
+      r[l] = _mm256_sub_pd(wide::load3(p.v[ii[l]]), wide::load3(p.v[jj[l]]));
+    wide::columns4(r, L.vsx, L.vsy, L.vsz);
+    for (int l = 0; l < W; ++l) r[l] = wide::load3(p.w[ii[l]]);
+    wide::columns4(r, L.wsix, L.wsiy, L.wsiz);
+    for (int l = 0; l < W; ++l) r[l] = wide::load3(p.w[jj[l]]);
+    wide::columns4(r, L.wsjx, L.wsjy, L.wsjz);
+  } else {
+    const __m512d zero = _mm512_setzero_pd();
+    for (double* a : {L.vsx, L.vsy, L.vsz, L.wsix, L.wsiy, L.wsiz, L.wsjx, L.wsjy, L.wsjz})
+      _mm512_store_pd(a, zero);
+  }
+  __m512d h[W], c[W];
+  for (int l = 0; l < W; ++l)
+    h[l] = _mm512_loadu_pd(reinterpret_cast<const double*>(&cs.history[kk[l]]));
+  wide::transpose8(h, c);
+  double* const cols[6] = {L.hx, L.hy, L.hz, L.hmx, L.hmy, L.hmz};
+  for (int q = 0; q < 6; ++q) _mm512_store_pd(cols[q], c[q]);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(L.hs),
+                     _mm512_cvtepi64_epi32(_mm512_castpd_si512(c[6])));
+  _mm512_store_pd(L.he, c[7]);
+}
+
+SG_TARGET_AVX512 inline void store_pair_histories_avx512(State& state, const int* ks, int n,
+                                                         const PairLanes& L) {
+  __m512d c[kLanes], h[kLanes];
+  const double* const cols[6] = {L.hx, L.hy, L.hz, L.hmx, L.hmy, L.hmz};
+  for (int q = 0; q < 6; ++q) c[q] = _mm512_load_pd(cols[q]);
+  c[6] = _mm512_castsi512_pd(
+      _mm512_cvtepi32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(L.hs))));
+  c[7] = _mm512_load_pd(L.he);
+  wide::transpose8(c, h);
+  contact::ContactHistory* const history = state.contacts.history.data();
+  for (int l = 0; l < n; ++l) _mm512_storeu_pd(reinterpret_cast<double*>(&history[ks[l]]), h[l]);
+}
+
+}  // namespace sg
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#endif
