@@ -63,6 +63,17 @@ SG_TARGET_AVX512 inline void transpose8(const __m512d (&in)[8], __m512d (&out)[8
   }
 }
 
+// (base[idx[0]], ..., base[idx[7]]): eight loads put together in registers (on AMD cores a
+// gather instruction is slower, and it needs its indices from memory)
+SG_TARGET_AVX512 inline __m512d lanes8(const double* base, const int* idx) {
+  __m128d q[4];
+  for (int h = 0; h < 4; ++h)
+    q[h] = _mm_loadh_pd(_mm_load_sd(base + idx[2 * h]), base + idx[2 * h + 1]);
+  const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(q[0]), q[1], 1);
+  const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(q[2]), q[3], 1);
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+}
+
 SG_TARGET_AVX512 inline __m256d load3(const Vec3& v) {
   return _mm256_maskz_loadu_pd(0x7, &v.x);
 }
@@ -83,22 +94,19 @@ SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const 
   constexpr int W = kLanes;
   const Particles& p = state.particles;
   const Contacts& cs = state.contacts;
-  alignas(32) int ii[W], jj[W];
-  int kk[W];
+  int ii[W], jj[W], kk[W];
   for (int l = 0; l < W; ++l) {
     const int k = ks[l < n ? l : n - 1];
     kk[l] = k;
     ii[l] = cs.i[k];
     jj[l] = cs.j[k];
   }
-  const __m256i vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(ii));
-  const __m256i vj = _mm256_load_si256(reinterpret_cast<const __m256i*>(jj));
-  _mm512_store_pd(L.Ri, _mm512_i32gather_pd(vi, p.radius.data(), 8));
-  _mm512_store_pd(L.Rj, _mm512_i32gather_pd(vj, p.radius.data(), 8));
-  _mm512_store_pd(L.mi, _mm512_i32gather_pd(vi, p.mass.data(), 8));
-  _mm512_store_pd(L.mj, _mm512_i32gather_pd(vj, p.mass.data(), 8));
-  _mm512_store_pd(L.Ii, _mm512_i32gather_pd(vi, p.inertia.data(), 8));
-  _mm512_store_pd(L.Ij, _mm512_i32gather_pd(vj, p.inertia.data(), 8));
+  _mm512_store_pd(L.Ri, wide::lanes8(p.radius.data(), ii));
+  _mm512_store_pd(L.Rj, wide::lanes8(p.radius.data(), jj));
+  _mm512_store_pd(L.mi, wide::lanes8(p.mass.data(), ii));
+  _mm512_store_pd(L.mj, wide::lanes8(p.mass.data(), jj));
+  _mm512_store_pd(L.Ii, wide::lanes8(p.inertia.data(), ii));
+  _mm512_store_pd(L.Ij, wide::lanes8(p.inertia.data(), jj));
   __m256d r[W];
   for (int l = 0; l < W; ++l)
     r[l] = _mm256_sub_pd(wide::load3(p.x[ii[l]]), wide::load3(p.x[jj[l]]));
