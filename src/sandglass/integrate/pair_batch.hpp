@@ -49,6 +49,20 @@ inline VectorLevel vector_level() {
 }
 #endif
 
+// SG_WIDE_LANES: the AVX-512 gather and store of a batch's lanes (integrate/pair_gather_avx512.hpp)
+// exist, in the run-time dispatch's AVX-512 clone or, in a build for a CPU with AVX-512
+// (SANDGLASS_NATIVE), everywhere (kNativeWide).
+#if defined(SG_BATCH_DISPATCH)
+#define SG_WIDE_LANES 1
+inline constexpr bool kNativeWide = false;
+#elif defined(__AVX512F__) && defined(__AVX512VL__) && (defined(__GNUC__) || defined(__clang__))
+#define SG_WIDE_LANES 1
+#define SG_TARGET_AVX512
+inline constexpr bool kNativeWide = true;
+#else
+inline constexpr bool kNativeWide = false;
+#endif
+
 // The largest overlap / smaller radius seen by one thread, and its contact. Ties go to the lower
 // contact index, and NaN counts as the largest, so the result does not depend on the visiting
 // order.
@@ -136,7 +150,7 @@ SG_FORCE_INLINE inline void gather_pair_lanes(const Model& model, const State& s
   }
 }
 
-#ifdef SG_BATCH_DISPATCH
+#ifdef SG_WIDE_LANES
 // The same with AVX-512 (integrate/pair_gather_avx512.hpp): whole vectors loaded and transposed.
 // And the updated histories of lanes [0, n) stored back.
 template <bool kPeriodic>
@@ -159,7 +173,7 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
   constexpr int W = kLanes;
   Contacts& cs = state.contacts;
   PairLanes L;
-#ifdef SG_BATCH_DISPATCH
+#ifdef SG_WIDE_LANES
   if constexpr (kWide)
     gather_pair_lanes_avx512<kPeriodic>(model, state, ws, ks, n, springs_move, L);
   else
@@ -218,7 +232,7 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
     pw[l] = r.power;
     rel[l] = r.released;
   }
-#ifdef SG_BATCH_DISPATCH
+#ifdef SG_WIDE_LANES
   if constexpr (kWide) store_pair_histories_avx512(state, ks, n, L);
 #endif
   for (int l = 0; l < n; ++l) {
@@ -387,7 +401,7 @@ void run_kernel(Args&&... a) {
       break;
   }
 #endif
-  Kernel::template run<false>(a...);
+  Kernel::template run<kNativeWide>(a...);
 }
 
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>

@@ -8,7 +8,7 @@
 // there, so the results do not depend on which of the two ran.
 #include "sandglass/integrate/pair_batch.hpp"
 
-#ifdef SG_BATCH_DISPATCH
+#ifdef SG_WIDE_LANES
 #include <immintrin.h>
 
 #include <cstddef>
