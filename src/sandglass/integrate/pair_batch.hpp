@@ -108,13 +108,19 @@ struct BlockSums {
 
 // The inputs of a batch of particle-pair contacts, one array per scalar: lane l holds contact
 // ks[min(l, n - 1)] (pair_batch_lanes).
+// A batch's contact histories, one array per scalar.
+struct LaneHistories {
+  static constexpr int W = kLanes;
+  alignas(64) double hx[W], hy[W], hz[W], hmx[W], hmy[W], hmz[W], he[W];
+  alignas(64) int hs[W];
+};
+
 struct PairLanes {
   static constexpr int W = kLanes;
   alignas(64) double dx[W], dy[W], dz[W], Ri[W], Rj[W], mi[W], mj[W], Ii[W], Ij[W];
   alignas(64) double vex[W], vey[W], vez[W], weix[W], weiy[W], weiz[W], wejx[W], wejy[W], wejz[W];
   alignas(64) double vsx[W], vsy[W], vsz[W], wsix[W], wsiy[W], wsiz[W], wsjx[W], wsjy[W], wsjz[W];
-  alignas(64) double hx[W], hy[W], hz[W], hmx[W], hmy[W], hmz[W], he[W];
-  alignas(64) int hs[W];
+  LaneHistories h;  // as they were
 };
 
 // Fill the lanes one scalar at a time (any CPU).
@@ -143,10 +149,10 @@ SG_FORCE_INLINE inline void gather_pair_lanes(const Model& model, const State& s
     L.wsix[l] = wi.x, L.wsiy[l] = wi.y, L.wsiz[l] = wi.z;
     L.wsjx[l] = wj.x, L.wsjy[l] = wj.y, L.wsjz[l] = wj.z;
     const contact::ContactHistory& h = cs.history[k];
-    L.hx[l] = h.xi.x, L.hy[l] = h.xi.y, L.hz[l] = h.xi.z;
-    L.hmx[l] = h.m_roll.x, L.hmy[l] = h.m_roll.y, L.hmz[l] = h.m_roll.z;
-    L.he[l] = h.e_spring;
-    L.hs[l] = h.is_sliding;
+    L.h.hx[l] = h.xi.x, L.h.hy[l] = h.xi.y, L.h.hz[l] = h.xi.z;
+    L.h.hmx[l] = h.m_roll.x, L.h.hmy[l] = h.m_roll.y, L.h.hmz[l] = h.m_roll.z;
+    L.h.he[l] = h.e_spring;
+    L.h.hs[l] = h.is_sliding;
   }
 }
 
@@ -158,7 +164,7 @@ SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const 
                                                const Workspace& ws, const int* ks, int n,
                                                bool springs_move, PairLanes& L);
 SG_TARGET_AVX512 inline void store_pair_histories_avx512(State& state, const int* ks, int n,
-                                                  const PairLanes& L);
+                                                  const LaneHistories& H);
 #endif
 
 // Contacts ks[0 .. n) (1 <= n <= kLanes): particle pairs i < j of material pair pp, whose adhesion
@@ -179,7 +185,8 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
   else
 #endif
     gather_pair_lanes<kPeriodic>(model, state, ws, ks, n, springs_move, L);
-  // results
+  // results (the updated histories apart from the old: in place, Clang would not vectorise)
+  LaneHistories H;
   alignas(64) double fx[W], fy[W], fz[W], tix[W], tiy[W], tiz[W], tjx[W], tjy[W], tjz[W];
   alignas(64) double del[W], Fn[W], Ft[W], pw[W], rel[W];
   const double dt = model.dt;
@@ -212,15 +219,15 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
     c.w_step = wsi - wsj;
     c.g_adh = pp.g_adh;
     contact::ContactHistory h;
-    h.xi = {L.hx[l], L.hy[l], L.hz[l]};
-    h.m_roll = {L.hmx[l], L.hmy[l], L.hmz[l]};
-    h.is_sliding = L.hs[l];
-    h.e_spring = L.he[l];
+    h.xi = {L.h.hx[l], L.h.hy[l], L.h.hz[l]};
+    h.m_roll = {L.h.hmx[l], L.h.hmy[l], L.h.hmz[l]};
+    h.is_sliding = L.h.hs[l];
+    h.e_spring = L.h.he[l];
     const contact::ContactResult r = contact::evaluate_contact_as<kRolling, kAdhesion>(pp, c, h);
-    L.hx[l] = h.xi.x, L.hy[l] = h.xi.y, L.hz[l] = h.xi.z;
-    L.hmx[l] = h.m_roll.x, L.hmy[l] = h.m_roll.y, L.hmz[l] = h.m_roll.z;
-    L.he[l] = h.e_spring;
-    L.hs[l] = h.is_sliding;
+    H.hx[l] = h.xi.x, H.hy[l] = h.xi.y, H.hz[l] = h.xi.z;
+    H.hmx[l] = h.m_roll.x, H.hmy[l] = h.m_roll.y, H.hmz[l] = h.m_roll.z;
+    H.he[l] = h.e_spring;
+    H.hs[l] = h.is_sliding;
     fx[l] = r.force.x, fy[l] = r.force.y, fz[l] = r.force.z;
     const Vec3 ti = cross(-r_i * c.n, r.F_t) + r.torque_roll;
     const Vec3 tj = cross(r_j * c.n, -r.F_t) - r.torque_roll;
@@ -233,16 +240,16 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
     rel[l] = r.released;
   }
 #ifdef SG_WIDE_LANES
-  if constexpr (kWide) store_pair_histories_avx512(state, ks, n, L);
+  if constexpr (kWide) store_pair_histories_avx512(state, ks, n, H);
 #endif
   for (int l = 0; l < n; ++l) {
     const int k = ks[l];
     if constexpr (!kWide) {
       contact::ContactHistory& h = cs.history[k];
-      h.xi = {L.hx[l], L.hy[l], L.hz[l]};
-      h.m_roll = {L.hmx[l], L.hmy[l], L.hmz[l]};
-      h.is_sliding = L.hs[l];
-      h.e_spring = L.he[l];
+      h.xi = {H.hx[l], H.hy[l], H.hz[l]};
+      h.m_roll = {H.hmx[l], H.hmy[l], H.hmz[l]};
+      h.is_sliding = H.hs[l];
+      h.e_spring = H.he[l];
     }
     cs.delta[k] = del[l];
     cs.F_normal[k] = Fn[l];

@@ -141,21 +141,21 @@ SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const 
   for (int l = 0; l < W; ++l)
     h[l] = _mm512_loadu_pd(reinterpret_cast<const double*>(&cs.history[kk[l]]));
   wide::transpose8(h, c);
-  double* const cols[6] = {L.hx, L.hy, L.hz, L.hmx, L.hmy, L.hmz};
+  double* const cols[6] = {L.h.hx, L.h.hy, L.h.hz, L.h.hmx, L.h.hmy, L.h.hmz};
   for (int q = 0; q < 6; ++q) _mm512_store_pd(cols[q], c[q]);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(L.hs),
+  _mm256_store_si256(reinterpret_cast<__m256i*>(L.h.hs),
                      _mm512_cvtepi64_epi32(_mm512_castpd_si512(c[6])));
-  _mm512_store_pd(L.he, c[7]);
+  _mm512_store_pd(L.h.he, c[7]);
 }
 
 SG_TARGET_AVX512 inline void store_pair_histories_avx512(State& state, const int* ks, int n,
-                                                         const PairLanes& L) {
+                                                         const LaneHistories& H) {
   __m512d c[kLanes], h[kLanes];
-  const double* const cols[6] = {L.hx, L.hy, L.hz, L.hmx, L.hmy, L.hmz};
+  const double* const cols[6] = {H.hx, H.hy, H.hz, H.hmx, H.hmy, H.hmz};
   for (int q = 0; q < 6; ++q) c[q] = _mm512_load_pd(cols[q]);
   c[6] = _mm512_castsi512_pd(
-      _mm512_cvtepi32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(L.hs))));
-  c[7] = _mm512_load_pd(L.he);
+      _mm512_cvtepi32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(H.hs))));
+  c[7] = _mm512_load_pd(H.he);
   wide::transpose8(c, h);
   contact::ContactHistory* const history = state.contacts.history.data();
   for (int l = 0; l < n; ++l) _mm512_storeu_pd(reinterpret_cast<double*>(&history[ks[l]]), h[l]);

@@ -79,10 +79,10 @@ void expect_same_lanes(const PairLanes& a, const PairLanes& b, const char* what)
   SG_SAME(Ii), SG_SAME(Ij), SG_SAME(vex), SG_SAME(vey), SG_SAME(vez), SG_SAME(weix);
   SG_SAME(weiy), SG_SAME(weiz), SG_SAME(wejx), SG_SAME(wejy), SG_SAME(wejz), SG_SAME(vsx);
   SG_SAME(vsy), SG_SAME(vsz), SG_SAME(wsix), SG_SAME(wsiy), SG_SAME(wsiz), SG_SAME(wsjx);
-  SG_SAME(wsjy), SG_SAME(wsjz), SG_SAME(hx), SG_SAME(hy), SG_SAME(hz), SG_SAME(hmx);
-  SG_SAME(hmy), SG_SAME(hmz), SG_SAME(he);
+  SG_SAME(wsjy), SG_SAME(wsjz), SG_SAME(h.hx), SG_SAME(h.hy), SG_SAME(h.hz), SG_SAME(h.hmx);
+  SG_SAME(h.hmy), SG_SAME(h.hmz), SG_SAME(h.he);
 #undef SG_SAME
-  for (int l = 0; l < kLanes; ++l) EXPECT_EQ(a.hs[l], b.hs[l]) << what << ": hs[" << l << "]";
+  for (int l = 0; l < kLanes; ++l) EXPECT_EQ(a.h.hs[l], b.h.hs[l]) << what << ": hs[" << l << "]";
 }
 
 template <bool kPeriodic>
@@ -127,7 +127,7 @@ TEST(PairGather, Avx512StoreWritesTheBatchsHistoriesOnly) {
     const auto before = s.state.contacts.history;
     int ks[kLanes];
     for (int l = 0; l < kLanes; ++l) ks[l] = (3 * l + n) % n_c;  // lanes past n: never read
-    PairLanes L;
+    LaneHistories L;
     for (int l = 0; l < kLanes; ++l) {
       L.hx[l] = u(rng), L.hy[l] = u(rng), L.hz[l] = u(rng);
       L.hmx[l] = u(rng), L.hmy[l] = u(rng), L.hmz[l] = u(rng);
