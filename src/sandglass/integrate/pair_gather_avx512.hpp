@@ -2,10 +2,10 @@
 // The lanes of a batch of particle-pair contacts (integrate/pair_batch.hpp: PairLanes) filled and
 // their histories stored back with AVX-512: each particle's vectors and each contact's history
 // are loaded whole, one lane per row, and the rows transposed into the lanes' arrays in
-// registers. The scalar gather_pair_lanes stores each of the ~300 numbers of a batch one at a time
-// and the lanes' loop reloads them; this moves the same numbers in about a tenth of the
-// instructions. Only data moves here: the lanes hold the very values that the scalar code puts
-// there, so the results do not depend on which of the two ran.
+// registers. The scalar gather_pair_lanes loads and stores each of the ~300 numbers of a batch
+// one at a time; this moves them in whole vectors (bench/results/profile.md: those instructions
+// were 14 % of the 50k peer run). Only data moves here: the lanes hold the very values that the
+// scalar code puts there, so the results do not depend on which of the two ran.
 #include "sandglass/integrate/pair_batch.hpp"
 
 #ifdef SG_WIDE_LANES
@@ -23,13 +23,12 @@
 namespace sg {
 namespace wide {
 
-// rows[l] = (a_l, b_l, c_l, d_l), l < 8  ->  A = (a_0 .. a_7), B, C and (when D) D
-SG_TARGET_AVX512 inline void columns4(const __m256d (&rows)[8], double* A, double* B, double* C,
-                                      double* D = nullptr) {
+// rows[l] = (a_l, b_l, c_l, .), l < 8  ->  A = (a_0 .. a_7), B and C, stored
+SG_TARGET_AVX512 inline void columns3(const __m256d (&rows)[8], double* A, double* B, double* C) {
   __m512d z[4];
   for (int l = 0; l < 4; ++l)
     z[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(rows[l]), rows[l + 4], 1);
-  // (a0 a1 c0 c1 | a4 a5 c4 c5), (b0 b1 d0 d1 | b4 b5 d4 d5), and the same for lanes 2, 3, 6, 7
+  // (a0 a1 c0 c1 | a4 a5 c4 c5), (b0 b1 . . | b4 b5 . .), and the same for lanes 2, 3, 6, 7
   const __m512d t0 = _mm512_unpacklo_pd(z[0], z[1]), t1 = _mm512_unpackhi_pd(z[0], z[1]);
   const __m512d t2 = _mm512_unpacklo_pd(z[2], z[3]), t3 = _mm512_unpackhi_pd(z[2], z[3]);
   const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
@@ -37,7 +36,6 @@ SG_TARGET_AVX512 inline void columns4(const __m256d (&rows)[8], double* A, doubl
   _mm512_store_pd(A, _mm512_permutex2var_pd(t0, lo, t2));
   _mm512_store_pd(B, _mm512_permutex2var_pd(t1, lo, t3));
   _mm512_store_pd(C, _mm512_permutex2var_pd(t0, hi, t2));
-  if (D) _mm512_store_pd(D, _mm512_permutex2var_pd(t1, hi, t3));
 }
 
 // The 8 x 8 transpose: out[c][l] = in[l][c].
@@ -110,7 +108,7 @@ SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const 
   __m256d r[W];
   for (int l = 0; l < W; ++l)
     r[l] = _mm256_sub_pd(wide::load3(p.x[ii[l]]), wide::load3(p.x[jj[l]]));
-  wide::columns4(r, L.dx, L.dy, L.dz);
+  wide::columns3(r, L.dx, L.dy, L.dz);
   if constexpr (kPeriodic) {
     for (int l = 0; l < W; ++l) {
       const Vec3 d = min_image(model.periodic, Vec3{L.dx[l], L.dy[l], L.dz[l]});
@@ -119,19 +117,19 @@ SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const 
   }
   for (int l = 0; l < W; ++l)
     r[l] = _mm256_sub_pd(wide::load3(ws.v_eval[ii[l]]), wide::load3(ws.v_eval[jj[l]]));
-  wide::columns4(r, L.vex, L.vey, L.vez);
+  wide::columns3(r, L.vex, L.vey, L.vez);
   for (int l = 0; l < W; ++l) r[l] = wide::load3(ws.w_eval[ii[l]]);
-  wide::columns4(r, L.weix, L.weiy, L.weiz);
+  wide::columns3(r, L.weix, L.weiy, L.weiz);
   for (int l = 0; l < W; ++l) r[l] = wide::load3(ws.w_eval[jj[l]]);
-  wide::columns4(r, L.wejx, L.wejy, L.wejz);
+  wide::columns3(r, L.wejx, L.wejy, L.wejz);
   if (springs_move) {
     for (int l = 0; l < W; ++l)
       r[l] = _mm256_sub_pd(wide::load3(p.v[ii[l]]), wide::load3(p.v[jj[l]]));
-    wide::columns4(r, L.vsx, L.vsy, L.vsz);
+    wide::columns3(r, L.vsx, L.vsy, L.vsz);
     for (int l = 0; l < W; ++l) r[l] = wide::load3(p.w[ii[l]]);
-    wide::columns4(r, L.wsix, L.wsiy, L.wsiz);
+    wide::columns3(r, L.wsix, L.wsiy, L.wsiz);
     for (int l = 0; l < W; ++l) r[l] = wide::load3(p.w[jj[l]]);
-    wide::columns4(r, L.wsjx, L.wsjy, L.wsjz);
+    wide::columns3(r, L.wsjx, L.wsjy, L.wsjz);
   } else {
     const __m512d zero = _mm512_setzero_pd();
     for (double* a : {L.vsx, L.vsy, L.vsz, L.wsix, L.wsiy, L.wsiz, L.wsjx, L.wsjy, L.wsjz})
