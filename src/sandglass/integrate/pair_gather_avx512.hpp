@@ -76,6 +76,20 @@ SG_TARGET_AVX512 inline __m256d load3(const Vec3& v) {
   return _mm256_maskz_loadu_pd(0x7, &v.x);
 }
 
+// a[i[l]] (or, with b, a[i[l]] - b[j[l]]) for the 8 lanes, into the lane arrays X, Y, Z
+SG_TARGET_AVX512 inline void lanes_of(const Vec3* a, const int* i, double* X, double* Y,
+                                      double* Z) {
+  __m256d r[8];
+  for (int l = 0; l < 8; ++l) r[l] = load3(a[i[l]]);
+  columns3(r, X, Y, Z);
+}
+SG_TARGET_AVX512 inline void lanes_of_difference(const Vec3* a, const int* i, const int* j,
+                                                 double* X, double* Y, double* Z) {
+  __m256d r[8];
+  for (int l = 0; l < 8; ++l) r[l] = _mm256_sub_pd(load3(a[i[l]]), load3(a[j[l]]));
+  columns3(r, X, Y, Z);
+}
+
 }  // namespace wide
 
 // ContactHistory as eight doubles: xi, m_roll, is_sliding (an int in the low half of the seventh,
@@ -105,31 +119,20 @@ SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const 
   _mm512_store_pd(L.mj, wide::lanes8(p.mass.data(), jj));
   _mm512_store_pd(L.Ii, wide::lanes8(p.inertia.data(), ii));
   _mm512_store_pd(L.Ij, wide::lanes8(p.inertia.data(), jj));
-  __m256d r[W];
-  for (int l = 0; l < W; ++l)
-    r[l] = _mm256_sub_pd(wide::load3(p.x[ii[l]]), wide::load3(p.x[jj[l]]));
-  wide::columns3(r, L.dx, L.dy, L.dz);
+  wide::lanes_of_difference(p.x.data(), ii, jj, L.dx, L.dy, L.dz);
   if constexpr (kPeriodic) {
     for (int l = 0; l < W; ++l) {
       const Vec3 d = min_image(model.periodic, Vec3{L.dx[l], L.dy[l], L.dz[l]});
       L.dx[l] = d.x, L.dy[l] = d.y, L.dz[l] = d.z;
     }
   }
-  for (int l = 0; l < W; ++l)
-    r[l] = _mm256_sub_pd(wide::load3(ws.v_eval[ii[l]]), wide::load3(ws.v_eval[jj[l]]));
-  wide::columns3(r, L.vex, L.vey, L.vez);
-  for (int l = 0; l < W; ++l) r[l] = wide::load3(ws.w_eval[ii[l]]);
-  wide::columns3(r, L.weix, L.weiy, L.weiz);
-  for (int l = 0; l < W; ++l) r[l] = wide::load3(ws.w_eval[jj[l]]);
-  wide::columns3(r, L.wejx, L.wejy, L.wejz);
+  wide::lanes_of_difference(ws.v_eval.data(), ii, jj, L.vex, L.vey, L.vez);
+  wide::lanes_of(ws.w_eval.data(), ii, L.weix, L.weiy, L.weiz);
+  wide::lanes_of(ws.w_eval.data(), jj, L.wejx, L.wejy, L.wejz);
   if (springs_move) {
-    for (int l = 0; l < W; ++l)
-      r[l] = _mm256_sub_pd(wide::load3(p.v[ii[l]]), wide::load3(p.v[jj[l]]));
-    wide::columns3(r, L.vsx, L.vsy, L.vsz);
-    for (int l = 0; l < W; ++l) r[l] = wide::load3(p.w[ii[l]]);
-    wide::columns3(r, L.wsix, L.wsiy, L.wsiz);
-    for (int l = 0; l < W; ++l) r[l] = wide::load3(p.w[jj[l]]);
-    wide::columns3(r, L.wsjx, L.wsjy, L.wsjz);
+    wide::lanes_of_difference(p.v.data(), ii, jj, L.vsx, L.vsy, L.vsz);
+    wide::lanes_of(p.w.data(), ii, L.wsix, L.wsiy, L.wsiz);
+    wide::lanes_of(p.w.data(), jj, L.wsjx, L.wsjy, L.wsjz);
   } else {
     const __m512d zero = _mm512_setzero_pd();
     for (double* a : {L.vsx, L.vsy, L.vsz, L.wsix, L.wsiy, L.wsiz, L.wsjx, L.wsjy, L.wsjz})
