@@ -7,6 +7,7 @@ option(SANDGLASS_OPENMP "Use OpenMP threads" ON)
 option(SANDGLASS_WERROR "Treat warnings as errors" OFF)
 option(SANDGLASS_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SANDGLASS_BUILD_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(SANDGLASS_PYTHON "Build the Python module (python/) when pybind11, Python and NumPy are found" ON)
 option(SANDGLASS_NATIVE "Tune for this machine's CPU (-march=native): faster, not portable" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -39,6 +40,25 @@ if(SANDGLASS_MPI AND SANDGLASS_MPI_HEADER)
 endif()
 message(STATUS "sandglass: MPI for studies: ${SANDGLASS_MPI_FOUND}")
 
+# The Python module (optional, on when found): pybind11 and NumPy from Debian, for Debian's own
+# interpreter where it exists (its python3-numpy and python3-pytest belong to it, not to another
+# python3 earlier on PATH).
+set(SANDGLASS_PYTHON_FOUND OFF)
+if(SANDGLASS_PYTHON AND NOT SANDGLASS_SANITIZE AND NOT SANDGLASS_BUILD_FUZZ)
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  if(Python_FOUND AND Python_NumPy_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(SANDGLASS_PYTHON_FOUND ON)
+    endif()
+  endif()
+endif()
+message(STATUS "sandglass: Python module: ${SANDGLASS_PYTHON_FOUND}")
+
 # sqrt without the errno branch (the engine never reads errno): an inlined instruction.
 # -fno-trapping-math: no code relies on floating-point traps or exception flags, and it lets the
 # compiler execute both sides of a select (the contact law's batches vectorise,
@@ -66,6 +86,13 @@ if(SANDGLASS_BUILD_FUZZ)
 endif()
 add_subdirectory(src/sandglass)
 add_subdirectory(apps/sandglass)
+if(SANDGLASS_PYTHON_FOUND)
+  # the library goes into a shared module: position-independent code, and no interposition of
+  # its own functions, so calls inside it are inlined as in the executable
+  set_target_properties(sandglass PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(sandglass PRIVATE -fno-semantic-interposition)
+  add_subdirectory(python)
+endif()
 
 if(SANDGLASS_BUILD_TESTS)
   enable_testing()

@@ -7,6 +7,7 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_file.hpp"
+#include "sandglass/run/run_file.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/scenario/multi_run.hpp"
 #include "sandglass/study/command.hpp"
@@ -97,11 +98,9 @@ int main(int argc, char** argv) {
     }
     std::vector<sg::Override> overrides;
     for (const std::string& a : sets) overrides.push_back(sg::parse_override(a));
-    // a multi-run scenario (direct_shear): its driver runs the sub-cases (scenario/multi_run.hpp)
-    const auto multi = case_path.empty() || !resume_dir.empty() || walls->parsed()
-                           ? std::nullopt
-                           : sg::scenario::open_multi_run(case_path, overrides);
     if (expand->parsed()) {
+      // a multi-run scenario (direct_shear) expands to its sub-cases (scenario/multi_run.hpp)
+      const auto multi = sg::scenario::open_multi_run(case_path, overrides);
       std::fputs(multi ? multi->type->multi_run->expand(multi->rd, multi->root, multi->base_dir)
                              .c_str()
                        : sg::expand_case_file(case_path, overrides).c_str(),
@@ -112,34 +111,24 @@ int main(int argc, char** argv) {
       std::fputs(sg::scenario::check_case_file(case_path, overrides).c_str(), stdout);
       return 0;
     }
+    if (walls->parsed()) {
+      const sg::Case c = sg::load_case_file(case_path, overrides);
+      sg::write_walls_stl(c.model, c.state, stl_dir);
+      std::printf("%zu walls written to %s/wall_K.stl\n", c.model.walls.size(), stl_dir.c_str());
+      return 0;
+    }
     if (!resume_dir.empty()) {
       dir = resume_dir;
       std::fprintf(stderr, "sandglass: resuming the run in %s\n", dir.c_str());
       s = sg::resume_run(resume_dir, case_path, options, overrides);
-    } else if (multi) {
-      const sg::scenario::MultiRun& m = *multi->type->multi_run;
-      dir = options.out_dir.empty() ? m.out_dir(multi->root, multi->base_dir) : options.out_dir;
-      const auto r = m.run(multi->rd, multi->root, multi->base_dir, dir, options);
-      std::fprintf(stderr, "sandglass: %s %s in %.1f s; summary in %s/summary.json\n",
-                   multi->type->name, r.status.c_str(), r.wall_seconds, dir.c_str());
-      if (r.status == "interrupted") return 128 + static_cast<int>(g_stop);
-      return r.status == "completed" ? 0 : 3;
     } else {
-      sg::Case c = case_path.empty() ? sg::load_case_text(sg::default_case_text(),
-                                                          "<built-in default case>", ".", overrides)
-                                     : sg::load_case_file(case_path, overrides);
-      if (case_path.empty() && options.out_dir.empty()) options.out_dir = "out/default";
-      if (walls->parsed()) {
-        sg::write_walls_stl(c.model, c.state, stl_dir);
-        std::printf("%zu walls written to %s/wall_K.stl\n", c.model.walls.size(), stl_dir.c_str());
-        return 0;
+      const sg::FileRunResult r = sg::run_file(case_path, overrides, options, true);
+      dir = r.directory;
+      if (r.multi) {
+        if (r.status == "interrupted") return 128 + static_cast<int>(g_stop);
+        return r.status == "completed" ? 0 : 3;
       }
-      dir = sg::output_directory(c, options);
-      std::fprintf(stderr, "sandglass: %s: %zu particles, %zu walls, dt = %.4g s, to t = %.4g s\n",
-                   c.file.c_str(), c.state.particles.size(), c.model.walls.size(), c.model.dt,
-                   c.model.t_end);
-      std::fputs(sg::scenario::inserted_report(c).c_str(), stderr);
-      s = sg::run_case(c, options);
+      s = r.summary;
     }
     if (s.status == "interrupted") {
       std::fprintf(stderr, "sandglass: %s\n", s.message.c_str());

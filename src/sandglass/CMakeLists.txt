@@ -42,6 +42,8 @@ add_library(sandglass
   io/checkpoint.cpp
   io/overrides.cpp
   run/runner.cpp
+  run/simulation.cpp
+  run/run_file.cpp
   run/start_check.cpp
   wall/wall.cpp
   wall/servo.cpp

@@ -699,6 +699,11 @@ void initialize(const Model& model, State& state, Workspace& ws) {
   state.energy.balance0 = energies(model, state).total();
 }
 
+void reevaluate(const Model& model, State& state, Workspace& ws) {
+  const Worst w = prepare(model, state, ws);
+  if (w.ratio > model.max_overlap_fraction) fail_overlap(model, state, w);
+}
+
 OverlapReport start_overlap(const Model& model, State& state, Workspace& ws) {
   return report(state, prepare(model, state, ws));
 }

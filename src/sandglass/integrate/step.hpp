@@ -28,6 +28,10 @@ double wall_R_star(double R, double kappa);
 
 // Build the neighbour list and the forces of the initial state (springs do not move).
 void initialize(const Model& model, State& state, Workspace& ws);
+// After positions were changed from outside the step (the Python module's set_positions): the
+// neighbour list rebuilt (contact histories carried) and the forces evaluated again with the
+// springs held, as initialize() does, the energy ledger's reference left as it is.
+void reevaluate(const Model& model, State& state, Workspace& ws);
 
 // The largest overlap of the initial state (overlap / smaller radius) and the pair it is in;
 // initializes the forces like initialize() but does not throw.

@@ -65,7 +65,7 @@ OutputWriter::OutputWriter(std::string directory, const OutputDef& def,
   fs::create_directories(dir_, ec);
   if (ec) throw RunError("cannot create output directory " + dir_ + ": " + ec.message());
   if (def_.particles_csv)
-    particles_ = open_csv(dir_ + "/particles.csv.part", "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius\n",
+    particles_ = open_csv(dir_ + "/particles.csv.part", "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n",
                           resume ? &resume->particles_csv_bytes : nullptr);
   if (def_.contacts_csv)
     contacts_ =
@@ -135,8 +135,9 @@ void OutputWriter::record(const Model& model, const State& state,
       const Vec3 x = p.x[q], v = p.v[q], w = p.w[q];
       fmt::format_to(std::back_inserter(b),
                      "{:.14g},{},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},{:.14g},"
-                     "{:.14g},{:.14g}\n",
-                     t, p.id[q], x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z, p.radius[q]);
+                     "{:.14g},{:.14g},{}\n",
+                     t, p.id[q], x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z, p.radius[q],
+                     p.material[q]);
     }
     std::fwrite(b.data(), 1, b.size(), particles_);
     std::fflush(particles_);

@@ -252,12 +252,14 @@ int study_command(const StudyCommand& cmd) {
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    if (cmd.error) *cmd.error = e.what();
     return 2;
   } catch (const StudyInterrupted& e) {
     std::fprintf(stderr, "sandglass study: %s\n", e.what());
     return cmd.stop && *cmd.stop ? 128 + static_cast<int>(*cmd.stop) : 130;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    if (cmd.error) *cmd.error = e.what();
     return 1;
   }
 }

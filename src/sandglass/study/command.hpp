@@ -15,6 +15,7 @@ struct StudyCommand {
   std::string engine;            // the sandglass binary to run (default: this one)
   bool quiet = false;
   const volatile std::sig_atomic_t* stop = nullptr;
+  std::string* error = nullptr;  // where set, the error message (also printed) goes here too
 };
 
 int study_command(const StudyCommand& cmd);

@@ -1058,14 +1058,15 @@ TEST(CaseFileCli, RunWritesAllOutputs) {
   // particles.csv
   const std::vector<std::string> prow = lines_of(slurp(out / "particles.csv"));
   ASSERT_FALSE(prow.empty());
-  EXPECT_EQ(prow[0], "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius");
+  EXPECT_EQ(prow[0], "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material");
   ASSERT_EQ(prow.size(), 1 + times.size());
   for (size_t k = 0; k < times.size(); ++k) {
     const std::vector<std::string> f = split(prow[k + 1], ',');
-    ASSERT_EQ(f.size(), 12u) << prow[k + 1];
+    ASSERT_EQ(f.size(), 13u) << prow[k + 1];
     EXPECT_NEAR(std::stod(f[0]), times[k], 1e-12) << prow[k + 1];
     EXPECT_EQ(f[1], "0");  // ids are 0-based
     EXPECT_NEAR(std::stod(f[11]), 1.2345678901234e-3, 1e-15) << prow[k + 1];
+    EXPECT_EQ(f[12], "0");  // the case's first (only) material
   }
   // t = 0 record is the input, to 12 significant digits or better
   const std::vector<std::string> first = split(prow[1], ',');
