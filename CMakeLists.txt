@@ -91,12 +91,14 @@ if(SANDGLASS_PYTHON_FOUND)
   # its own functions, so calls inside it are inlined as in the executable
   set_target_properties(sandglass PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(sandglass PRIVATE -fno-semantic-interposition)
-  add_subdirectory(python)
 endif()
 
 if(SANDGLASS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SANDGLASS_PYTHON_FOUND)
+  add_subdirectory(python)  # after enable_testing(): its pytest suite is a test
 endif()
 if(SANDGLASS_BUILD_BENCH)
   add_subdirectory(bench)

@@ -32,3 +32,20 @@ execute_process(COMMAND ${Python_EXECUTABLE} -c
 install(TARGETS _sandglass LIBRARY DESTINATION ${SANDGLASS_PY_SITE}/sandglass)
 install(FILES ${SANDGLASS_PY_SOURCES} ${SANDGLASS_PY_DIR}/_paths.py
         DESTINATION ${SANDGLASS_PY_SITE}/sandglass)
+
+# the module's tests (python/tests, pytest) in the default suite, against the binary beside it
+if(SANDGLASS_BUILD_TESTS)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pytest" RESULT_VARIABLE SANDGLASS_NO_PYTEST
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(SANDGLASS_NO_PYTEST)
+    message(WARNING "sandglass: pytest not found for ${Python_EXECUTABLE}: the Python module's "
+                    "tests are not in the suite (scripts/install-deps.sh installs python3-pytest)")
+  else()
+    add_test(NAME python.pytest
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.pytest PROPERTIES LABELS python ENVIRONMENT
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SANDGLASS_CLI=$<TARGET_FILE:sandglass-cli>;FAKE_ENGINE=$<TARGET_FILE:fake_engine>;OMP_NUM_THREADS=1")
+  endif()
+endif()

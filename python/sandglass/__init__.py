@@ -138,15 +138,18 @@ def _engine():
     return found
 
 
-def study(path=None, out="out/study", workers=None, quiet=True, dry_run=False):
+def study(path=None, out="out/study", workers=None, quiet=True, dry_run=False, engine=None):
     """Run a study file (the built-in default gravity study when path is None), as
     ``sandglass study PATH --out OUT --workers N``; returns study.json as a dict.
 
     The study's runs are separate processes of the sandglass executable (one per worker, as
     on the command line); the study's own logic runs in this process. It resumes: finished
     runs in out/runs are not run again. dry_run prints the plan and its cost and returns None.
+    engine: the executable for the runs (default: the sandglass built or installed with this
+    module).
     """
-    rc, message = _native.study(_path(path), _path(out), int(workers or 0), _engine(),
+    rc, message = _native.study(_path(path), _path(out), int(workers or 0),
+                                _path(engine) or _engine(),
                                 bool(quiet), bool(dry_run))
     if rc == 2:
         raise InputError(message or "bad study input (see the message above)")
