@@ -124,14 +124,19 @@ def run(path=None, out=None, set=None, threads=1, quiet=True):
 
 
 def _engine():
-    """The sandglass executable that a study starts for its runs."""
+    """The sandglass executable that a study starts for its runs: the one installed beside this
+    package (PREFIX/bin when the package is in PREFIX/lib/python3.X/...), else the one of the
+    build tree it was built in, else sandglass on PATH."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    candidates = [os.path.normpath(os.path.join(here, "..", "..", "..", "..", "bin", "sandglass"))]
     try:
         from . import _paths
-        for p in (_paths.build_engine, _paths.installed_engine):
-            if os.access(p, os.X_OK):
-                return p
+        candidates.append(_paths.build_engine)
     except ImportError:
         pass
+    for p in candidates:
+        if os.path.isfile(p) and os.access(p, os.X_OK):
+            return p
     found = shutil.which("sandglass")
     if not found:
         raise Error("no sandglass executable found for the study's runs (build it, or put it on PATH)")

@@ -335,15 +335,18 @@ def test_step_releases_the_gil(long_case, tmp_path):
 
     t = threading.Thread(target=spin)
     t.start()
+    time.sleep(0.01)
+    before = count[0]
     t0 = time.perf_counter()
-    sim.step(20000)
+    sim.step(100000)
     elapsed = time.perf_counter() - t0
-    ticks = count[0]
+    ticks = count[0] - before
     stop.set()
     t.join()
     assert elapsed > 0.2, "the step was too short to tell"
-    # the thread ran during the step: with the GIL held it could not tick at all
-    assert ticks > 0.2 * elapsed / 0.001 * 0.1
+    # the thread ticked during the step (about once a millisecond); with the GIL held for the
+    # whole call it could tick at most once (at the call's start)
+    assert ticks > 50, (ticks, elapsed)
 
 
 def test_ctrl_c_stops_a_step_with_a_checkpoint(long_case, tmp_path):
@@ -413,3 +416,37 @@ def test_study_bad_input_is_an_input_error(tmp_path):
     (tmp_path / "case.yaml").write_text("scenario: {type: hourglass}\n")
     with pytest.raises(sg.InputError, match="no_such"):
         sg.study(tmp_path / "study.yaml", out=tmp_path / "o")
+
+
+# --- packaging and examples -------------------------------------------------------------
+
+
+def test_cmake_install_gives_an_importable_package(tmp_path):
+    build = os.environ.get("SANDGLASS_BUILD_DIR")
+    if not build:
+        pytest.skip("SANDGLASS_BUILD_DIR not given")
+    r = subprocess.run(["cmake", "--install", build, "--prefix", str(tmp_path)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    inits = list(tmp_path.glob("lib/python3*/*-packages/sandglass/__init__.py"))
+    assert len(inits) == 1, list(tmp_path.rglob("*"))
+    site = inits[0].parent.parent
+    code = "import sandglass as sg; print(sg.__file__); print(sg._engine())"
+    env = dict(os.environ, PYTHONPATH=str(site))
+    r = subprocess.run([os.sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                       cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    file, engine = r.stdout.split()
+    assert file.startswith(str(site))
+    assert engine == str(tmp_path / "bin" / "sandglass")  # the installed engine, not the build's
+
+
+def test_tap_density_example_runs(tmp_path):
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", "tap_density.py")
+    r = subprocess.run([os.sys.executable, script, "--taps", "1", "--out", str(tmp_path / "t")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rows = sg.read_csv(str(tmp_path / "t" / "taps.csv"))
+    assert list(rows["tap"]) == [0.0, 1.0]
+    assert np.all((rows["core_packing_fraction"] > 0.5) & (rows["core_packing_fraction"] < 0.7))
