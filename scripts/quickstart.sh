@@ -7,8 +7,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release -G Ninja >/dev/null
-# the engine alone (the tests and benchmarks are scripts/test.sh's): a shorter first build
-cmake --build --preset release -j "$(nproc)" --target sandglass-cli
+# the engine and the Python module (the tests and benchmarks are scripts/test.sh's): a shorter
+# first build; then `import sandglass` works for python3 (scripts/install-python.sh)
+targets=(sandglass-cli)
+if grep -q "^SANDGLASS_PYTHON_INSTALL_DIR" build/release/CMakeCache.txt; then  # module found
+  targets+=(_sandglass)
+fi
+cmake --build --preset release -j "$(nproc)" --target "${targets[@]}"
+if [ "${#targets[@]}" -gt 1 ] && [ "$(id -u)" -eq 0 ]; then bash scripts/install-python.sh; fi
 ./build/release/sandglass study "$@"
 if [ "$#" -eq 0 ]; then
   echo "report: $(pwd)/out/study/report.html"
