@@ -60,9 +60,11 @@ class SigintScope {
   struct sigaction old_ {};
 };
 
+// The interpreter's main thread, read when the module is imported.
+unsigned long g_main_thread = 0;
+
 bool on_main_thread() {
-  py::module_ threading = py::module_::import("threading");
-  return threading.attr("current_thread")().is(threading.attr("main_thread")());
+  return PyThread_get_thread_ident() == g_main_thread;
 }
 
 [[noreturn]] void raise_keyboard_interrupt() {
@@ -176,6 +178,10 @@ void set_error(const char* name, const std::string& msg, py::dict kw) {
 PYBIND11_MODULE(_sandglass, m) {
   m.doc() = "sandglass engine bindings (use the sandglass package, not this module)";
   m.attr("version") = sg::kVersion;
+  g_main_thread = py::module_::import("threading")
+                      .attr("main_thread")()
+                      .attr("ident")
+                      .cast<unsigned long>();
 
   py::register_exception_translator([](std::exception_ptr p) {
     try {

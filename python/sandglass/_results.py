@@ -23,10 +23,20 @@ def read_csv(path):
     if not os.path.exists(path) and os.path.exists(path + ".part"):
         path = path + ".part"
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if not rows:
+        header = next(csv.reader([f.readline()]), None)
+    if not header:
         raise ValueError(f"{path}: empty file (no header)")
-    header, body = rows[0], [r for r in rows[1:] if len(r) == len(rows[0])]
+    try:  # all numbers: NumPy's C reader
+        a = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, dtype=np.float64)
+        if a.shape[0] == 0:
+            a = np.zeros((0, len(header)))
+        if a.shape[1] == len(header):
+            return {name: np.ascontiguousarray(a[:, k]) for k, name in enumerate(header)}
+    except ValueError:  # a text column (probe names), or a last line cut by a kill
+        pass
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    body = [r for r in rows[1:] if len(r) == len(header)]
     out = {}
     for k, name in enumerate(header):
         col = [r[k] for r in body]
@@ -50,7 +60,7 @@ def _read_vtu(path):
     for m in _ARRAY.finditer(text):
         kind, name, comps, body = m.groups()
         name = name or "points"
-        a = np.array(body.split(), dtype=np.float64)
+        a = np.fromstring(body, dtype=np.float64, sep=" ")
         arrays[name] = a.reshape(-1, int(comps)) if comps else a
     return {
         "id": arrays["id"].astype(np.int64),
