@@ -7,12 +7,14 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 file(READ ${PROJECT_SOURCE_DIR}/examples/study/study.yaml SANDGLASS_DEFAULT_STUDY)
 file(READ ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml SANDGLASS_DEFAULT_STUDY_CASE)
 file(READ ${PROJECT_SOURCE_DIR}/scripts/plot_study.py SANDGLASS_PLOT_STUDY)
+file(READ ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py SANDGLASS_PLOT_SWEEP)
 configure_file(study/default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/study/default_study.hpp @ONLY)
 configure_file(study/plot_script.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/study/plot_script.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/examples/study/study.yaml
              ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml
-             ${PROJECT_SOURCE_DIR}/scripts/plot_study.py)
+             ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
+             ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py)
 # git describe, baked in at every build (the header changes only when the version does)
 add_custom_target(sandglass_version
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
@@ -75,6 +77,8 @@ add_library(sandglass
   study/mpi.cpp
   study/study.cpp
   study/report.cpp
+  study/report_kit.cpp
+  study/sweep.cpp
   study/command.cpp
 )
 add_dependencies(sandglass sandglass_version)

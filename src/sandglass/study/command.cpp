@@ -18,6 +18,8 @@
 #include "sandglass/study/executor.hpp"
 #include "sandglass/study/report.hpp"
 #include "sandglass/study/study.hpp"
+#include "sandglass/study/sweep.hpp"
+#include <algorithm>
 
 namespace fs = std::filesystem;
 
@@ -168,21 +170,8 @@ int dry_run(const StudyDef& d, const std::string& engine, const std::string& cas
   return 0;
 }
 
-}  // namespace
-
-int study_command(const StudyCommand& cmd) {
-  const bool mpi = init_mpi_if_launched();
-  const int rank = mpi_rank(), ranks = mpi_size();
-  struct Fin {
-    ~Fin() { finalize_mpi(); }
-  } fin;
-  if (!mpi && std::getenv("OMPI_COMM_WORLD_SIZE") &&
-      std::atoi(std::getenv("OMPI_COMM_WORLD_SIZE")) > 1) {
-    std::fprintf(stderr,
-                 "error: started by mpirun, but this sandglass was built without MPI "
-                 "(install libopenmpi-dev and rebuild)\n");
-    return 2;
-  }
+// The gravity study (kind: gravity, the default): the reference's Section 4.
+int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
   try {
     StudyDef d = cmd.study_file.empty()
                      ? load_study_text(default_study_text(), "<built-in default study>", ".")
@@ -262,6 +251,166 @@ int study_command(const StudyCommand& cmd) {
     if (cmd.error) *cmd.error = e.what();
     return 1;
   }
+}
+
+// A sweep (kind: sweep): a grid of --set values times seeds (sweep.hpp).
+int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int ranks) {
+  try {
+    const std::string base_dir = fs::path(cmd.study_file).parent_path().empty()
+                                     ? "."
+                                     : fs::path(cmd.study_file).parent_path().string();
+    const SweepDef d = parse_sweep(root, cmd.study_file, base_dir);
+    const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
+    const std::string case_path =
+        fs::path(d.case_path).is_absolute()
+            ? d.case_path
+            : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
+    if (!fs::exists(case_path))
+      throw InputError(d.file, root["case"].Mark().line + 1, "case", "no such file: " + case_path);
+    fs::create_directories(out + "/inputs");
+    if (rank == 0) {
+      fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
+      fs::copy_file(cmd.study_file, out + "/inputs/study.yaml",
+                    fs::copy_options::overwrite_existing);
+    }
+    const unsigned hw = std::thread::hardware_concurrency();
+    const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
+    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
+    const auto points = grid_points(d);
+    if (cmd.dry_run) {
+      if (rank != 0) return 0;
+      std::printf("sweep %s: %zu points x %d seed(s) = %zu runs, case %s\n", d.file.c_str(),
+                  points.size(), d.seeds, points.size() * static_cast<size_t>(d.seeds),
+                  case_path.c_str());
+      auto sets_of = [&](const std::vector<size_t>& pt) {
+        std::vector<Override> sets = d.set;
+        for (size_t a = 0; a < d.grid.size(); ++a)
+          sets.push_back({d.grid[a].path, d.grid[a].values[pt[a]]});
+        sets.push_back({d.seed_key, std::to_string(d.seed)});
+        return sets;
+      };
+      std::vector<CaseSize> sizes;
+      for (const auto& pt : points) sizes.push_back(check_size(engine, case_path, sets_of(pt)));
+      std::printf("timed sample: the first point for %.0f s of wall time...\n",
+                  cmd.sample_seconds);
+      std::fflush(stdout);
+      const double pps = timed_sample(engine, expand_case(engine, case_path, sets_of(points[0])),
+                                      out + "/dry-run-sample", cmd.sample_seconds);
+      std::printf("  %.4g particle-steps per second on one thread\n\n", pps);
+      double total = 0.0;
+      for (size_t q = 0; q < points.size(); ++q) {
+        std::string line;
+        for (size_t a = 0; a < d.grid.size(); ++a)
+          line += (a ? ", " : "") + d.grid[a].path + "=" + d.grid[a].values[points[q][a]];
+        const double t = pps > 0 ? static_cast<double>(sizes[q].particles) *
+                                       static_cast<double>(sizes[q].steps) / pps
+                                 : NAN;
+        total += t * d.seeds;
+        std::printf("  %s: %ld particles, %lld steps at most, %s a run\n", line.c_str(),
+                    sizes[q].particles, sizes[q].steps, duration(t).c_str());
+      }
+      std::printf(
+          "\nestimated cost: %.3g core-hours (%s of single-thread CPU time at most); %s of wall "
+          "time on %d worker(s) x %d rank(s)\n",
+          total / 3600.0, duration(total).c_str(), duration(total / (workers * ranks)).c_str(),
+          workers, ranks);
+      return 0;
+    }
+    ProcessOptions po;
+    po.engine = engine;
+    po.case_path = case_path;
+    po.out_dir = out;
+    po.workers = workers;
+    po.stop = cmd.stop;
+    po.live = isatty(2) && rank == 0;
+    po.quiet = cmd.quiet || rank != 0;
+    po.rank = rank;
+    po.nranks = ranks;
+    if (rank == 0)
+      std::fprintf(stderr, "sandglass study: %s: sweep of %zu points x %d seed(s), %d worker(s)%s, "
+                   "output in %s\n", d.file.c_str(), points.size(), d.seeds, workers,
+                   ranks > 1 ? fmt::format(" x {} MPI ranks", ranks).c_str() : "", out.c_str());
+    auto ex = make_process_executor(po);
+    const SweepResults r = run_sweep(d, *ex);
+    if (rank == 0) std::printf("%s", write_sweep_outputs(r, out, true).c_str());
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    if (cmd.error) *cmd.error = e.what();
+    return 2;
+  } catch (const StudyInterrupted& e) {
+    std::fprintf(stderr, "sandglass study: %s\n", e.what());
+    return cmd.stop && *cmd.stop ? 128 + static_cast<int>(*cmd.stop) : 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    if (cmd.error) *cmd.error = e.what();
+    return 1;
+  }
+}
+
+// The study kinds: `kind:` in a study file picks one (gravity when absent). A new kind is a
+// command function and a row here.
+struct StudyKind {
+  const char* name;
+  int (*command)(const StudyCommand& cmd, const YAML::Node& root, int rank, int ranks);
+};
+const StudyKind kKinds[] = {
+    {"gravity", [](const StudyCommand& c, const YAML::Node&, int rank, int ranks) {
+       return gravity_command(c, rank, ranks);
+     }},
+    {"sweep", sweep_command},
+};
+
+}  // namespace
+
+int study_command(const StudyCommand& cmd) {
+  const bool mpi = init_mpi_if_launched();
+  const int rank = mpi_rank(), ranks = mpi_size();
+  struct Fin {
+    ~Fin() { finalize_mpi(); }
+  } fin;
+  if (!mpi && std::getenv("OMPI_COMM_WORLD_SIZE") &&
+      std::atoi(std::getenv("OMPI_COMM_WORLD_SIZE")) > 1) {
+    std::fprintf(stderr,
+                 "error: started by mpirun, but this sandglass was built without MPI "
+                 "(install libopenmpi-dev and rebuild)\n");
+    return 2;
+  }
+  YAML::Node root;
+  std::string kind = "gravity";
+  try {
+    if (!cmd.study_file.empty()) {
+      std::ifstream in(cmd.study_file);
+      if (!in) throw InputError(cmd.study_file, 0, "(file)", "cannot open the study file");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      try {
+        root = YAML::Load(ss.str());
+      } catch (const YAML::ParserException& e) {
+        throw InputError(cmd.study_file, e.mark.line + 1, "(yaml)", e.msg);
+      }
+      if (root.IsMap() && root["kind"]) {
+        const YAML::Node k = root["kind"];
+        std::string known;
+        for (const StudyKind& sk : kKinds) known += std::string(known.empty() ? "" : ", ") + sk.name;
+        if (!k.IsScalar())
+          throw InputError(cmd.study_file, k.Mark().line + 1, "kind",
+                           "expected one of: " + known);
+        kind = k.Scalar();
+        if (std::none_of(std::begin(kKinds), std::end(kKinds),
+                         [&](const StudyKind& sk) { return kind == sk.name; }))
+          throw InputError(cmd.study_file, k.Mark().line + 1, "kind",
+                           "unknown study kind '" + kind + "' (known: " + known + ")");
+      }
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    if (cmd.error) *cmd.error = e.what();
+    return 2;
+  }
+  for (const StudyKind& sk : kKinds)
+    if (kind == sk.name) return sk.command(cmd, root, rank, ranks);
+  return 2;
 }
 
 }  // namespace sg::study

@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/io/output.hpp"
 #include "sandglass/study/plot_script.hpp"
+#include "sandglass/study/report_kit.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,69 +26,26 @@ std::string n(double v, int digits = 6) {
   if (!std::isfinite(v)) return "";
   return fmt::format("{:.{}g}", v, digits);
 }
+
+
+
 std::string j(double v) {  // JSON number or null
-  return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null";
+  return json_number(v);
 }
 std::string q(const std::string& s) {  // JSON string
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      o += '\\';
-      o += ch;
-    } else if (ch == '\n') {
-      o += "\\n";
-    } else if (static_cast<unsigned char>(ch) >= 0x20) {
-      o += ch;
-    }
-  }
-  return o + "\"";
+  return json_string(s);
 }
 std::string csvq(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"') o += '"';
-    if (ch != '\n') o += ch;
-  }
-  return o + "\"";
+  return csv_quote(s);
 }
 std::string h(const std::string& s) {  // HTML escape
-  std::string o;
-  for (char ch : s) {
-    switch (ch) {
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '&':
-        o += "&amp;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += ch;
-    }
-  }
-  return o;
+  return html_escape(s);
 }
-
 void write(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
-    out << text;
-    if (!out) throw RunError("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
+  write_file_atomic(path, text);
 }
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string img(const std::string& out, const char* file, const char* alt) {
+  return figure_html(out, file, alt);
 }
 
 std::string pair_text(const StudyResults& r) {
@@ -236,51 +195,7 @@ std::string study_json(const StudyResults& r) {
   return o;
 }
 
-// Find a python3 with matplotlib and draw the figures.
-ReportFiles draw(const std::string& out) {
-  ReportFiles rf;
-  const std::string script = out + "/plot_study.py";
-  write(script, plot_script_text());
-  const char* env = std::getenv("SANDGLASS_PYTHON");
-  std::vector<std::string> pythons;
-  if (env && *env) {  // only this one
-    pythons.push_back(env);
-  } else {
-    pythons.push_back("/usr/bin/python3");
-    pythons.push_back("python3");
-  }
-  auto quote = [](const std::string& s) {
-    std::string o = "'";
-    for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    return o + "'";
-  };
-  for (const std::string& py : pythons) {
-    if (py.find('/') != std::string::npos && !fs::exists(py)) continue;
-    const std::string cmd = quote(py) + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) continue;
-    const std::string run =
-        quote(py) + " " + quote(script) + " " + quote(out) + " 2>" + quote(out + "/plot_study.log");
-    if (std::system(run.c_str()) == 0) {
-      rf.figures = true;
-      return rf;
-    }
-    rf.figure_message = "the plotting script failed (see " + out + "/plot_study.log)";
-    return rf;
-  }
-  rf.figure_message =
-      "no python3 with matplotlib found (install python3-matplotlib, or set SANDGLASS_PYTHON); "
-      "the numbers are in levels.csv and study.json";
-  return rf;
-}
 
-std::string img(const std::string& out, const char* file, const char* alt) {
-  const std::string path = out + "/" + file;
-  if (!fs::exists(path)) return fmt::format("<p class=\"missing\">figure {} not drawn</p>", file);
-  return fmt::format(
-      "<figure><img src=\"data:image/png;base64,{}\" alt=\"{}\"><figcaption>{}"
-      "</figcaption></figure>",
-      base64(read_bytes(path)), alt, alt);
-}
 
 // A run whose summary has the angle of repose but only one of its flanks (the hourglass writes
 // KEY_left / KEY_right beside KEY, e.g. angle_of_repose_left_deg): the heap's apex sat near a
@@ -304,19 +219,7 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
   const StudyDef& d = r.def;
   const LineFit& f = r.force_fit;
   const double cg3 = std::pow(cg_of(r), 3.0);
-  std::string o = R"(<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>)" +
-                  h(d.name) + R"(</title>
-<style>
-body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}
-table{border-collapse:collapse;margin:1em 0;font-size:0.9em}
-td,th{border:1px solid #bbb;padding:3px 7px;text-align:right}
-th{background:#eee} td.l,th.l{text-align:left}
-figure{display:inline-block;margin:0.5em;width:46%;vertical-align:top}
-figure img{width:100%} figcaption{font-size:0.85em;color:#555}
-.missing,.failed{color:#a00} code{background:#f4f4f4;padding:0 3px}
-</style></head><body>
-)";
+  std::string o = html_head(d.name);
   o += "<h1>" + h(d.name) + "</h1>\n";
   o += fmt::format(
       "<p>sandglass {} &middot; {} levels &middot; {} runs ({} made now, {} reused, {} "
@@ -460,17 +363,7 @@ figure img{width:100%} figcaption{font-size:0.85em;color:#555}
   }
   o += "</table>\n<p>Raw data: <code>results.csv</code>, <code>levels.csv</code>, "
        "<code>study.json</code>; each run's case and outputs in <code>runs/KEY/</code>.</p>\n";
-  o += R"(<script>
-window.addEventListener('load', function () {
-  var imgs = document.images, ok = 0;
-  for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
-  document.body.setAttribute('data-images', ok + '/' + imgs.length);
-  document.body.setAttribute('data-tables', String(document.getElementsByTagName('table').length));
-  document.body.setAttribute('data-ready', 'yes');
-});
-</script>
-</body></html>
-)";
+  o += html_tail();
   return o;
 }
 
@@ -480,35 +373,6 @@ const char* plot_script_text() {
   return kPlotStudyPy;
 }
 
-std::string base64(const std::string& s) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string o;
-  o.reserve((s.size() + 2) / 3 * 4);
-  size_t k = 0;
-  for (; k + 2 < s.size(); k += 3) {
-    const unsigned v = (static_cast<unsigned char>(s[k]) << 16) |
-                       (static_cast<unsigned char>(s[k + 1]) << 8) |
-                       static_cast<unsigned char>(s[k + 2]);
-    o += t[(v >> 18) & 63];
-    o += t[(v >> 12) & 63];
-    o += t[(v >> 6) & 63];
-    o += t[v & 63];
-  }
-  if (k + 1 == s.size()) {
-    const unsigned v = static_cast<unsigned char>(s[k]) << 16;
-    o += t[(v >> 18) & 63];
-    o += t[(v >> 12) & 63];
-    o += "==";
-  } else if (k + 2 == s.size()) {
-    const unsigned v =
-        (static_cast<unsigned char>(s[k]) << 16) | (static_cast<unsigned char>(s[k + 1]) << 8);
-    o += t[(v >> 18) & 63];
-    o += t[(v >> 12) & 63];
-    o += t[(v >> 6) & 63];
-    o += '=';
-  }
-  return o;
-}
 
 ReportFiles write_report(const StudyResults& r, const std::string& out, bool figures) {
   fs::create_directories(out);
@@ -517,7 +381,7 @@ ReportFiles write_report(const StudyResults& r, const std::string& out, bool fig
   write(out + "/study.json", study_json(r));
   ReportFiles rf;
   if (figures)
-    rf = draw(out);
+    rf = draw_figures(out, "plot_study.py", plot_script_text());
   else
     rf.figure_message = "figures not requested";
   write(out + "/report.html", html(r, out, rf));

@@ -5,14 +5,10 @@
 // base64 data URIs). io-like: writes, never runs physics.
 #include <string>
 
+#include "sandglass/study/report_kit.hpp"
 #include "sandglass/study/study.hpp"
 
 namespace sg::study {
-
-struct ReportFiles {
-  bool figures = false;        // the PNGs were drawn
-  std::string figure_message;  // why not, when not
-};
 
 // Write every output; returns whether the figures could be drawn (python3 + matplotlib).
 // figures = false leaves the PNGs out (tests of the numbers).
@@ -20,9 +16,6 @@ ReportFiles write_report(const StudyResults& r, const std::string& out_dir, bool
 
 // The plain-text summary printed at the end of a study.
 std::string summary_text(const StudyResults& r, const std::string& out_dir);
-
-// Base64 of bytes (RFC 4648, with padding).
-std::string base64(const std::string& bytes);
 
 // The plotting script's text (scripts/plot_study.py, compiled in).
 const char* plot_script_text();

@@ -110,21 +110,11 @@ class Reader {
   std::string file_;
 };
 
-// --set paths: names, dots and list indices only.
 bool valid_path(const std::string& p) {
-  if (p.empty()) return false;
-  for (char ch : p)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '[' ||
-          ch == ']'))
-      return false;
-  return true;
+  return valid_set_path(p);
 }
-
 std::string emit_value(const YAML::Node& v) {
-  if (v.IsScalar()) return v.Scalar();
-  YAML::Emitter e;
-  e << YAML::Flow << v;
-  return e.c_str();
+  return yaml_value_text(v);
 }
 
 StudyDef parse(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
@@ -133,7 +123,7 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
   d.file = file;
   d.base_dir = base_dir;
   rd.keys(root, "",
-          {"name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep", "targets",
+          {"kind", "name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep", "targets",
            "calibration", "force", "validation", "centrifuge", "reductions"});
   if (root["name"]) d.name = rd.text(root["name"], "name");
   if (root["case"]) d.case_path = rd.text(root["case"], "case");
@@ -237,6 +227,22 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
 }
 
 }  // namespace
+
+bool valid_set_path(const std::string& p) {
+  if (p.empty()) return false;
+  for (char ch : p)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '[' ||
+          ch == ']'))
+      return false;
+  return true;
+}
+
+std::string yaml_value_text(const YAML::Node& v) {
+  if (v.IsScalar()) return v.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << v;
+  return e.c_str();
+}
 
 double StudyDef::target_rate(double G) const {
   if (rate_points.empty()) return target_scale * alpha * std::pow(G, beta + 0.5);

@@ -2,6 +2,8 @@
 // A study file (YAML): which scenario case to run, at which gravity levels, against which
 // targets, and which parameters to calibrate. Format in docs/study.md. Every unknown key and every
 // bad value throws InputError naming the file, line and key, like the case parser.
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +68,11 @@ struct StudyDef {
   double target_rate(double G) const;
   double target_rate_uncertainty(double G) const;
 };
+
+// A `--set` path: names, dots and list indices only (a.b[0].c).
+bool valid_set_path(const std::string& p);
+// A YAML value as the text of a --set (a scalar as written, a map or list in flow style).
+std::string yaml_value_text(const YAML::Node& v);
 
 StudyDef load_study_file(const std::string& path);
 StudyDef load_study_text(const std::string& text, const std::string& name,

@@ -1,0 +1,181 @@
+#include "sandglass/study/report_kit.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "sandglass/io/output.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sg::study {
+namespace {
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::string json_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null";
+}
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      o += '\\';
+      o += ch;
+    } else if (ch == '\n') {
+      o += "\\n";
+    } else if (static_cast<unsigned char>(ch) >= 0x20) {
+      o += ch;
+    }
+  }
+  return o + "\"";
+}
+std::string csv_quote(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    if (ch == '"') o += '"';
+    if (ch != '\n') o += ch;
+  }
+  return o + "\"";
+}
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    switch (ch) {
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += ch;
+    }
+  }
+  return o;
+}
+std::string base64(const std::string& s) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string o;
+  o.reserve((s.size() + 2) / 3 * 4);
+  size_t k = 0;
+  for (; k + 2 < s.size(); k += 3) {
+    const unsigned v = (static_cast<unsigned char>(s[k]) << 16) |
+                       (static_cast<unsigned char>(s[k + 1]) << 8) |
+                       static_cast<unsigned char>(s[k + 2]);
+    o += t[(v >> 18) & 63];
+    o += t[(v >> 12) & 63];
+    o += t[(v >> 6) & 63];
+    o += t[v & 63];
+  }
+  if (k + 1 == s.size()) {
+    const unsigned v = static_cast<unsigned char>(s[k]) << 16;
+    o += t[(v >> 18) & 63];
+    o += t[(v >> 12) & 63];
+    o += "==";
+  } else if (k + 2 == s.size()) {
+    const unsigned v =
+        (static_cast<unsigned char>(s[k]) << 16) | (static_cast<unsigned char>(s[k + 1]) << 8);
+    o += t[(v >> 18) & 63];
+    o += t[(v >> 12) & 63];
+    o += t[(v >> 6) & 63];
+    o += '=';
+  }
+  return o;
+}
+
+ReportFiles draw_figures(const std::string& out, const std::string& script_name,
+                         const char* script_text) {
+  ReportFiles rf;
+  const std::string script = out + "/" + script_name;
+  write_file_atomic(script, script_text);
+  const char* env = std::getenv("SANDGLASS_PYTHON");
+  std::vector<std::string> pythons;
+  if (env && *env) {  // only this one
+    pythons.push_back(env);
+  } else {
+    pythons.push_back("/usr/bin/python3");
+    pythons.push_back("python3");
+  }
+  auto quote = [](const std::string& s) {
+    std::string o = "'";
+    for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return o + "'";
+  };
+  for (const std::string& py : pythons) {
+    if (py.find('/') != std::string::npos && !fs::exists(py)) continue;
+    const std::string cmd = quote(py) + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) continue;
+    const std::string run =
+        quote(py) + " " + quote(script) + " " + quote(out) + " 2>" + quote(script + ".log");
+    if (std::system(run.c_str()) == 0) {
+      rf.figures = true;
+      return rf;
+    }
+    rf.figure_message = "the plotting script failed (see " + script + ".log)";
+    return rf;
+  }
+  rf.figure_message =
+      "no python3 with matplotlib found (install python3-matplotlib, or set SANDGLASS_PYTHON); "
+      "the numbers are in the CSV files and study.json";
+  return rf;
+}
+
+std::string figure_html(const std::string& out, const std::string& file, const std::string& alt) {
+  const std::string path = out + "/" + file;
+  if (!fs::exists(path)) return fmt::format("<p class=\"missing\">figure {} not drawn</p>", file);
+  return fmt::format(
+      "<figure><img src=\"data:image/png;base64,{}\" alt=\"{}\"><figcaption>{}"
+      "</figcaption></figure>",
+      base64(read_bytes(path)), html_escape(alt), html_escape(alt));
+}
+
+std::string html_head(const std::string& title) {
+  return R"(<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>)" +
+         html_escape(title) + R"(</title>
+<style>
+body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:1em 0;font-size:0.9em}
+td,th{border:1px solid #bbb;padding:3px 7px;text-align:right}
+th{background:#eee} td.l,th.l{text-align:left}
+figure{display:inline-block;margin:0.5em;width:46%;vertical-align:top}
+figure img{width:100%} figcaption{font-size:0.85em;color:#555}
+.missing,.failed{color:#a00} code{background:#f4f4f4;padding:0 3px}
+</style></head><body>
+)";
+}
+
+std::string html_tail() {
+  return R"(<script>
+window.addEventListener('load', function () {
+  var imgs = document.images, ok = 0;
+  for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;
+  document.body.setAttribute('data-images', ok + '/' + imgs.length);
+  document.body.setAttribute('data-tables', String(document.getElementsByTagName('table').length));
+  document.body.setAttribute('data-ready', 'yes');
+});
+</script>
+</body></html>
+)";
+}
+
+}  // namespace sg::study

@@ -1,0 +1,36 @@
+#pragma once
+// What every study kind's outputs are made with: JSON, CSV and HTML quoting, the figures drawn
+// by a compiled-in python script, a self-contained HTML page (figures as data URIs) whose end
+// marks the page for the browser test (data-images, data-tables, data-ready). io-like: writes,
+// never runs physics.
+#include <string>
+
+namespace sg::study {
+
+std::string json_number(double v);          // "null" when not finite
+std::string json_string(const std::string& s);
+std::string csv_quote(const std::string& s);
+std::string html_escape(const std::string& s);
+
+// Base64 of bytes (RFC 4648, with padding).
+std::string base64(const std::string& bytes);
+
+struct ReportFiles {
+  bool figures = false;        // the PNGs were drawn
+  std::string figure_message;  // why not, when not
+};
+
+// Write the script text to OUT/script_name and run it with a python3 that has matplotlib
+// (SANDGLASS_PYTHON if set, else /usr/bin/python3, then python3), argument OUT; its stderr goes
+// to OUT/script_name.log. Fails soft: the reason comes back in figure_message.
+ReportFiles draw_figures(const std::string& out, const std::string& script_name,
+                         const char* script_text);
+
+// <figure> with OUT/file embedded, or a line saying it was not drawn.
+std::string figure_html(const std::string& out, const std::string& file, const std::string& alt);
+
+// The page's head (title, style) up to <body>, and its end (the browser test's marks).
+std::string html_head(const std::string& title);
+std::string html_tail();
+
+}  // namespace sg::study
