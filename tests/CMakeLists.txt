@@ -16,6 +16,7 @@ endfunction()
 
 sandglass_test(unit_tests unit
   unit/model/restitution_test.cpp
+  unit/model/adhesion_coarse_grain_test.cpp
   unit/io/units_test.cpp
   unit/io/case_file_test.cpp
   unit/neighbor/neighbor_list_test.cpp

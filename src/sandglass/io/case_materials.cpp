@@ -90,7 +90,8 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
     if (const YAML::Node a = it["adhesion"]; a.IsDefined()) {
       const std::string ap = path + ".adhesion";
       rd.check_keys(a, ap,
-                    {"model", "fraction", "distance", "gravity", "a", "b", "reference_mass"});
+                    {"model", "fraction", "distance", "gravity", "a", "b", "reference_mass",
+                     "coarse_grain", "coarse_grain_rule"});
       d.adhesion = rd.choice<contact::AdhesionModel>(
           a, ap, "model", "adhesion model",
           {{"none", contact::AdhesionModel::none},
@@ -126,6 +127,17 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
           d.adhesion_gravity_earth = true;
         else if (g != "case")
           rd.fail(a["gravity"], ap + ".gravity", "must be 'case' or 'earth', got '" + g + "'");
+      }
+      if (d.adhesion != contact::AdhesionModel::none) {
+        // the block states the real bead's adhesion; beads coarse_grain times larger get it
+        // scaled by the rule (model/model.hpp: adhesion_coarse_grain_factor)
+        d.adhesion_coarse_grain = rd.number_or(a, ap, "coarse_grain", Dim::none, 1.0);
+        require(rd, std::isfinite(d.adhesion_coarse_grain) && d.adhesion_coarse_grain >= 1.0 &&
+                        d.adhesion_coarse_grain <= 100.0,
+                a["coarse_grain"], ap + ".coarse_grain", "must be in [1, 100]");
+        if (a["coarse_grain_rule"].IsDefined())
+          d.adhesion_stress_rule = rd.choice<bool>(a, ap, "coarse_grain_rule", "coarse-grain rule",
+                                                   {{"bond", false}, {"stress", true}});
       }
     }
     for (size_t q = 0; q < out.size(); ++q) {

@@ -9,6 +9,14 @@
 
 namespace sg {
 
+double adhesion_coarse_grain_factor(const InteractionDef& d) {
+  const double k = d.adhesion_coarse_grain;
+  const bool by_mass = d.adhesion == contact::AdhesionModel::constant ||
+                       d.adhesion_reference_mass > 0.0;
+  if (by_mass) return d.adhesion_stress_rule ? 1.0 / k : 1.0;
+  return d.adhesion_stress_rule ? k * k : k * k * k;
+}
+
 void set_periodic(Model& model, bool x, bool y, bool z) {
   PeriodicBox b;
   b.axis[0] = x, b.axis[1] = y, b.axis[2] = z;
@@ -43,9 +51,10 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
     p.mu_r = d.rolling_coefficient;
     p.eta_r = d.rolling_damping;
     p.adhesion = d.adhesion;
-    p.f_adh = d.adhesion_fraction;
-    p.a_adh = d.adhesion_a;
-    p.b_adh = d.adhesion_b;
+    const double cg = adhesion_coarse_grain_factor(d);
+    p.f_adh = d.adhesion_fraction * cg;
+    p.a_adh = d.adhesion_a * cg;
+    p.b_adh = d.adhesion_b * cg;
     p.m_ref_adh = d.adhesion_reference_mass;
     p.delta_adh = d.adhesion == contact::AdhesionModel::none ? 0.0 : d.adhesion_distance;
     p.g_adh = d.adhesion_gravity_earth ? kEarthGravity : norm(model.gravity);

@@ -286,6 +286,24 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
   inserts.push_back(ins);
   root["insert"] = inserts;
 
+  // the adhesion blocks state the real bead's adhesion: they get the beads' coarse grain, and
+  // their coarse_grain_rule (default bond) scales it (model/model.hpp)
+  if (const YAML::Node its = root["interactions"]; caseio::is_seq(its))
+    for (size_t q = 0; q < its.size(); ++q) {
+      YAML::Node a = its[q]["adhesion"];
+      if (!caseio::is_map(a) || !caseio::is_scalar(a["model"]) || a["model"].Scalar() == "none")
+        continue;
+      const std::string ap = "interactions[" + std::to_string(q) + "].adhesion.coarse_grain";
+      if (a["coarse_grain"].IsDefined()) {
+        const double given = rd.scalar(a["coarse_grain"], ap, Dim::none);
+        require(rd, std::fabs(given - k) <= 1e-12 * k, a["coarse_grain"], ap,
+                "must be the scenario's coarse_grain (" + fmt_num(k) + ") or left out: the "
+                "scenario sets it");
+      } else {
+        a["coarse_grain"] = number_node(k);
+      }
+    }
+
   // ---- probes: the mass in each half, in the wall's t = 0 coordinates, moving with it
   const double m = std::max(2.0 * d_max, 1e-3);
   auto probe = [&](const char* name, double z_lo, double z_hi) {
@@ -610,6 +628,15 @@ void analyze(const YAML::Node& a, const Case& c, const std::string& dir, RunSumm
   s.results.emplace_back("discharged_fraction", f.discharged_fraction);
   s.results.emplace_back("g_level", p.g_level);
   s.results.emplace_back("coarse_grain", p.coarse_grain);
+  {  // how the stated (real-bead) adhesion of the beads' pair was scaled to the coarse beads
+    const YAML::Node a = YAML::Load(c.text)["interactions"][0]["adhesion"];
+    const bool has = caseio::is_map(a) && caseio::is_scalar(a["model"]) &&
+                     a["model"].Scalar() != "none";
+    s.result_texts.emplace_back(
+        "adhesion_coarse_grain_rule",
+        !has ? "none" : caseio::is_scalar(a["coarse_grain_rule"]) ? a["coarse_grain_rule"].Scalar()
+                                                                  : "bond");
+  }
   s.results.emplace_back("seed", p.seed);
   s.results.emplace_back("total_mass_g", in.total_mass_g);
   s.results.emplace_back("flip_start_s", fs);
