@@ -252,7 +252,19 @@ TEST_F(Phases, PhaseRelativeRotationStartsAtItsPhase) {
   const motion::Piece& p = c.model.walls[1].motion.pieces[0];
   EXPECT_EQ(p.t_start, t_flip);  // exactly the phase's start
   EXPECT_EQ(p.t_end, t_flip + 0.5e-3);
-  EXPECT_EQ(s.phases[1].end_s - s.phases[1].start_s, s.phases[1].end_s - t_flip);
+  // "wait" is 37 steps, "flip" 50 more: the phase runs from the run's own (accumulated) time at
+  // step 37 to that at step 87, and ends on its duration
+  double t = 0.0, t37 = 0.0;
+  for (int k = 1; k <= 87; ++k) {
+    t += 1.0e-5;
+    if (k == 37) t37 = t;
+  }
+  const double t87 = t;
+  EXPECT_EQ(s.phases[0].end_s, t37);
+  EXPECT_EQ(t_flip, t37);
+  EXPECT_EQ(s.phases[1].end_s, t87);
+  EXPECT_EQ(s.phases[1].end_reason, "duration");
+  EXPECT_EQ(s.steps, 107);  // and "after" 20 more
   // at rest before the phase, turned by 90 degrees after it
   const Vec3 before =
       motion::apply(motion::pose_at(c.model.walls[1].motion, t_flip), {21e-3, 0, 0});
