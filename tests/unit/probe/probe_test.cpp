@@ -228,6 +228,10 @@ TEST(ProbeRun, RestingBedWeighsOnTheFloorAndProbesCsvHasItsRows) {
     last[name] = std::stod(line.substr(b + 1));
     times[name].push_back(t);
   }
+  // every row name the checks below read is there (a missing one must fail, not read as 0)
+  for (const char* k : {"floor", "floor_z", "floor_stress", "lower", "bed", "bed.packing_fraction",
+                        "top[0]", "top[1]", "top.x[0]", "top.x[1]"})
+    ASSERT_EQ(last.count(k), 1u) << "no probes.csv rows named " << k;
   double weight = 0.0;
   for (size_t q = 0; q < c.state.particles.size(); ++q)
     weight += c.state.particles.mass[q] * 9.80665;
@@ -235,25 +239,26 @@ TEST(ProbeRun, RestingBedWeighsOnTheFloorAndProbesCsvHasItsRows) {
   std::printf(
       "resting bed: floor force %.12g N, weight %.12g N, relative error %.2e; settled at "
       "t = %.4g s\n",
-      last["floor"], weight, (last["floor"] - weight) / weight, s.phases[0].end_s);
-  EXPECT_NEAR(last["floor"], weight, 1e-6 * weight);
-  EXPECT_NEAR(last["floor_z"], -weight, 1e-6 * weight);  // the force on the floor points down
-  EXPECT_NEAR(last["floor_stress"], last["floor"] / 2e-4, 1e-12 * last["floor_stress"]);
-  EXPECT_NEAR(last["lower"], 4.0 * one, 1e-12 * one);
+      last.at("floor"), weight, (last.at("floor") - weight) / weight, s.phases[0].end_s);
+  EXPECT_NEAR(last.at("floor"), weight, 1e-6 * weight);
+  EXPECT_NEAR(last.at("floor_z"), -weight, 1e-6 * weight);  // the force on the floor points down
+  EXPECT_NEAR(last.at("floor_stress"), last.at("floor") / 2e-4, 1e-12 * last.at("floor_stress"));
+  EXPECT_NEAR(last.at("lower"), 4.0 * one, 1e-12 * one);
   // the bed region holds the 12 spheres whole: 12 (4/3 pi r^3) / (5 x 5 x 6 mm^3), less the
   // overlaps of the settled contacts (a few microns), so to 1e-3 relative
   const double pf = 12.0 * 4.0 / 3.0 * kPi * 1e-9 / (5e-3 * 5e-3 * 6e-3);
-  EXPECT_NEAR(last["bed.packing_fraction"], pf, 1e-3 * pf);
-  EXPECT_NEAR(last["bed"], 2500.0 * last["bed.packing_fraction"], 1e-9 * last["bed"]);
+  EXPECT_NEAR(last.at("bed.packing_fraction"), pf, 1e-3 * pf);
+  EXPECT_NEAR(last.at("bed"), 2500.0 * last.at("bed.packing_fraction"), 1e-9 * last.at("bed"));
   // profile: two bins of 3 mm along x, tops near 6 mm (squeezed by the contacts)
-  EXPECT_NEAR(last["top[0]"], 6e-3, 2e-5);
-  EXPECT_NEAR(last["top[1]"], 6e-3, 2e-5);
-  EXPECT_NEAR(last["top.x[0]"], 0.0, 1e-15);
-  EXPECT_NEAR(last["top.x[1]"], 3e-3, 1e-15);
+  EXPECT_NEAR(last.at("top[0]"), 6e-3, 2e-5);
+  EXPECT_NEAR(last.at("top[1]"), 6e-3, 2e-5);
+  EXPECT_NEAR(last.at("top.x[0]"), 0.0, 1e-15);
+  EXPECT_NEAR(last.at("top.x[1]"), 3e-3, 1e-15);
   // rows at t = 0, every interval (1 ms: floor; 0.4 ms: floor_z) and at the end
-  const std::vector<double>& tf = times["floor"];
-  const std::vector<double>& tz = times["floor_z"];
+  const std::vector<double>& tf = times.at("floor");
+  const std::vector<double>& tz = times.at("floor_z");
   ASSERT_GE(tf.size(), 3u);
+  ASSERT_GE(tz.size(), 3u);
   EXPECT_EQ(tf.front(), 0.0);
   EXPECT_NEAR(tf[1], 1e-3, 1e-12);
   EXPECT_NEAR(tz[1], 0.4e-3, 1e-12);
