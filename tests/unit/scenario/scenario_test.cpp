@@ -375,14 +375,16 @@ TEST(HourglassAnalysis, SyntheticRunGivesExactResults) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "time,mass_upper_g,mass_lower_g,flip_angle_deg");
-  int rows = 0;
+  int rows = 0, at_t0 = 0;
   while (std::getline(in, line)) {
     ++rows;
     if (line.rfind("0.35,", 0) == 0) {
+      ++at_t0;
       EXPECT_NEAR(std::stod(line.substr(line.rfind(',') + 1)), 90.0, 1e-9);
     }
   }
   EXPECT_EQ(rows, 501);
+  EXPECT_EQ(at_t0, 1) << "expected one row at t0 = 0.35 s";
   EXPECT_TRUE(fs::exists(dir / "hourglass_heap.csv"));
   fs::remove_all(dir);
 }
