@@ -80,7 +80,12 @@ TEST(RootFinder, ConvergesThroughNoiseWithReplicates) {
     c.max_runs = 14;
     RootFinder rf(c);
     const FinderResult r = solve(rf, [&](double x, int seed) { return s.rate(G, x, seed); });
-    if (r.status != FinderStatus::converged) continue;
+    if (r.status != FinderStatus::converged) {
+      // the target is inside the range and no run fails: the only other way out is the budget
+      EXPECT_EQ(r.status, FinderStatus::max_runs) << "G = " << G << ": " << r.message;
+      EXPECT_NE(r.message.find("stopped after 14 runs"), std::string::npos) << r.message;
+      continue;
+    }
     ++converged;
     // the mean of two seeds met the target within 4 %, the noise adds at most 3 %: ln f within
     // (0.04 + 0.03) / 0.3 of ln f*, and the stated uncertainty is positive
@@ -153,7 +158,11 @@ TEST(RootFinder, NoisyEndNearTheTargetIsReplicatedBeforeBeingCalledUnreachable) 
   for (const FinderPoint& p : rf.points())
     if (p.x == 1.0) seeds_hi = static_cast<int>(p.values.size());
   EXPECT_GE(seeds_hi, 2);
-  EXPECT_NE(r.status, FinderStatus::running);
+  // the replicates at the upper end come out lower (2.5 % and 4.8 % above the target, against
+  // 6.4 % for the first seed), but the mean still misses it by more than the 4 % tolerance:
+  // called unreachable (f would have to exceed 1)
+  EXPECT_EQ(r.status, FinderStatus::unreachable) << r.message;
+  EXPECT_NE(r.message.find("not reachable in the range"), std::string::npos) << r.message;
 }
 
 TEST(RootFinder, StopsAtTheRunBudgetWithAFlaggedEstimate) {
