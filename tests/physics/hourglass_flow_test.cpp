@@ -45,6 +45,7 @@ checkpoint: {enabled: false}
 
 struct Rates {
   double eq2 = 0.0, steady = 0.0, r2 = 0.0, fraction = 0.0;
+  double seed = -1.0;  // the seed the run reports it used
 };
 
 Rates run_at(double G, int seed) {
@@ -69,6 +70,7 @@ Rates run_at(double G, int seed) {
     if (k == "steady_mass_flow_rate_g_per_s") r.steady = v;
     if (k == "steady_r2") r.r2 = v;
     if (k == "discharged_fraction") r.fraction = v;
+    if (k == "seed") r.seed = v;
   }
   fs::remove_all(opt.out_dir);
   return r;
@@ -84,8 +86,13 @@ Rates run_at(double G, int seed) {
 // linear (R^2 down to 0.97) and it scatters more (sd 8 % at 1 G).
 TEST(HourglassFlow, RateScalesAsSqrtG) {
   double one = 0.0, quarter = 0.0, one_s = 0.0, quarter_s = 0.0;
+  std::vector<Rates> at_one, at_quarter;
   for (int seed : {1, 2}) {
     const Rates a = run_at(1.0, seed), b = run_at(0.25, seed);
+    at_one.push_back(a);
+    at_quarter.push_back(b);
+    EXPECT_EQ(a.seed, seed);
+    EXPECT_EQ(b.seed, seed);
     EXPECT_GT(a.fraction, 0.99) << "seed " << seed;
     EXPECT_GT(b.fraction, 0.99) << "seed " << seed;
     one += 0.5 * a.eq2;
@@ -95,6 +102,12 @@ TEST(HourglassFlow, RateScalesAsSqrtG) {
     std::printf("seed %d: Eq. 2 %.4g g/s (1 G), %.4g g/s (0.25 G); steady %.4g, %.4g g/s\n",
                 seed, a.eq2, b.eq2, a.steady, b.steady);
   }
+  // two seeds, not one run twice: the beads are placed differently, so the steady rate (a line
+  // fitted to every sample from 20 to 80 % discharged) differs. Eq. 2's rate may not: the same
+  // mass leaves, and te is a sample time, so two runs can end on the same sample (both seeds give
+  // 10.81 g/s at 1 G)
+  EXPECT_NE(at_one[0].steady, at_one[1].steady);
+  EXPECT_NE(at_quarter[0].steady, at_quarter[1].steady);
   // sqrt(1 / 0.25) = 2
   const double ratio = one / quarter, ratio_steady = one_s / quarter_s;
   RecordProperty("ratio_eq2", std::to_string(ratio));
