@@ -99,6 +99,8 @@ sandglass_test(study_tests unit unit/study/fit_test.cpp unit/study/root_finder_t
 add_executable(fake_engine support/fake_engine.cpp)
 target_include_directories(fake_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fake_engine PRIVATE sandglass_warnings)
+target_compile_definitions(study_tests PRIVATE FAKE_ENGINE="$<TARGET_FILE:fake_engine>")
+add_dependencies(study_tests fake_engine)
 sandglass_test(study_process_tests unit unit/study/study_process_test.cpp)
 target_compile_definitions(study_process_tests PRIVATE FAKE_ENGINE="$<TARGET_FILE:fake_engine>")
 if(SANDGLASS_MPI_FOUND)

@@ -1,21 +1,28 @@
 // The whole study (sweep, calibration, fits, validation, centrifuge comparison, report) against
-// a synthetic hourglass whose answer is known: the paper's a, b, alpha and beta.
+// a synthetic hourglass whose answer is known: the paper's a, b, alpha and beta. Its runs are made
+// in process, except where the process executor's reuse of runs is the point (the fake engine).
 #include "sandglass/study/study.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/study/executor.hpp"
 #include "sandglass/study/report.hpp"
 #include "support/synthetic_hourglass.hpp"
 
 namespace sg::study {
 namespace {
+
+namespace fs = std::filesystem;
 
 // Executes requests in process with the synthetic hourglass; the sets carry G, seed, the
 // adhesion fraction or a linear_gravity law, the gravity mode.
@@ -134,15 +141,54 @@ TEST(Study, ValidationKeepsTheCasesAdhesionDistance) {
 }
 
 TEST(Study, RunsNothingTwice) {
-  // the lower end of the calibration range is the case's own fraction, the sweep's run
-  test::SyntheticHourglass s;
-  SyntheticExecutor ex(s);
-  const StudyResults r = run_study(tight_study(), ex);
+  // requests repeat (the sweep's run is the calibration's lower end; the validation at 0.38 is
+  // the uniform run of the centrifuge comparison): the process executor, with child processes
+  // of the fake engine (support/fake_engine.cpp, which logs each run it makes), runs each
+  // distinct key once, and the same study again over the same output runs nothing
+  const std::string dir = testing::TempDir() + "/study_nothing_twice_" + std::to_string(getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/case.yaml") << "scenario: {type: fake}\n";
+  const std::string log = dir + "/engine.log";
+  ASSERT_EQ(setenv("FAKE_ENGINE_LOG", log.c_str(), 1), 0);
+  // the run directories the engine was started in, one per run it made
+  auto runs_logged = [&] {
+    std::vector<std::string> dirs;
+    std::ifstream in(log);
+    std::string what, run_dir, rank;
+    while (in >> what >> run_dir >> rank) dirs.push_back(run_dir);
+    return dirs;
+  };
+  ProcessOptions po;
+  po.engine = FAKE_ENGINE;
+  po.case_path = dir + "/case.yaml";
+  po.out_dir = dir + "/out";
+  po.workers = 2;
+  po.quiet = true;
+  const StudyDef d = tight_study();
+  const StudyResults r = run_study(d, *make_process_executor(po));
   std::set<std::string> keys;
   for (const RunRecord& rr : r.runs) keys.insert(rr.result.key);
-  // requests repeat (sweep = calibration's lower end; validation at 0.38 = the uniform run of
-  // the centrifuge comparison) and a caching executor runs each key once
-  EXPECT_LT(keys.size(), r.runs.size());
+  ASSERT_LT(keys.size(), r.runs.size());  // the study asked for some runs more than once
+  const std::vector<std::string> made = runs_logged();
+  const std::set<std::string> made_once(made.begin(), made.end());
+  EXPECT_EQ(made_once.size(), made.size()) << "a run directory was run twice";
+  EXPECT_EQ(made.size(), keys.size());
+  EXPECT_EQ(r.runs_made, static_cast<int>(keys.size()));
+  for (const std::string& k : keys) EXPECT_EQ(made_once.count(po.out_dir + "/runs/" + k), 1u) << k;
+
+  // again: every run is found finished on disk, none is made, the study asks for the same runs
+  const StudyResults again = run_study(d, *make_process_executor(po));
+  unsetenv("FAKE_ENGINE_LOG");
+  EXPECT_EQ(again.runs_made, 0);
+  EXPECT_EQ(runs_logged().size(), made.size());
+  EXPECT_GE(again.runs_reused, static_cast<int>(keys.size()));
+  ASSERT_EQ(again.runs.size(), r.runs.size());
+  for (size_t i = 0; i < r.runs.size(); ++i) {
+    EXPECT_EQ(again.runs[i].result.key, r.runs[i].result.key) << i;
+    EXPECT_TRUE(again.runs[i].result.reused) << i;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(Study, ConfirmationsValidationAndCentrifugeShareOneLastBatchWithCosts) {
