@@ -117,8 +117,10 @@ int main(int argc, char** argv) {
     std::string out = slurp(a.at(1));
     for (size_t k = 2; k + 1 < a.size(); k += 2) {
       if (a[k] != "--set") continue;
-      if (a[k + 1].find("bad") == 0) {
-        std::fprintf(stderr, "error: --set %s: key 'bad': unknown key\n", a[k + 1].c_str());
+      if (a[k + 1].find("bad") == 0) {  // as the engine says it: `--set PATH: key 'PATH': ...`
+        const std::string path = a[k + 1].substr(0, a[k + 1].find('='));
+        std::fprintf(stderr, "error: --set %s: key '%s': unknown key (allowed here: type)\n",
+                     path.c_str(), path.c_str());
         return 2;
       }
       out += "# set " + a[k + 1] + "\n";

@@ -67,8 +67,48 @@ CaseSize check_size(const std::string& engine, const std::string& case_path,
   if (std::regex_search(out, m, std::regex(R"(poured during the run \((\d+) in all\))")))
     s.particles = std::stol(m[1]);
   if (std::regex_search(out, m, std::regex(R"((\d+) steps\))"))) s.steps = std::stoll(m[1]);
-  if (code != 0) throw RunError("`sandglass check` failed: " + out);
+  if (code != 0) engine_failed(engine, "check", case_path, sets, code, out);
   return s;
+}
+
+// Every kind of override set the study will apply, checked by the engine before anything runs or
+// is written: the study's `set:` with the level and seed keys, the calibrated parameters at both
+// ends of their ranges, the centrifuge's keys. A bad path or value is refused at once (at its
+// line of the study file, see in_study_terms), not when the sweep or the calibration reach it.
+void check_overrides(const StudyDef& d, const std::string& engine, const std::string& case_path) {
+  auto at_level = [&](double G) {
+    std::vector<Override> sets = d.set;
+    sets.push_back({d.level_key, fmt::format("{:.6g}", G)});
+    sets.push_back({d.seed_key, std::to_string(d.seed)});
+    return sets;
+  };
+  const double G = d.levels.front();
+  check_size(engine, case_path, at_level(G));
+  if (!d.stages.empty())
+    for (const bool low : {true, false}) {
+      std::vector<Override> sets = at_level(G);
+      for (const CalibrationStage& st : d.stages)
+        sets.push_back({st.parameter, fmt::format("{:.6g}", low ? st.lo : st.hi)});
+      try {
+        check_size(engine, case_path, sets);
+      } catch (const InputError& e) {
+        // about a calibrated parameter: say at which value of its range
+        for (size_t k = 0; k < d.stages.size(); ++k)
+          if (e.file() == "--set " + d.stages[k].parameter)
+            throw InputError(
+                e.file(), e.line(), e.key(),
+                fmt::format("{} (checked at {:.6g}, the {} end of calibration[{}].range)",
+                            e.reason(), low ? d.stages[k].lo : d.stages[k].hi, low ? "low" : "high",
+                            k));
+        throw;
+      }
+    }
+  if (d.centrifuge) {
+    std::vector<Override> sets = at_level(d.centrifuge_level);
+    sets.push_back({d.mode_key, "centrifuge"});
+    sets.push_back({d.radius_key, fmt::format("{:.6g}", d.centrifuge_radius)});
+    check_size(engine, case_path, sets);
+  }
 }
 
 // Run one case for `seconds` of wall time, stop it (SIGTERM: it checkpoints and writes its
@@ -183,23 +223,30 @@ int study_command(const StudyCommand& cmd) {
                  "(install libopenmpi-dev and rebuild)\n");
     return 2;
   }
+  StudyDef d;  // outside the try: an engine's error about an override is restated in its terms
   try {
-    StudyDef d = cmd.study_file.empty()
-                     ? load_study_text(default_study_text(), "<built-in default study>", ".")
-                     : load_study_file(cmd.study_file);
+    d = cmd.study_file.empty()
+            ? load_study_text(default_study_text(), "<built-in default study>", ".")
+            : load_study_file(cmd.study_file);
     const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
-    fs::create_directories(out + "/inputs");
+    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
     std::string case_path;
     if (cmd.study_file.empty() && d.case_path == "hourglass.yaml") {
+      fs::create_directories(out + "/inputs");
       case_path = out + "/inputs/case.yaml";  // the built-in study's built-in case
       if (rank == 0) std::ofstream(case_path) << default_study_case_text();
-    } else if (d.case_path.empty()) {
-      throw InputError(d.file, 0, "case", "missing required key (the scenario case file)");
     } else {
+      const auto at = d.lines.find(d.case_path.empty() ? "(top level)" : "case");
+      const int line = at == d.lines.end() ? 0 : at->second;
+      if (d.case_path.empty())
+        throw InputError(d.file, line, "case", "missing required key (the scenario case file)");
       case_path = fs::path(d.case_path).is_absolute()
                       ? d.case_path
                       : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
-      if (!fs::exists(case_path)) throw InputError(d.file, 0, "case", "no such file: " + case_path);
+      if (!fs::is_regular_file(case_path))
+        throw InputError(d.file, line, "case", "no such file: " + case_path);
+      check_overrides(d, engine, case_path);  // before the output directory is made
+      fs::create_directories(out + "/inputs");
       if (rank == 0)
         fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
     }
@@ -221,7 +268,6 @@ int study_command(const StudyCommand& cmd) {
              }());
     const unsigned hw = std::thread::hardware_concurrency();
     const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
-    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
     if (cmd.dry_run)
       return rank == 0 ? dry_run(d, engine, case_path, out, workers, ranks, cmd.sample_seconds) : 0;
     ProcessOptions po;
@@ -251,8 +297,9 @@ int study_command(const StudyCommand& cmd) {
     }
     return 0;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    if (cmd.error) *cmd.error = e.what();
+    const InputError said = in_study_terms(d, e);
+    std::fprintf(stderr, "error: %s\n", said.what());
+    if (cmd.error) *cmd.error = said.what();
     return 2;
   } catch (const StudyInterrupted& e) {
     std::fprintf(stderr, "sandglass study: %s\n", e.what());

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -76,13 +77,14 @@ std::string json_escape(const std::string& s) {
   return o;
 }
 
-// Last non-empty line of a text file (a child's log): the reason a run died.
+// Last non-empty line of a text file (a child's log): the reason a run died. A long one keeps its
+// start, which says where and what.
 std::string last_line(const std::string& path) {
   std::ifstream in(path);
   std::string line, last;
   while (std::getline(in, line))
     if (!line.empty()) last = line;
-  if (last.size() > 300) last = last.substr(last.size() - 300);
+  if (last.size() > 300) last = last.substr(0, 297) + "...";
   return last;
 }
 
@@ -241,20 +243,48 @@ std::string expand_case(const std::string& engine, const std::string& case_path,
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   const int code = exit_code(status);
-  const std::string why = last_line(err);
+  const std::string messages = read_text(err);
   fs::remove(err);
-  if (code != 0) {
-    std::string what = case_path;
-    for (const Override& o : sets) what += " --set " + o.path + "=" + o.value;
-    if (code == 2) {
-      // the engine's own file:line:key message; strip its "error: " prefix
-      throw InputError(
-          case_path, 0, "(expand)",
-          (why.rfind("error: ", 0) == 0 ? why.substr(7) : why) + " [expanding " + what + "]");
-    }
-    throw RunError(fmt::format("`{} expand {}` failed (exit {}): {}", engine, what, code, why));
-  }
+  if (code != 0) engine_failed(engine, "expand", case_path, sets, code, messages);
   return out;
+}
+
+std::optional<InputError> parse_engine_error(const std::string& output) {
+  // FILE is "--set PATH" (no line) or a file name (with one); KEY holds no "': "
+  static const std::regex form(R"(^error: (.+?)(?::(\d+))?: key '(.*?)': (.*)$)");
+  std::optional<InputError> found;
+  std::istringstream in(output);
+  std::string line;
+  std::smatch m;
+  while (std::getline(in, line))
+    if (std::regex_match(line, m, form))
+      found.emplace(m[1].str(), m[2].matched ? std::stoi(m[2].str()) : 0, m[3].str(), m[4].str());
+  return found;
+}
+
+void engine_failed(const std::string& engine, const std::string& verb, const std::string& case_path,
+                   const std::vector<Override>& sets, int code, const std::string& output) {
+  std::string with;
+  for (const Override& o : sets)
+    with += (with.empty() ? "--set " : " --set ") + o.path + "=" + o.value;
+  const std::string what = with.empty() ? case_path : case_path + " " + with;
+  std::string why;  // the last error line, whole
+  {
+    std::istringstream in(output);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("error: ", 0) == 0) why = line.substr(7);
+    if (why.empty()) why = output.empty() ? "no message" : output;
+  }
+  if (code == 2) {
+    if (std::optional<InputError> e = parse_engine_error(output)) {
+      if (e->file().rfind("--set ", 0) == 0) throw *e;  // about one override: it says which
+      throw InputError(e->file(), e->line(), e->key(),
+                       with.empty() ? e->reason() : e->reason() + " (with " + with + ")");
+    }
+    throw InputError(case_path, 0, "(" + verb + ")", why + " [" + verb + " " + what + "]");
+  }
+  throw RunError(fmt::format("`{} {} {}` failed (exit {}): {}", engine, verb, what, code, why));
 }
 
 namespace {

@@ -78,6 +78,17 @@ std::string self_executable();
 std::string expand_case(const std::string& engine, const std::string& case_path,
                         const std::vector<Override>& sets);
 
+// The InputError an engine printed (its last line `error: FILE[:LINE]: key 'KEY': REASON`, whole),
+// or nullopt where no line has that form.
+std::optional<InputError> parse_engine_error(const std::string& output);
+
+// `engine VERB CASE --set ...` exited with `code` after printing `output`: exit code 2 throws the
+// engine's InputError (one about the case file itself with the overrides appended, since they may
+// be what made it bad), any other a RunError with the engine's last error line.
+[[noreturn]] void engine_failed(const std::string& engine, const std::string& verb,
+                                const std::string& case_path, const std::vector<Override>& sets,
+                                int code, const std::string& output);
+
 std::unique_ptr<Executor> make_process_executor(const ProcessOptions& options);
 
 // Exchange one string per rank among all MPI ranks (identity without MPI).

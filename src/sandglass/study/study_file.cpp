@@ -105,6 +105,7 @@ class Reader {
     return out;
   }
   const std::string& file() const { return file_; }
+  static int line_of(const YAML::Node& n) { return n.IsDefined() ? n.Mark().line + 1 : 0; }
 
  private:
   std::string file_;
@@ -135,8 +136,12 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
   rd.keys(root, "",
           {"name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep", "targets",
            "calibration", "force", "validation", "centrifuge", "reductions"});
+  d.lines["(top level)"] = std::max(1, Reader::line_of(root));
   if (root["name"]) d.name = rd.text(root["name"], "name");
-  if (root["case"]) d.case_path = rd.text(root["case"], "case");
+  if (root["case"]) {
+    d.case_path = rd.text(root["case"], "case");
+    d.lines["case"] = Reader::line_of(root["case"]);
+  }
   if (const YAML::Node s = root["set"]; s && !s.IsMap())
     rd.fail(s, "set", "expected a mapping of --set paths to values");
   if (root["levels"]) {
@@ -144,8 +149,14 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
     for (double g : d.levels)
       if (!(g > 0.0)) rd.fail(root["levels"], "levels", "every level must be > 0 (in G)");
   }
-  if (root["level_key"]) d.level_key = rd.text(root["level_key"], "level_key");
-  if (root["seed_key"]) d.seed_key = rd.text(root["seed_key"], "seed_key");
+  if (root["level_key"]) {
+    d.level_key = rd.text(root["level_key"], "level_key");
+    d.lines["level_key"] = Reader::line_of(root["level_key"]);
+  }
+  if (root["seed_key"]) {
+    d.seed_key = rd.text(root["seed_key"], "seed_key");
+    d.lines["seed_key"] = Reader::line_of(root["seed_key"]);
+  }
   if (root["seed"]) d.seed = rd.integer(root["seed"], "seed", 0, 1 << 30);
   if (const YAML::Node s = root["sweep"]) {
     rd.keys(s, "sweep", {"seeds"});
@@ -182,7 +193,10 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
               {"parameter", "range", "match", "tolerance", "max_runs", "replicates", "max_seeds",
                "log"});
       CalibrationStage st;
-      if (s["parameter"]) st.parameter = rd.text(s["parameter"], p + ".parameter");
+      if (s["parameter"]) {
+        st.parameter = rd.text(s["parameter"], p + ".parameter");
+        d.lines[p + ".parameter"] = Reader::line_of(s["parameter"]);
+      }
       if (!valid_path(st.parameter))
         rd.fail(s["parameter"], p + ".parameter", "expected a --set path like a.b[0].c");
       if (s["range"]) {
@@ -223,8 +237,14 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
       if (c["level"]) d.centrifuge_level = rd.number(c["level"], "centrifuge.level");
       if (c["radius"])
         d.centrifuge_radius = rd.number(c["radius"], "centrifuge.radius", Dim::length);
-      if (c["mode_key"]) d.mode_key = rd.text(c["mode_key"], "centrifuge.mode_key");
-      if (c["radius_key"]) d.radius_key = rd.text(c["radius_key"], "centrifuge.radius_key");
+      if (c["mode_key"]) {
+        d.mode_key = rd.text(c["mode_key"], "centrifuge.mode_key");
+        d.lines["centrifuge.mode_key"] = Reader::line_of(c["mode_key"]);
+      }
+      if (c["radius_key"]) {
+        d.radius_key = rd.text(c["radius_key"], "centrifuge.radius_key");
+        d.lines["centrifuge.radius_key"] = Reader::line_of(c["radius_key"]);
+      }
       if (!(d.centrifuge_level > 0.0 && d.centrifuge_radius > 0.0))
         rd.fail(c, "centrifuge", "level and radius must be > 0");
     }
@@ -270,9 +290,36 @@ StudyDef load_study_text(const std::string& text, const std::string& name,
       if (!valid_path(p))
         Reader(name).fail(kv.first, "set." + p, "expected a --set path like a.b[0].c");
       d.set.push_back({p, emit_value(kv.second)});
+      d.lines["set." + p] = Reader::line_of(kv.first);
     }
   }
   return d;
+}
+
+InputError in_study_terms(const StudyDef& d, const InputError& e) {
+  const std::string tag = "--set ";
+  if (e.file().rfind(tag, 0) != 0) return e;
+  const std::string path = e.file().substr(tag.size());
+  // the study's keys that name --set paths, in the order a run applies them
+  std::vector<std::pair<std::string, std::string>> named;  // study key, path
+  for (const Override& o : d.set) named.emplace_back("set." + o.path, o.path);
+  named.emplace_back("level_key", d.level_key);
+  named.emplace_back("seed_key", d.seed_key);
+  for (size_t k = 0; k < d.stages.size(); ++k)
+    named.emplace_back("calibration[" + std::to_string(k) + "].parameter", d.stages[k].parameter);
+  if (d.centrifuge) {
+    named.emplace_back("centrifuge.mode_key", d.mode_key);
+    named.emplace_back("centrifuge.radius_key", d.radius_key);
+  }
+  for (const auto& [key, p] : named) {
+    if (p != path) continue;
+    const auto at = d.lines.find(key);
+    if (at == d.lines.end()) return e;  // a default: the engine's own message names the path
+    // the engine's key (the path, or the part of it that failed) unless the study key shows it
+    const bool shown = key == "set." + e.key();
+    return InputError(d.file, at->second, key, shown ? e.reason() : e.key() + ": " + e.reason());
+  }
+  return e;
 }
 
 StudyDef load_study_file(const std::string& path) {

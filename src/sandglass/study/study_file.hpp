@@ -2,9 +2,12 @@
 // A study file (YAML): which scenario case to run, at which gravity levels, against which
 // targets, and which parameters to calibrate. Format in docs/study.md. Every unknown key and every
 // bad value throws InputError naming the file, line and key, like the case parser.
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "sandglass/core/error.hpp"
 
 namespace sg::study {
 
@@ -61,6 +64,10 @@ struct StudyDef {
   std::string mode_key = "scenario.gravity_mode";
   std::string radius_key = "scenario.radius";
   std::vector<std::string> reductions;  // stated in the report
+  // the line of each key given in the file that names the case or a --set path: "case",
+  // "set.PATH", "level_key", "seed_key", "calibration[K].parameter", "centrifuge.mode_key",
+  // "centrifuge.radius_key"; and "(top level)", where the file's mapping starts
+  std::map<std::string, int> lines;
 
   // Target rate at level G (g/s), scaled; NaN when measured points do not cover G.
   double target_rate(double G) const;
@@ -70,6 +77,11 @@ struct StudyDef {
 StudyDef load_study_file(const std::string& path);
 StudyDef load_study_text(const std::string& text, const std::string& name,
                          const std::string& base_dir);
+
+// An engine's InputError about one of the study's overrides (its file is "--set PATH") restated
+// at the study file's line of the key that gave PATH (`set:` entry, level_key, a calibration
+// parameter, ...); any other error, or one about a key the file leaves at its default, unchanged.
+InputError in_study_terms(const StudyDef& d, const InputError& e);
 
 // The built-in default study (examples/study/study.yaml) and its case (examples/study/
 // hourglass.yaml), compiled in.

@@ -149,7 +149,11 @@ TEST(StudyProcess, BadSetInTheStudyFileIsAnInputError) {
   const std::string out = fx.dir + "/b";
   const int rc = std::system(fx.cmd(out, "").c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 2);
-  EXPECT_NE(slurp(out + ".stderr").find("bad"), std::string::npos);
+  // the engine's refusal, restated at the study file's line of the entry, before anything runs
+  EXPECT_EQ(slurp(out + ".stderr"), "error: " + fx.dir +
+                                        "/study.yaml:2: key 'set.bad.key': unknown key (allowed "
+                                        "here: type)\n");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(StudyProcess, MpiRanksShareTheRunsAndAgreeWithOneProcess) {
