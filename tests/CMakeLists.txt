@@ -107,6 +107,9 @@ if(SANDGLASS_MPI_FOUND)
   target_compile_definitions(study_process_tests PRIVATE SANDGLASS_TEST_MPI=1)
 endif()
 add_dependencies(study_process_tests sandglass-cli fake_engine)
+# the catalogue of bad study files through the real `sandglass study --dry-run`
+sandglass_test(study_input_tests unit unit/study/bad_studies_test.cpp)
+add_dependencies(study_input_tests sandglass-cli)
 # the report in headless chromium (~20 s): in the default suite, so CI opens every report page
 sandglass_test(study_browser_tests unit unit/study/study_browser_test.cpp)
 target_compile_definitions(study_browser_tests PRIVATE FAKE_ENGINE="$<TARGET_FILE:fake_engine>")

@@ -1,0 +1,2 @@
+# expect: 2: key 'case': no such file: /
+case: no_such_case.yaml
