@@ -69,8 +69,48 @@ CaseSize check_size(const std::string& engine, const std::string& case_path,
   if (std::regex_search(out, m, std::regex(R"(poured during the run \((\d+) in all\))")))
     s.particles = std::stol(m[1]);
   if (std::regex_search(out, m, std::regex(R"((\d+) steps\))"))) s.steps = std::stoll(m[1]);
-  if (code != 0) throw RunError("`sandglass check` failed: " + out);
+  if (code != 0) engine_failed(engine, "check", case_path, sets, code, out);
   return s;
+}
+
+// Every kind of override set the study will apply, checked by the engine before anything runs or
+// is written: the study's `set:` with the level and seed keys, the calibrated parameters at both
+// ends of their ranges, the centrifuge's keys. A bad path or value is refused at once (at its
+// line of the study file, see in_study_terms), not when the sweep or the calibration reach it.
+void check_overrides(const StudyDef& d, const std::string& engine, const std::string& case_path) {
+  auto at_level = [&](double G) {
+    std::vector<Override> sets = d.set;
+    sets.push_back({d.level_key, fmt::format("{:.6g}", G)});
+    sets.push_back({d.seed_key, std::to_string(d.seed)});
+    return sets;
+  };
+  const double G = d.levels.front();
+  check_size(engine, case_path, at_level(G));
+  if (!d.stages.empty())
+    for (const bool low : {true, false}) {
+      std::vector<Override> sets = at_level(G);
+      for (const CalibrationStage& st : d.stages)
+        sets.push_back({st.parameter, fmt::format("{:.6g}", low ? st.lo : st.hi)});
+      try {
+        check_size(engine, case_path, sets);
+      } catch (const InputError& e) {
+        // about a calibrated parameter: say at which value of its range
+        for (size_t k = 0; k < d.stages.size(); ++k)
+          if (e.file() == "--set " + d.stages[k].parameter)
+            throw InputError(
+                e.file(), e.line(), e.key(),
+                fmt::format("{} (checked at {:.6g}, the {} end of calibration[{}].range)",
+                            e.reason(), low ? d.stages[k].lo : d.stages[k].hi, low ? "low" : "high",
+                            k));
+        throw;
+      }
+    }
+  if (d.centrifuge) {
+    std::vector<Override> sets = at_level(d.centrifuge_level);
+    sets.push_back({d.mode_key, "centrifuge"});
+    sets.push_back({d.radius_key, fmt::format("{:.6g}", d.centrifuge_radius)});
+    check_size(engine, case_path, sets);
+  }
 }
 
 // Run one case for `seconds` of wall time, stop it (SIGTERM: it checkpoints and writes its
@@ -172,23 +212,30 @@ int dry_run(const StudyDef& d, const std::string& engine, const std::string& cas
 
 // The gravity study (kind: gravity, the default): the reference's Section 4.
 int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
+  StudyDef d;  // outside the try: an engine's error about an override is restated in its terms
   try {
-    StudyDef d = cmd.study_file.empty()
-                     ? load_study_text(default_study_text(), "<built-in default study>", ".")
-                     : load_study_file(cmd.study_file);
+    d = cmd.study_file.empty()
+            ? load_study_text(default_study_text(), "<built-in default study>", ".")
+            : load_study_file(cmd.study_file);
     const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
-    fs::create_directories(out + "/inputs");
+    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
     std::string case_path;
     if (cmd.study_file.empty() && d.case_path == "hourglass.yaml") {
+      fs::create_directories(out + "/inputs");
       case_path = out + "/inputs/case.yaml";  // the built-in study's built-in case
       if (rank == 0) std::ofstream(case_path) << default_study_case_text();
-    } else if (d.case_path.empty()) {
-      throw InputError(d.file, 0, "case", "missing required key (the scenario case file)");
     } else {
+      const auto at = d.lines.find(d.case_path.empty() ? "(top level)" : "case");
+      const int line = at == d.lines.end() ? 0 : at->second;
+      if (d.case_path.empty())
+        throw InputError(d.file, line, "case", "missing required key (the scenario case file)");
       case_path = fs::path(d.case_path).is_absolute()
                       ? d.case_path
                       : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
-      if (!fs::exists(case_path)) throw InputError(d.file, 0, "case", "no such file: " + case_path);
+      if (!fs::is_regular_file(case_path))
+        throw InputError(d.file, line, "case", "no such file: " + case_path);
+      check_overrides(d, engine, case_path);  // before the output directory is made
+      fs::create_directories(out + "/inputs");
       if (rank == 0)
         fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
     }
@@ -210,7 +257,6 @@ int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
              }());
     const unsigned hw = std::thread::hardware_concurrency();
     const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
-    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
     if (cmd.dry_run)
       return rank == 0 ? dry_run(d, engine, case_path, out, workers, ranks, cmd.sample_seconds) : 0;
     ProcessOptions po;
@@ -240,8 +286,9 @@ int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
     }
     return 0;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    if (cmd.error) *cmd.error = e.what();
+    const InputError said = in_study_terms(d, e);
+    std::fprintf(stderr, "error: %s\n", said.what());
+    if (cmd.error) *cmd.error = said.what();
     return 2;
   } catch (const StudyInterrupted& e) {
     std::fprintf(stderr, "sandglass study: %s\n", e.what());
@@ -255,11 +302,12 @@ int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
 
 // A sweep (kind: sweep): a grid of --set values times seeds (sweep.hpp).
 int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int ranks) {
+  SweepDef d;  // outside the try: an engine's error about an override is restated in its terms
   try {
     const std::string base_dir = fs::path(cmd.study_file).parent_path().empty()
                                      ? "."
                                      : fs::path(cmd.study_file).parent_path().string();
-    const SweepDef d = parse_sweep(root, cmd.study_file, base_dir);
+    d = parse_sweep(root, cmd.study_file, base_dir);
     const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
     const std::string case_path =
         fs::path(d.case_path).is_absolute()
@@ -267,28 +315,36 @@ int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int
             : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
     if (!fs::exists(case_path))
       throw InputError(d.file, root["case"].Mark().line + 1, "case", "no such file: " + case_path);
+    const unsigned hw = std::thread::hardware_concurrency();
+    const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
+    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
+    const auto points = grid_points(d);
+    auto sets_of = [&](const std::vector<size_t>& pt) {
+      std::vector<Override> sets = d.set;
+      for (size_t a = 0; a < d.grid.size(); ++a)
+        sets.push_back({d.grid[a].path, d.grid[a].values[pt[a]]});
+      sets.push_back({d.seed_key, std::to_string(d.seed)});
+      return sets;
+    };
+    // every value of every axis checked by the engine before anything is written or run: a bad
+    // one is named at its line of the sweep file
+    for (size_t a = 0; a < d.grid.size(); ++a)
+      for (size_t v = 0; v < d.grid[a].values.size(); ++v) {
+        std::vector<size_t> pt(d.grid.size(), 0);
+        pt[a] = v;
+        if (v > 0 || a == 0) check_size(engine, case_path, sets_of(pt));
+      }
     fs::create_directories(out + "/inputs");
     if (rank == 0) {
       fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
       fs::copy_file(cmd.study_file, out + "/inputs/study.yaml",
                     fs::copy_options::overwrite_existing);
     }
-    const unsigned hw = std::thread::hardware_concurrency();
-    const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
-    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
-    const auto points = grid_points(d);
     if (cmd.dry_run) {
       if (rank != 0) return 0;
       std::printf("sweep %s: %zu points x %d seed(s) = %zu runs, case %s\n", d.file.c_str(),
                   points.size(), d.seeds, points.size() * static_cast<size_t>(d.seeds),
                   case_path.c_str());
-      auto sets_of = [&](const std::vector<size_t>& pt) {
-        std::vector<Override> sets = d.set;
-        for (size_t a = 0; a < d.grid.size(); ++a)
-          sets.push_back({d.grid[a].path, d.grid[a].values[pt[a]]});
-        sets.push_back({d.seed_key, std::to_string(d.seed)});
-        return sets;
-      };
       std::vector<CaseSize> sizes;
       for (const auto& pt : points) sizes.push_back(check_size(engine, case_path, sets_of(pt)));
       std::printf("timed sample: the first point for %.0f s of wall time...\n",
@@ -335,8 +391,9 @@ int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int
     if (rank == 0) std::printf("%s", write_sweep_outputs(r, out, true).c_str());
     return 0;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    if (cmd.error) *cmd.error = e.what();
+    const InputError said = in_sweep_terms(d, e);
+    std::fprintf(stderr, "error: %s\n", said.what());
+    if (cmd.error) *cmd.error = said.what();
     return 2;
   } catch (const StudyInterrupted& e) {
     std::fprintf(stderr, "sandglass study: %s\n", e.what());

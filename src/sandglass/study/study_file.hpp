@@ -4,9 +4,12 @@
 // bad value throws InputError naming the file, line and key, like the case parser.
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "sandglass/core/error.hpp"
 
 namespace sg::study {
 
@@ -63,6 +66,10 @@ struct StudyDef {
   std::string mode_key = "scenario.gravity_mode";
   std::string radius_key = "scenario.radius";
   std::vector<std::string> reductions;  // stated in the report
+  // the line of each key given in the file that names the case or a --set path: "case",
+  // "set.PATH", "level_key", "seed_key", "calibration[K].parameter", "centrifuge.mode_key",
+  // "centrifuge.radius_key"; and "(top level)", where the file's mapping starts
+  std::map<std::string, int> lines;
 
   // Target rate at level G (g/s), scaled; NaN when measured points do not cover G.
   double target_rate(double G) const;
@@ -77,6 +84,16 @@ std::string yaml_value_text(const YAML::Node& v);
 StudyDef load_study_file(const std::string& path);
 StudyDef load_study_text(const std::string& text, const std::string& name,
                          const std::string& base_dir);
+
+// An engine's InputError about one of the study's overrides (its file is "--set PATH") restated
+// at the study file's line of the key that gave PATH (`set:` entry, level_key, a calibration
+// parameter, ...); any other error, or one about a key the file leaves at its default, unchanged.
+InputError in_study_terms(const StudyDef& d, const InputError& e);
+// The same for any study kind: named lists (study key, --set path) in the order a run applies
+// them, lines the file line of each study key given.
+InputError restate_override(const std::string& file, const std::map<std::string, int>& lines,
+                            const std::vector<std::pair<std::string, std::string>>& named,
+                            const InputError& e);
 
 // The built-in default study (examples/study/study.yaml) and its case (examples/study/
 // hourglass.yaml), compiled in.

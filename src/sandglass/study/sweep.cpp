@@ -51,6 +51,7 @@ SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std:
       const std::string p = kv.first.Scalar();
       if (!valid_set_path(p)) rd.fail(kv.first, "set." + p, "expected a --set path like a.b[0].c");
       d.set.push_back({p, yaml_value_text(kv.second)});
+      d.lines["set." + p] = kv.first.Mark().line + 1;
     }
   }
   const YAML::Node g = root["grid"];
@@ -62,6 +63,7 @@ SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std:
     if (!valid_set_path(p)) rd.fail(kv.first, key, "expected a --set path like a.b[0].c");
     if (!caseio::is_seq(kv.second) || kv.second.size() == 0)
       rd.fail(kv.second, key, "expected a non-empty list of values");
+    d.lines[key] = kv.first.Mark().line + 1;
     SweepAxis a{p, {}};
     std::set<std::string> seen;
     for (const auto& v : kv.second) {
@@ -78,7 +80,10 @@ SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std:
   if (d.seeds < 1 || d.seeds > 1000) rd.fail(root["seeds"], "seeds", "expected 1 to 1000");
   d.seed = static_cast<int>(rd.integer_or(root, "", "seed", 1));
   if (d.seed < 0) rd.fail(root["seed"], "seed", "expected a whole number >= 0");
-  if (root["seed_key"]) d.seed_key = rd.text(root, "", "seed_key");
+  if (root["seed_key"]) {
+    d.seed_key = rd.text(root, "", "seed_key");
+    d.lines["seed_key"] = root["seed_key"].Mark().line + 1;
+  }
   if (!valid_set_path(d.seed_key)) rd.fail(root["seed_key"], "seed_key", "expected a --set path");
   for (const SweepAxis& a : d.grid)
     if (a.path == d.seed_key)
@@ -107,6 +112,14 @@ SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std:
     }
   }
   return d;
+}
+
+InputError in_sweep_terms(const SweepDef& d, const InputError& e) {
+  std::vector<std::pair<std::string, std::string>> named;  // in the order a run applies them
+  for (const Override& o : d.set) named.emplace_back("set." + o.path, o.path);
+  for (const SweepAxis& a : d.grid) named.emplace_back("grid." + a.path, a.path);
+  named.emplace_back("seed_key", d.seed_key);
+  return restate_override(d.file, d.lines, named, e);
 }
 
 std::vector<std::vector<size_t>> grid_points(const SweepDef& d) {

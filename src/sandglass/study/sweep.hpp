@@ -7,6 +7,7 @@
 // report.html. Format in docs/study.md.
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,12 @@ struct SweepDef {
   std::string jam_key = "discharged_fraction";
   double jam_below = 0.95;
   std::vector<std::string> reductions;  // stated in the report
+  // the file line of each key that names a --set path ("set.PATH", "grid.PATH", "seed_key")
+  std::map<std::string, int> lines;
 };
+
+// An engine's InputError about one of the sweep's overrides restated at the sweep file's line.
+InputError in_sweep_terms(const SweepDef& d, const InputError& e);
 
 // Read a sweep study from its parsed root (the `kind: sweep` file); InputError file:line:key.
 SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std::string& base_dir);
