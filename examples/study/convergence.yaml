@@ -1,0 +1,29 @@
+# Coarse-grain convergence of the reduced hourglass (issue: "the study's answer must hold").
+# One fixed vessel (the default study's: 8 mm throat, 6.5 mm slab, examples/study/hourglass.yaml),
+# the beads coarse-grained k = 6, 4, 3 times, at 1 G and 0.063 G, without adhesion and with one
+# G-independent real-bead adhesion under each coarse-graining rule:
+#   f = 34 with gravity: earth is F = 34 g0 m(222 um) = 7.3 uN on two of the smallest real beads,
+#   the reference's F(1 G) = 7.31 + 0.09 uN (Eq. 4); the stress rule gives the coarse pair k^2 F
+#   (f / k per coarse bead), the bond rule k^3 F (f itself).
+# 18 points x 5 seeds = 90 runs, about 4.8 core-hours on this machine (k = 3 at 0.063 G is most of
+# it); `sandglass study examples/study/convergence.yaml --dry-run` prints the estimate. The study
+# resumes where it stopped: run it in the background and let it finish over several sessions.
+# The cluster preset (convergence-cluster.yaml) adds k = 2 and 1.5. Write-up: docs/convergence.md.
+kind: sweep
+name: Coarse-grain convergence of the reduced hourglass
+case: hourglass.yaml
+grid:
+  scenario.coarse_grain: [6, 4, 3]
+  scenario.g_level: [1.0, 0.063]
+  interactions[0].adhesion:
+    - {model: none}
+    - {model: constant, fraction: 34, gravity: earth, distance: 10 nm, coarse_grain_rule: stress}
+    - {model: constant, fraction: 34, gravity: earth, distance: 10 nm, coarse_grain_rule: bond}
+seeds: 5
+keys: [mass_flow_rate_g_per_s, steady_mass_flow_rate_g_per_s, discharged_fraction,
+       angle_of_repose_deg, t0_s, te_s]
+jam: {key: discharged_fraction, below: 0.95}
+reductions:
+  - "the vessel is the default study's reduced hourglass (8 mm throat, 6.5 mm slab, 6.72 g): the
+    flight hourglass's dimensions are not published"
+  - "the adhesion is the reference's magnitude at 1 G held fixed in G (gravity: earth), one value"
