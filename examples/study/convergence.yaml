@@ -5,9 +5,11 @@
 #   f = 34 with gravity: earth is F = 34 g0 m(222 um) = 7.3 uN on two of the smallest real beads,
 #   the reference's F(1 G) = 7.31 + 0.09 uN (Eq. 4); the stress rule gives the coarse pair k^2 F
 #   (f / k per coarse bead), the bond rule k^3 F (f itself).
-# 18 points x 5 seeds = 90 runs, about 4.8 core-hours on this machine (k = 3 at 0.063 G is most of
-# it); `sandglass study examples/study/convergence.yaml --dry-run` prints the estimate. The study
-# resumes where it stopped: run it in the background and let it finish over several sessions.
+# 18 points x 5 seeds = 90 runs. `sandglass study examples/study/convergence.yaml --dry-run`
+# bounds the cost by each run's discharge_max: 31 core-hours; the runs end when the upper part is
+# empty, and measured single runs (1 G: 11 s at k = 6, 40 s at k = 4) put it near 5 core-hours,
+# k = 3 at 0.063 G most of it. The study resumes where it stopped: run it in the background and
+# let it finish over several sessions (the grid's first axis is k, so k = 6 finishes first).
 # The cluster preset (convergence-cluster.yaml) adds k = 2 and 1.5. Write-up: docs/convergence.md.
 kind: sweep
 name: Coarse-grain convergence of the reduced hourglass
