@@ -54,6 +54,11 @@ SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std:
       d.lines["set." + p] = kv.first.Mark().line + 1;
     }
   }
+  if (root["seed_key"]) {
+    d.seed_key = rd.text(root, "", "seed_key");
+    d.lines["seed_key"] = root["seed_key"].Mark().line + 1;
+  }
+  if (!valid_set_path(d.seed_key)) rd.fail(root["seed_key"], "seed_key", "expected a --set path");
   const YAML::Node g = root["grid"];
   if (!g) rd.fail(root, "grid", "missing required key (a mapping of --set paths to value lists)");
   rd.check_unique(g, "grid");
@@ -61,6 +66,8 @@ SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std:
     const std::string p = kv.first.Scalar();
     const std::string key = "grid." + p;
     if (!valid_set_path(p)) rd.fail(kv.first, key, "expected a --set path like a.b[0].c");
+    if (p == d.seed_key)
+      rd.fail(kv.first, key, "the seed is set by seeds: and seed:, not by the grid");
     if (!caseio::is_seq(kv.second) || kv.second.size() == 0)
       rd.fail(kv.second, key, "expected a non-empty list of values");
     d.lines[key] = kv.first.Mark().line + 1;
@@ -80,14 +87,6 @@ SweepDef parse_sweep(const YAML::Node& root, const std::string& file, const std:
   if (d.seeds < 1 || d.seeds > 1000) rd.fail(root["seeds"], "seeds", "expected 1 to 1000");
   d.seed = static_cast<int>(rd.integer_or(root, "", "seed", 1));
   if (d.seed < 0) rd.fail(root["seed"], "seed", "expected a whole number >= 0");
-  if (root["seed_key"]) {
-    d.seed_key = rd.text(root, "", "seed_key");
-    d.lines["seed_key"] = root["seed_key"].Mark().line + 1;
-  }
-  if (!valid_set_path(d.seed_key)) rd.fail(root["seed_key"], "seed_key", "expected a --set path");
-  for (const SweepAxis& a : d.grid)
-    if (a.path == d.seed_key)
-      rd.fail(g, "grid." + a.path, "the seed is set by seeds: and seed:, not by the grid");
   const YAML::Node k = root["keys"];
   if (!caseio::is_seq(k) || k.size() == 0)
     rd.fail(k.IsDefined() ? k : root, "keys", "expected a non-empty list of summary.json keys");
