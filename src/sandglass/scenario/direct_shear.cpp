@@ -817,39 +817,17 @@ DirectShearOutcome run_direct_shear(const Reader& rd, const YAML::Node& root,
 
   if (runs.size() > 1) plot(out_dir, warnings);
   // the Mohr-Coulomb lines, per packing
-  std::ostringstream fits;
   std::string flat;
-  bool first_fit = true;
+  std::vector<PackingStrengths> strengths;
   for (Packing p : s.packings) {
-    std::vector<double> sp, tp, sr, tr;
+    PackingStrengths ps{packing_name(p), {}};
     for (const RunResult& r : runs)
-      if (r.packing == p && r.status == "completed") {
-        sp.push_back(r.strength.peak_normal_stress);
-        tp.push_back(r.strength.peak);
-        sr.push_back(r.strength.residual_normal_stress);
-        tr.push_back(r.strength.residual);
-      }
-    if (sp.size() < 2) continue;
-    const MohrCoulomb fp = mohr_coulomb_fit(sp, tp), fr = mohr_coulomb_fit(sr, tr);
-    const std::string n = packing_name(p);
-    const double deg = 180.0 / kPi;
-    auto add = [&](const std::string& key, double v) {
-      flat += ",\n  " + json_str(key) + ": " + json_num(v);
-    };
-    if (first_fit) {  // the contract's names: the first packing listed
-      add("peak_friction_angle_deg", fp.friction_angle * deg);
-      add("residual_friction_angle_deg", fr.friction_angle * deg);
-      add("cohesion_pa", fp.cohesion);
-      add("residual_cohesion_pa", fr.cohesion);
-      first_fit = false;
-    }
-    add(n + "_peak_friction_angle_deg", fp.friction_angle * deg);
-    add(n + "_residual_friction_angle_deg", fr.friction_angle * deg);
-    add(n + "_cohesion_pa", fp.cohesion);
-    add(n + "_residual_cohesion_pa", fr.cohesion);
-    add(n + "_peak_fit_r2", fp.r2);
-    add(n + "_residual_fit_r2", fr.r2);
+      if (r.packing == p && r.status == "completed") ps.runs.push_back(r.strength);
+    strengths.push_back(std::move(ps));
   }
+  const auto mc = mohr_coulomb_results(strengths);
+  for (const auto& [key, v] : mc) flat += ",\n  " + json_str(key) + ": " + json_num(v);
+  const bool first_fit = mc.empty();
   if (first_fit) warnings.push_back("no Mohr-Coulomb fit: it needs two normal stresses or more");
 
   outcome.wall_seconds =

@@ -1,5 +1,7 @@
 #include "sandglass/scenario/shear_analysis.hpp"
 
+#include <numbers>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -113,6 +115,38 @@ std::string shear_csv(const std::vector<ShearSample>& curve) {
     std::snprintf(buf, sizeof buf, "%.14g,%.14g,%.14g,%.14g,%.14g,%.14g\n", s.time, s.displacement,
                   s.shear_stress, s.normal_stress, s.vertical_displacement, s.packing_fraction);
     out += buf;
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> mohr_coulomb_results(
+    const std::vector<PackingStrengths>& packings) {
+  std::vector<std::pair<std::string, double>> out;
+  bool first = true;
+  const double deg = 180.0 / std::numbers::pi;
+  for (const PackingStrengths& p : packings) {
+    std::vector<double> sp, tp, sr, tr;
+    for (const ShearStrength& r : p.runs) {
+      sp.push_back(r.peak_normal_stress);
+      tp.push_back(r.peak);
+      sr.push_back(r.residual_normal_stress);
+      tr.push_back(r.residual);
+    }
+    if (sp.size() < 2) continue;
+    const MohrCoulomb fp = mohr_coulomb_fit(sp, tp), fr = mohr_coulomb_fit(sr, tr);
+    if (first) {  // the contract's names: the first packing listed
+      out.emplace_back("peak_friction_angle_deg", fp.friction_angle * deg);
+      out.emplace_back("residual_friction_angle_deg", fr.friction_angle * deg);
+      out.emplace_back("cohesion_pa", fp.cohesion);
+      out.emplace_back("residual_cohesion_pa", fr.cohesion);
+      first = false;
+    }
+    out.emplace_back(p.packing + "_peak_friction_angle_deg", fp.friction_angle * deg);
+    out.emplace_back(p.packing + "_residual_friction_angle_deg", fr.friction_angle * deg);
+    out.emplace_back(p.packing + "_cohesion_pa", fp.cohesion);
+    out.emplace_back(p.packing + "_residual_cohesion_pa", fr.cohesion);
+    out.emplace_back(p.packing + "_peak_fit_r2", fp.r2);
+    out.emplace_back(p.packing + "_residual_fit_r2", fr.r2);
   }
   return out;
 }

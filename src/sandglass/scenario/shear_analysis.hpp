@@ -3,6 +3,7 @@
 // strengths, the Mohr-Coulomb line through several runs and the inertial number. Pure functions
 // on plain data, so they are tested on synthetic curves with exact answers.
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sg::scenario {
@@ -70,6 +71,22 @@ struct MohrCoulomb {
 // Least-squares line tau = c + sigma tan(phi) through (sigma_i, tau_i); needs at least two
 // distinct normal stresses (std::invalid_argument otherwise).
 MohrCoulomb mohr_coulomb_fit(const std::vector<double>& sigma, const std::vector<double>& tau);
+
+// The completed shear runs of one packing (loose, dense), in normal-stress order.
+struct PackingStrengths {
+  std::string packing;
+  std::vector<ShearStrength> runs;
+};
+
+// The Mohr-Coulomb results of a direct shear's summary.json: for each packing with runs at two
+// normal stresses or more (in the order given), a line through its peaks (at the peak's normal
+// stress) and one through its residuals: PACKING_peak_friction_angle_deg,
+// PACKING_residual_friction_angle_deg, PACKING_cohesion_pa, PACKING_residual_cohesion_pa,
+// PACKING_peak_fit_r2, PACKING_residual_fit_r2; and the first such packing's first four under
+// the contract's names (peak_friction_angle_deg, residual_friction_angle_deg, cohesion_pa,
+// residual_cohesion_pa). Empty when no packing has two runs.
+std::vector<std::pair<std::string, double>> mohr_coulomb_results(
+    const std::vector<PackingStrengths>& packings);
 
 // Inertial number I = gamma_dot d sqrt(rho / sigma) with gamma_dot = v / band, the shear rate
 // in a band of the given thickness.

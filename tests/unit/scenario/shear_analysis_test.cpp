@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 
 #include "sandglass/scenario/direct_shear.hpp"
@@ -156,6 +157,57 @@ TEST(InertialNumber, Definition) {
   // I = (v / h) d sqrt(rho / sigma): 0.01 m/s over 15 mm, d = 1.5 mm, rho 3827, 10 kPa
   EXPECT_NEAR(inertial_number(0.01, 0.015, 1.5e-3, 3827.0, 1e4),
               0.01 / 0.015 * 1.5e-3 * std::sqrt(0.3827), 1e-15);
+}
+
+// The summary's Mohr-Coulomb keys from the runs of two packings, each exactly on its own lines
+// (peak: c 450 Pa, 31 deg for dense, 0 Pa, 26 deg for loose; residual 120 Pa / 27 deg and 100 Pa
+// / 26.5 deg), the peaks and residuals at different normal stresses (the servo's): every angle
+// and cohesion back to 1e-9, the contract's names from the first packing listed, and a packing
+// with one run left out.
+TEST(MohrCoulomb, SummaryKeysAggregateEachPackingOverItsNormalStresses) {
+  auto run = [](double sp, double cp, double phip, double sr, double cr, double phir) {
+    ShearStrength s;
+    s.peak_normal_stress = sp;
+    s.peak = cp + sp * std::tan(phip * kPi / 180.0);
+    s.residual_normal_stress = sr;
+    s.residual = cr + sr * std::tan(phir * kPi / 180.0);
+    return s;
+  };
+  std::vector<PackingStrengths> in(3);
+  in[0].packing = "dense";
+  in[1].packing = "loose";
+  in[2].packing = "single";
+  for (double sigma : {5e3, 10e3, 20e3}) {
+    in[0].runs.push_back(run(1.02 * sigma, 450.0, 31.0, 0.98 * sigma, 120.0, 27.0));
+    in[1].runs.push_back(run(1.01 * sigma, 0.0, 26.0, 0.99 * sigma, 100.0, 26.5));
+  }
+  in[2].runs.push_back(run(5e3, 0.0, 40.0, 5e3, 0.0, 40.0));
+  const auto out = mohr_coulomb_results(in);
+  std::map<std::string, double> m(out.begin(), out.end());
+  ASSERT_EQ(out.size(), 4u + 2u * 6u);  // the contract's four, six per packing with two runs
+  EXPECT_EQ(out[0].first, "peak_friction_angle_deg");
+  auto near = [&](const std::string& k, double v) {
+    ASSERT_EQ(m.count(k), 1u) << k;
+    EXPECT_NEAR(m.at(k), v, 1e-9 * std::max(1.0, std::fabs(v))) << k;
+  };
+  near("peak_friction_angle_deg", 31.0);
+  near("residual_friction_angle_deg", 27.0);
+  near("cohesion_pa", 450.0);
+  near("residual_cohesion_pa", 120.0);
+  near("dense_peak_friction_angle_deg", 31.0);
+  near("dense_cohesion_pa", 450.0);
+  near("dense_peak_fit_r2", 1.0);
+  near("loose_peak_friction_angle_deg", 26.0);
+  near("loose_residual_friction_angle_deg", 26.5);
+  EXPECT_NEAR(m.at("loose_cohesion_pa"), 0.0, 1e-8);
+  near("loose_residual_cohesion_pa", 100.0);
+  near("loose_residual_fit_r2", 1.0);
+  EXPECT_EQ(m.count("single_peak_friction_angle_deg"), 0u);
+  // no packing with two runs: nothing
+  EXPECT_TRUE(mohr_coulomb_results({in[2]}).empty());
+  // the contract's names follow the first packing listed
+  const auto swapped = mohr_coulomb_results({in[1], in[0]});
+  EXPECT_NEAR(swapped[0].second, 26.0, 1e-9);
 }
 
 }  // namespace
