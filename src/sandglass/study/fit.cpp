@@ -56,6 +56,8 @@ PowerFit fit_power_law(const std::vector<double>& G, const std::vector<double>& 
   p.alpha = std::exp(f.b);
   p.beta = f.a - 0.5;
   p.r2 = f.r2;
+  p.beta_se = f.a_se;
+  p.alpha_se = p.alpha * f.b_se;
   p.ok = true;
   return p;
 }

@@ -22,6 +22,9 @@ struct PowerFit {
   double alpha = 0.0;  // v at G = 1 (units of v)
   double beta = 0.0;   // exponent beyond 1/2: v = alpha G^(beta + 0.5)
   double r2 = 0.0;     // of the log-log line
+  // standard errors from the log-log line's (0 with two points): beta's is the slope's, alpha's
+  // alpha times the intercept's (first order)
+  double alpha_se = 0.0, beta_se = 0.0;
   bool ok = false;
 };
 

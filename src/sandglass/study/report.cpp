@@ -125,9 +125,14 @@ std::string study_json(const StudyResults& r) {
                    j(r.sweep_law.ok ? r.sweep_law.beta : NAN));
   o += fmt::format("  \"alpha_validation\": {},\n  \"beta_validation\": {},\n",
                    j(r.val_law.ok ? r.val_law.alpha : NAN), j(r.val_law.ok ? r.val_law.beta : NAN));
+  o += fmt::format("  \"alpha_stderr\": {},\n  \"beta_stderr\": {},\n",
+                   j(r.cal_law.ok && r.cal_law.alpha_se > 0 ? r.cal_law.alpha_se : NAN),
+                   j(r.cal_law.ok && r.cal_law.beta_se > 0 ? r.cal_law.beta_se : NAN));
   o += fmt::format("  \"a\": {},\n  \"b\": {},\n  \"r2\": {},\n  \"a_uN\": {},\n  \"b_uN\": {},\n",
                    j(f.ok ? f.a : NAN), j(f.ok ? f.b : NAN), j(f.ok ? f.r2 : NAN),
                    j(f.ok ? f.a * 1e6 : NAN), j(f.ok ? f.b * 1e6 : NAN));
+  o += fmt::format("  \"a_stderr\": {},\n  \"b_stderr\": {},\n",
+                   j(f.ok && f.a_se > 0 ? f.a_se : NAN), j(f.ok && f.b_se > 0 ? f.b_se : NAN));
   o += fmt::format("  \"a_real_bead\": {},\n  \"b_real_bead\": {},\n", j(f.ok ? f.a / cg3 : NAN),
                    j(f.ok ? f.b / cg3 : NAN));
   o += fmt::format(
@@ -161,9 +166,13 @@ std::string study_json(const StudyResults& r) {
         "{}, "
         "\"f_adh\": {}, \"f_adh_unc\": {}, \"F_N\": {}, \"F_unc_N\": {}, \"F_real_bead_N\": {}, "
         "\"eq5_F_N\": {}, \"validation_rate_g_per_s\": {}, \"validation_aor_deg\": {}, "
-        "\"coarse_grain\": {}",
+        "\"coarse_grain\": {}, \"n_seeds\": {}, \"rate_stderr_g_per_s\": {}, "
+        "\"validation_within\": {}",
         j(L.G), j(L.target), j(L.sweep_rate), j(L.sweep_aor), j(L.f_adh), j(L.f_unc), j(L.F),
-        j(L.F_unc), j(L.F_real), j(L.eq5_F), j(L.val_rate), j(L.val_aor), j(L.coarse_grain));
+        j(L.F_unc), j(L.F_real), j(L.eq5_F), j(L.val_rate), j(L.val_aor), j(L.coarse_grain),
+        L.sweep_n,
+        j(L.sweep_n > 1 ? L.sweep_rate_sd / std::sqrt(static_cast<double>(L.sweep_n)) : NAN),
+        L.val_within ? "true" : "false");
     o += ", \"stages\": [";
     for (size_t s = 0; s < L.stages.size(); ++s) {
       const StageLevel& S = L.stages[s];
@@ -289,7 +298,10 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
          fmtv(L.sweep_aor), stc,
          fmtv(L.f_adh) +
              (std::isfinite(L.f_unc) && L.f_unc > 0 ? " &plusmn; " + fmtv(L.f_unc, 2) : ""),
-         S ? fmtv(S->rate) : "", fmtv(L.F * 1e6), fmtv(L.eq5_F * 1e6), fmtv(L.val_rate),
+         S ? fmtv(S->rate) : "", fmtv(L.F * 1e6), fmtv(L.eq5_F * 1e6),
+         fmtv(L.val_rate) + (std::isfinite(L.val_rate)
+                                 ? (L.val_within ? " (within)" : " <span class=failed>(off)</span>")
+                                 : ""),
          fmtv(L.val_aor)});
   }
   o += "</table>\n";
@@ -399,9 +411,10 @@ std::string summary_text(const StudyResults& r, const std::string& out) {
   for (const LevelResult& L : r.levels) {
     const std::string st =
         r.force_stage >= 0 ? finder_status_name(L.stages[r.force_stage].finder.status) : "-";
-    o += fmt::format("  {:>6} {:>9} {:>9} {:>8} {:>12} {:>10} {:>9} {:>9}\n", v(L.G), v(L.target),
-                     v(L.sweep_rate), v(L.sweep_aor, 3), st, v(L.f_adh, 3), v(L.F * 1e6, 3),
-                     v(L.val_rate));
+    o += fmt::format("  {:>6} {:>9} {:>9} {:>8} {:>12} {:>10} {:>9} {:>9}{}\n", v(L.G),
+                     v(L.target), v(L.sweep_rate), v(L.sweep_aor, 3), st, v(L.f_adh, 3),
+                     v(L.F * 1e6, 3), v(L.val_rate),
+                     std::isfinite(L.val_rate) ? (L.val_within ? " within" : " off") : "");
   }
   o += fmt::format("  rates in g/s; AoR in deg. F for {}\n", pair_text(r));
   o += fmt::format("  Eq. 3 (calibrated): alpha = {} g/s, beta = {}   (paper 15.41 g/s, 0.0836)\n",

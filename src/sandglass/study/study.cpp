@@ -144,6 +144,7 @@ class Study {
       const Stats a = stats(rate), b = stats(aor);
       L.sweep_rate = a.mean;
       L.sweep_rate_sd = a.sd;
+      L.sweep_n = a.n;
       L.sweep_aor = b.mean;
       L.sweep_aor_sd = b.sd;
     }
@@ -362,8 +363,15 @@ class Study {
 
   void take_validation(const std::vector<RunResult>& res, size_t at, size_t n) {
     for (size_t k = 0; k < n; ++k) {
-      r_.levels[k].val_rate = res[at + k].get(d_.rate_key).value_or(nan());
-      r_.levels[k].val_aor = res[at + k].get(d_.aor_key).value_or(nan());
+      LevelResult& L = r_.levels[k];
+      L.val_rate = res[at + k].get(d_.rate_key).value_or(nan());
+      L.val_aor = res[at + k].get(d_.aor_key).value_or(nan());
+      const double tol = r_.force_stage >= 0 ? d_.stages[r_.force_stage].tolerance : 0.05;
+      double se = r_.force_stage >= 0 ? L.stages[r_.force_stage].rate_sem : nan();
+      if (!(std::isfinite(se) && se > 0.0))
+        se = L.sweep_n > 1 ? L.sweep_rate_sd / std::sqrt(static_cast<double>(L.sweep_n)) : 0.0;
+      L.val_within = std::isfinite(L.val_rate) && std::isfinite(L.target) &&
+                     std::fabs(L.val_rate - L.target) <= tol * std::fabs(L.target) + 2.0 * se;
     }
   }
 

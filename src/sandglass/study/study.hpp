@@ -40,6 +40,7 @@ struct LevelResult {
   double G = 0.0;
   double target = 0.0, target_unc = 0.0;         // target rate (g/s), scaled
   double sweep_rate = 0.0, sweep_rate_sd = 0.0;  // mean over seeds (NaN if failed)
+  int sweep_n = 0;                               // seeds with a rate
   double sweep_aor = 0.0, sweep_aor_sd = 0.0;
   double coarse_grain = 1.0;
   std::vector<StageLevel> stages;
@@ -50,6 +51,9 @@ struct LevelResult {
   double F_real = 0.0;          // N, for the real bead with the same f_adh (same Bond number)
   double eq5_F = 0.0;           // N
   double val_rate = 0.0, val_aor = 0.0;  // fitted-law validation (NaN if not run/failed)
+  // the validation within the force stage's tolerance of the target plus two standard errors
+  // of the level's rate (the calibrated point's, else the sweep's); false when not run
+  bool val_within = false;
   double cal_aor = 0.0;
 };
 

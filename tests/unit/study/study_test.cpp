@@ -4,6 +4,7 @@
 #include "sandglass/study/study.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -285,6 +286,45 @@ TEST(Study, ReportFilesHoldTheNumbers) {
   EXPECT_NE(html.find("The centrifuge run's angle of repose comes from one flank"),
             std::string::npos);
   EXPECT_EQ(html.find("The uniform run's angle of repose comes from one flank"), std::string::npos);
+}
+
+// study.json read as JSON (YAML parses it): the fitted numbers' standard errors, per level the
+// seeds and the rate's standard error, and validation_within as its definition gives it.
+TEST(Study, JsonCarriesStandardErrorsAndTheValidationVerdict) {
+  test::SyntheticHourglass s;
+  s.noise = 0.01;  // 1 % seed scatter: standard errors to carry
+  SyntheticExecutor ex(s);
+  StudyDef d = tight_study();
+  d.sweep_seeds = 2;
+  const StudyResults r = run_study(d, ex);
+  const std::string out = testing::TempDir() + "/study_json_se";
+  std::filesystem::remove_all(out);
+  write_report(r, out, false);
+  const YAML::Node j = YAML::LoadFile(out + "/study.json");
+  ASSERT_TRUE(r.force_fit.ok);
+  EXPECT_NEAR(j["a_stderr"].as<double>(), r.force_fit.a_se, 1e-9 * r.force_fit.a_se);
+  EXPECT_NEAR(j["b_stderr"].as<double>(), r.force_fit.b_se, 1e-9 * r.force_fit.b_se);
+  EXPECT_GT(j["a_stderr"].as<double>(), 0.0);
+  ASSERT_TRUE(r.cal_law.ok);
+  EXPECT_NEAR(j["beta_stderr"].as<double>(), r.cal_law.beta_se, 1e-9);
+  EXPECT_NEAR(j["alpha_stderr"].as<double>(), r.cal_law.alpha_se, 1e-9 * r.cal_law.alpha);
+  EXPECT_GT(j["beta_stderr"].as<double>(), 0.0);
+  const double tol = d.stages[0].tolerance;
+  ASSERT_EQ(j["levels"].size(), 6u);
+  int within = 0;
+  for (const YAML::Node& L : j["levels"]) {
+    EXPECT_EQ(L["n_seeds"].as<int>(), 2);
+    EXPECT_GT(L["rate_stderr_g_per_s"].as<double>(), 0.0);  // two seeds of a noisy synthetic
+    const double val = L["validation_rate_g_per_s"].as<double>();
+    const double target = L["target_g_per_s"].as<double>();
+    double se = L["stages"][0]["rate_sem"].IsNull() ? 0.0 : L["stages"][0]["rate_sem"].as<double>();
+    if (!(se > 0.0)) se = L["rate_stderr_g_per_s"].as<double>();
+    const bool expect = std::fabs(val - target) <= tol * target + 2.0 * se;
+    EXPECT_EQ(L["validation_within"].as<bool>(), expect) << "G = " << L["G"].as<double>();
+    within += expect;
+  }
+  // the synthetic hourglass follows the fitted law exactly: the loop closes at most levels
+  EXPECT_GE(within, 4);
 }
 
 TEST(StudyFile, DefaultsAreThePapers) {
