@@ -386,7 +386,8 @@ class ProcessExecutor final : public Executor {
     size_t next = 0;
     std::vector<Job> running;
     bool stopping = false;
-    while (next < queue.size() || !running.empty()) {
+    // (once stopping, the runs not started stay queued: the loop ends with the last in flight)
+    while ((!stopping && next < queue.size()) || !running.empty()) {
       const bool stop_now = opt_.stop && *opt_.stop;
       if (stop_now && !stopping) {
         stopping = true;

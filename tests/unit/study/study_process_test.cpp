@@ -131,6 +131,51 @@ TEST(StudyProcess, ResumesAfterKill9LosingNothingFinished) {
   EXPECT_EQ(total - before, clean_runs - finished);
 }
 
+// SIGTERM (or Ctrl-C) with runs still queued (a sweep: one batch of 12, one worker): the run in
+// flight checkpoints and stops, the study exits 143 at once (it used to wait forever on the
+// queue it would not start), and a rerun finishes with every point of an uninterrupted sweep.
+TEST(StudyProcess, SigtermStopsAStudyWithRunsQueuedAndItResumes) {
+  Fixture fx("term");
+  std::ofstream(fx.dir + "/sweep.yaml")
+      << "kind: sweep\ncase: case.yaml\ngrid:\n  scenario.g_level: [1.0, 0.25]\n"
+         "  interactions[0].adhesion.fraction: [0.015, 2]\nseeds: 3\n"
+         "keys: [mass_flow_rate_g_per_s]\n";
+  auto cmd = [&](const std::string& out, const std::string& env) {
+    return env + " SANDGLASS_PYTHON=/nonexistent FAKE_ENGINE_LOG=" + out + ".log " SANDGLASS_CLI
+           " study " + fx.dir + "/sweep.yaml --out " + out + " --engine " FAKE_ENGINE
+           " --workers 1 --quiet > " + out + ".stdout 2> " + out + ".stderr";
+  };
+  const std::string clean = fx.dir + "/clean", cut = fx.dir + "/cut";
+  ASSERT_EQ(std::system(cmd(clean, "").c_str()), 0) << slurp(clean + ".stderr");
+  ASSERT_EQ(count_lines(clean + ".log"), 12);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec env " + cmd(cut, "FAKE_ENGINE_SLEEP_MS=150")).c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int k = 0; k < 400 && count_lines(cut + ".log") < 3; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGTERM);
+  const auto t0 = std::chrono::steady_clock::now();
+  int st = 0;
+  pid_t got = 0;
+  while ((got = waitpid(pid, &st, WNOHANG)) == 0 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (got == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &st, 0);
+    FAIL() << "the study did not stop within 20 s of SIGTERM";
+  }
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 143) << slurp(cut + ".stderr");
+  EXPECT_NE(slurp(cut + ".stderr").find("interrupted"), std::string::npos) << slurp(cut + ".stderr");
+  ASSERT_LT(count_lines(cut + ".log"), 12) << "the sweep finished before the signal";
+  ASSERT_EQ(std::system(cmd(cut, "").c_str()), 0) << slurp(cut + ".stderr");
+  EXPECT_EQ(slurp(cut + "/points.csv"), slurp(clean + "/points.csv"));
+}
+
 TEST(StudyProcess, AFailedLevelIsReportedAndTheStudyGoesOn) {
   Fixture fx("fail");
   const std::string out = fx.dir + "/f";
