@@ -167,12 +167,12 @@ std::string study_json(const StudyResults& r) {
         "\"f_adh\": {}, \"f_adh_unc\": {}, \"F_N\": {}, \"F_unc_N\": {}, \"F_real_bead_N\": {}, "
         "\"eq5_F_N\": {}, \"validation_rate_g_per_s\": {}, \"validation_aor_deg\": {}, "
         "\"coarse_grain\": {}, \"n_seeds\": {}, \"rate_stderr_g_per_s\": {}, "
-        "\"validation_within\": {}",
+        "\"sweep_jammed\": {}, \"validation_jammed\": {}, \"validation_within\": {}",
         j(L.G), j(L.target), j(L.sweep_rate), j(L.sweep_aor), j(L.f_adh), j(L.f_unc), j(L.F),
         j(L.F_unc), j(L.F_real), j(L.eq5_F), j(L.val_rate), j(L.val_aor), j(L.coarse_grain),
         L.sweep_n,
         j(L.sweep_n > 1 ? L.sweep_rate_sd / std::sqrt(static_cast<double>(L.sweep_n)) : NAN),
-        L.val_within ? "true" : "false");
+        L.sweep_jammed, L.val_jammed ? "true" : "false", L.val_within ? "true" : "false");
     o += ", \"stages\": [";
     for (size_t s = 0; s < L.stages.size(); ++s) {
       const StageLevel& S = L.stages[s];
@@ -294,12 +294,17 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
                               : st;
     o += row(
         {fmtv(L.G), fmtv(L.target),
-         fmtv(L.sweep_rate) + (L.sweep_rate_sd > 0 ? " &plusmn; " + fmtv(L.sweep_rate_sd, 2) : ""),
+         fmtv(L.sweep_rate) + (L.sweep_rate_sd > 0 ? " &plusmn; " + fmtv(L.sweep_rate_sd, 2) : "") +
+             (L.sweep_jammed > 0 ? fmt::format(" <span class=failed>({} jammed)</span>",
+                                               L.sweep_jammed)
+                                 : ""),
          fmtv(L.sweep_aor), stc,
          fmtv(L.f_adh) +
              (std::isfinite(L.f_unc) && L.f_unc > 0 ? " &plusmn; " + fmtv(L.f_unc, 2) : ""),
          S ? fmtv(S->rate) : "", fmtv(L.F * 1e6), fmtv(L.eq5_F * 1e6),
-         fmtv(L.val_rate) + (std::isfinite(L.val_rate)
+         L.val_jammed ? std::string("<span class=failed>jammed</span>")
+                      : fmtv(L.val_rate) +
+                            (std::isfinite(L.val_rate)
                                  ? (L.val_within ? " (within)" : " <span class=failed>(off)</span>")
                                  : ""),
          fmtv(L.val_aor)});

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sg::study {
 
@@ -102,8 +103,24 @@ void RootFinder::add(const FinderRequest& r, std::optional<double> value, const 
   if (pending_.empty()) decide();
 }
 
+void RootFinder::add_jam(const FinderRequest& r) {
+  auto it = std::find_if(pending_.begin(), pending_.end(),
+                         [&](const FinderRequest& q) { return q.x == r.x && q.seed == r.seed; });
+  if (it == pending_.end() || done()) return;
+  pending_.erase(it);
+  ++runs_;
+  result_.runs = runs_;
+  int k = find(r.x);
+  if (k < 0) {
+    points_.push_back({r.x, {}});
+    k = static_cast<int>(points_.size()) - 1;
+  }
+  ++points_[k].jammed;
+  if (pending_.empty()) decide();
+}
+
 double RootFinder::slope() const {
-  if (a_ < 0 || b_ < 0) return 0.0;
+  if (a_ < 0 || b_ < 0 || points_[a_].jammed > 0 || points_[b_].jammed > 0) return 0.0;
   const double du = u(points_[b_].x) - u(points_[a_].x);
   return du != 0.0 ? (points_[b_].mean() - points_[a_].mean()) / du : 0.0;
 }
@@ -148,8 +165,18 @@ void RootFinder::finish(FinderStatus s, double x, int at, const std::string& msg
 void RootFinder::decide() {
   const double T = cfg_.target, tol = cfg_.tolerance;
   const double sigma = noise();
-  auto y = [&](int k) { return points_[k].mean() - T; };
-  auto nseeds = [&](int k) { return static_cast<int>(points_[k].values.size()); };
+  auto y = [&](int k) {
+    return points_[k].jammed > 0 ? -std::numeric_limits<double>::infinity()
+                                 : points_[k].mean() - T;
+  };
+  auto nseeds = [&](int k) {
+    return static_cast<int>(points_[k].values.size()) + points_[k].jammed;
+  };
+  auto mean_text = [&](int k) {
+    return points_[k].jammed > 0 ? fmt::format("a jam ({} of {} seeds)", points_[k].jammed,
+                                               nseeds(k))
+                                 : fmt::format("{:.6g}", points_[k].mean());
+  };
   auto replicate = [&](int k) { pending_.push_back({points_[k].x, nseeds(k)}); };
   const bool budget = runs_ < cfg_.max_runs;
   if (!bracketed_) {
@@ -187,10 +214,11 @@ void RootFinder::decide() {
       if (std::fabs(y(near)) < tol + 2.0 * se + (sigma == 0.0 ? tol : 0.0) &&
           nseeds(near) < cfg_.max_seeds && budget)
         return replicate(near);
-      return finish(FinderStatus::unreachable, points_[near].x, near,
+      return finish(FinderStatus::unreachable, points_[near].x,
+                    points_[near].jammed > 0 ? -1 : near,
                     fmt::format("not reachable in the range [{:.6g}, {:.6g}]: the result goes "
-                                "from {:.6g} to {:.6g} over the range, the target is {:.6g}",
-                                cfg_.x_lo, cfg_.x_hi, points_[lo].mean(), points_[hi].mean(), T));
+                                "from {} to {} over the range, the target is {:.6g}",
+                                cfg_.x_lo, cfg_.x_hi, mean_text(lo), mean_text(hi), T));
     }
     bracketed_ = true;
     a_ = y(lo) > 0 ? lo : hi;
@@ -225,6 +253,8 @@ void RootFinder::decide() {
   const double ua = u(points_[a_].x), ub = u(points_[b_].x);
   auto root_of_bracket = [&] {
     const double fa = y(a_), fb = y(b_);
+    // a jammed end: the root is somewhere in the bracket, its middle the best guess
+    if (!std::isfinite(fb)) return x_of(0.5 * (ua + ub));
     return x_of(fa != fb ? ua - fa * (ub - ua) / (fb - fa) : 0.5 * (ua + ub));
   };
   if (sigma > 0.0 && std::fabs(y(a_) - y(b_)) < 2.0 * sigma)
@@ -233,7 +263,9 @@ void RootFinder::decide() {
   if (runs_ >= cfg_.max_runs)
     return finish(FinderStatus::max_runs, root_of_bracket(), -1,
                   fmt::format("stopped after {} runs; interpolated root of the bracket", runs_));
-  double uc = ya_ != yb_ ? ua - ya_ * (ub - ua) / (yb_ - ya_) : 0.5 * (ua + ub);
+  // false position, or the middle when an end jammed (its y has no magnitude)
+  double uc = std::isfinite(yb_) && ya_ != yb_ ? ua - ya_ * (ub - ua) / (yb_ - ya_)
+                                               : 0.5 * (ua + ub);
   const double lo = std::min(ua, ub), hi = std::max(ua, ub), w = hi - lo;
   if (!(uc > lo + 1e-3 * w && uc < hi - 1e-3 * w)) uc = 0.5 * (ua + ub);
   double xc = round6(x_of(uc));

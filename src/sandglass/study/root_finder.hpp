@@ -14,7 +14,9 @@
 //      the mean stays within the tolerance; a point whose |y| is below two standard errors of
 //      the noise (pooled standard deviation of every replicated point) is replicated before its
 //      sign moves the bracket;
-//   4. at max_runs the finder stops with the interpolated root of the bracket, flagged.
+//   4. at max_runs the finder stops with the interpolated root of the bracket, flagged;
+//   5. a run that jams (add_jam) is an outcome of its own: its point is below the target by an
+//      unknown amount, never averaged; a bracket end there is halved towards, not interpolated.
 // The reported uncertainty of x is the standard error of the matched mean divided by the local
 // slope |dy/dx| (secant of the bracket), and includes half the bracket when not converged.
 // Pure logic, no runs: the study feeds it results; tests feed it synthetic noisy functions.
@@ -44,7 +46,10 @@ const char* finder_status_name(FinderStatus s);
 
 struct FinderPoint {
   double x = 0.0;
-  std::vector<double> values;  // one per seed index (in order)
+  std::vector<double> values;  // one per flowing seed (in order)
+  // seeds whose run jammed (the result stopped short: a clogged hourglass). A point with a jam
+  // is below any target whatever its other seeds gave: never averaged, its y is -infinity
+  int jammed = 0;
   double mean() const;
   double sd() const;  // sample standard deviation (0 with one value)
 };
@@ -67,6 +72,9 @@ class RootFinder {
   std::vector<FinderRequest> requests() const;
   // The result of a requested run; nullopt for a run that failed (why says why).
   void add(const FinderRequest& r, std::optional<double> value, const std::string& why = "");
+  // A requested run that jammed: the parameter is past the root (the matched result is below the
+  // target there, by an unknown amount); the bracket is then halved, not interpolated.
+  void add_jam(const FinderRequest& r);
   bool done() const { return result_.status != FinderStatus::running; }
   const FinderResult& result() const { return result_; }
   const std::vector<FinderPoint>& points() const { return points_; }

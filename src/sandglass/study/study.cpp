@@ -47,6 +47,13 @@ Stats stats(const std::vector<double>& v) {
 
 class Study {
  public:
+  // a completed run whose jam key is below the bound: the flow stopped short
+  bool jammed(const RunResult& r) const {
+    if (d_.jam_key.empty() || !r.ok()) return false;
+    const auto v = r.get(d_.jam_key);
+    return v && *v < d_.jam_below;
+  }
+
   Study(const StudyDef& d, Executor& e) : d_(d), ex_(e) {
     r_.def = d;
     for (double G : d.levels) {
@@ -137,9 +144,13 @@ class Study {
     for (LevelResult& L : r_.levels) {
       std::vector<double> rate, aor;
       for (int s = 0; s < d_.sweep_seeds; ++s, ++i) {
+        if (auto cg = res[i].get("coarse_grain")) L.coarse_grain = *cg;
+        if (jammed(res[i])) {  // counted, never averaged as a slow run
+          ++L.sweep_jammed;
+          continue;
+        }
         rate.push_back(res[i].get(d_.rate_key).value_or(nan()));
         aor.push_back(res[i].get(d_.aor_key).value_or(nan()));
-        if (auto cg = res[i].get("coarse_grain")) L.coarse_grain = *cg;
       }
       const Stats a = stats(rate), b = stats(aor);
       L.sweep_rate = a.mean;
@@ -200,6 +211,10 @@ class Study {
       if (reqs.empty()) break;
       const auto res = run_batch(recs, reqs);
       for (size_t i = 0; i < res.size(); ++i) {
+        if (jammed(res[i])) {
+          finders[who[i].first].add_jam(who[i].second);
+          continue;
+        }
         const auto v = res[i].ok() ? res[i].get(st.match) : std::nullopt;
         finders[who[i].first].add(who[i].second, v,
                                   res[i].ok() ? "no " + st.match + " in its summary"
@@ -364,13 +379,14 @@ class Study {
   void take_validation(const std::vector<RunResult>& res, size_t at, size_t n) {
     for (size_t k = 0; k < n; ++k) {
       LevelResult& L = r_.levels[k];
+      L.val_jammed = jammed(res[at + k]);
       L.val_rate = res[at + k].get(d_.rate_key).value_or(nan());
       L.val_aor = res[at + k].get(d_.aor_key).value_or(nan());
       const double tol = r_.force_stage >= 0 ? d_.stages[r_.force_stage].tolerance : 0.05;
       double se = r_.force_stage >= 0 ? L.stages[r_.force_stage].rate_sem : nan();
       if (!(std::isfinite(se) && se > 0.0))
         se = L.sweep_n > 1 ? L.sweep_rate_sd / std::sqrt(static_cast<double>(L.sweep_n)) : 0.0;
-      L.val_within = std::isfinite(L.val_rate) && std::isfinite(L.target) &&
+      L.val_within = !L.val_jammed && std::isfinite(L.val_rate) && std::isfinite(L.target) &&
                      std::fabs(L.val_rate - L.target) <= tol * std::fabs(L.target) + 2.0 * se;
     }
   }

@@ -41,6 +41,7 @@ struct LevelResult {
   double target = 0.0, target_unc = 0.0;         // target rate (g/s), scaled
   double sweep_rate = 0.0, sweep_rate_sd = 0.0;  // mean over seeds (NaN if failed)
   int sweep_n = 0;                               // seeds with a rate
+  int sweep_jammed = 0;                          // seeds whose run jammed (not in the mean)
   double sweep_aor = 0.0, sweep_aor_sd = 0.0;
   double coarse_grain = 1.0;
   std::vector<StageLevel> stages;
@@ -54,6 +55,7 @@ struct LevelResult {
   // the validation within the force stage's tolerance of the target plus two standard errors
   // of the level's rate (the calibrated point's, else the sweep's); false when not run
   bool val_within = false;
+  bool val_jammed = false;  // the validation run jammed
   double cal_aor = 0.0;
 };
 

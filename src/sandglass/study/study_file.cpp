@@ -125,7 +125,7 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
   d.base_dir = base_dir;
   rd.keys(root, "",
           {"kind", "name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep", "targets",
-           "calibration", "force", "validation", "centrifuge", "reductions"});
+           "calibration", "force", "validation", "centrifuge", "reductions", "jam"});
   d.lines["(top level)"] = std::max(1, Reader::line_of(root));
   if (root["name"]) d.name = rd.text(root["name"], "name");
   if (root["case"]) {
@@ -237,6 +237,15 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
       }
       if (!(d.centrifuge_level > 0.0 && d.centrifuge_radius > 0.0))
         rd.fail(c, "centrifuge", "level and radius must be > 0");
+    }
+  }
+  if (const YAML::Node j = root["jam"]) {
+    if (j.IsScalar() && j.Scalar() == "none") {
+      d.jam_key.clear();
+    } else {
+      rd.keys(j, "jam", {"key", "below"});
+      if (j["key"]) d.jam_key = rd.text(j["key"], "jam.key");
+      if (j["below"]) d.jam_below = rd.number(j["below"], "jam.below");
     }
   }
   if (const YAML::Node r = root["reductions"]) {

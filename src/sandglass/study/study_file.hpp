@@ -55,6 +55,10 @@ struct StudyDef {
   std::string target_scale_reason;
   std::vector<CalibrationStage> stages{CalibrationStage{}};
   std::string rate_key = "mass_flow_rate_g_per_s";
+  // a run is jammed (its own outcome: counted, never averaged; the calibration reads it as a
+  // parameter past the root) when jam_key is below jam_below; an empty jam_key: no run is
+  std::string jam_key = "discharged_fraction";
+  double jam_below = 0.95;
   std::string aor_key = "angle_of_repose_deg";
   // the pair F refers to: F = f_adh G g0 min(m1, m2), the smallest bead at the simulated size
   double density = 3827.0;     // kg/m^3

@@ -190,5 +190,64 @@ TEST(RootFinder, AFailedRunFailsTheLevelWithItsReason) {
   EXPECT_NE(rf.result().message.find("overlap guard"), std::string::npos);
 }
 
+// A rate that falls with the parameter and jams (no rate at all) from x = 4 on: v = 10 / (1 + x)
+// below it. A jam is below any target: the bracket is halved towards it, never interpolated
+// with a made-up rate, and the jammed points are not averaged.
+FinderResult solve_with_jams(RootFinder& rf, double x_jam, int* jams = nullptr) {
+  int n_jam = 0;
+  for (int guard = 0; !rf.done() && guard < 1000; ++guard)
+    for (const FinderRequest& q : rf.requests()) {
+      if (q.x >= x_jam) {
+        rf.add_jam(q);
+        ++n_jam;
+      } else {
+        rf.add(q, 10.0 / (1.0 + q.x));
+      }
+    }
+  if (jams) *jams = n_jam;
+  return rf.result();
+}
+
+TEST(RootFinder, AJamIsBelowTheTargetAndIsNeverAveraged) {
+  // target 2.5: the root x = 3 lies below the jam at 4; the range's top end [0.1, 10] jams
+  FinderConfig c = config(2.5, 0.01, 0.1, 10.0);
+  c.max_runs = 20;
+  RootFinder rf(c);
+  int jams = 0;
+  const FinderResult r = solve_with_jams(rf, 4.0, &jams);
+  ASSERT_EQ(r.status, FinderStatus::converged) << r.message;
+  EXPECT_GE(jams, 1);
+  EXPECT_NEAR(10.0 / (1.0 + r.x), 2.5, 0.025 + 1e-12);  // within the tolerance
+  EXPECT_NEAR(r.value, 10.0 / (1.0 + r.x), 1e-12);       // the mean of flowing runs only
+  for (const FinderPoint& p : rf.points()) {
+    if (p.x >= 4.0) {
+      EXPECT_GE(p.jammed, 1) << p.x;
+      EXPECT_TRUE(p.values.empty()) << p.x;  // no rate stands in for a jam
+    } else {
+      EXPECT_EQ(p.jammed, 0) << p.x;
+    }
+  }
+}
+
+TEST(RootFinder, ATargetPastTheJamStopsAtTheJamsEdge) {
+  // target 1.0 needs x = 9, but the flow jams from 4 on (where v = 2): no root; the bracket
+  // closes on the jam's edge and the finder stops at its budget there, flagged
+  FinderConfig c = config(1.0, 0.01, 0.1, 10.0);
+  c.max_runs = 14;
+  RootFinder rf(c);
+  const FinderResult r = solve_with_jams(rf, 4.0);
+  EXPECT_EQ(r.status, FinderStatus::max_runs) << r.message;
+  EXPECT_NEAR(r.x, 4.0, 0.2) << r.message;
+  EXPECT_TRUE(std::isnan(r.value));  // an interpolated root: no run there
+}
+
+TEST(RootFinder, BothEndsJammedIsUnreachableAndSaysSo) {
+  FinderConfig c = config(2.5, 0.01, 5.0, 10.0);
+  RootFinder rf(c);
+  const FinderResult r = solve_with_jams(rf, 4.0);
+  EXPECT_EQ(r.status, FinderStatus::unreachable);
+  EXPECT_NE(r.message.find("a jam"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace sg::study

@@ -67,6 +67,9 @@ class SyntheticExecutor : public Executor {
       r.values["angle_of_repose_left_deg"] = 24.0 + 2.0 * G;
       if (!centrifuge) r.values["angle_of_repose_right_deg"] = 24.0 + 2.0 * G;  // one flank
       r.values["coarse_grain"] = s_.coarse_grain;
+      // a clog: above jam_factor times the level's f*, the upper part never empties
+      r.values["discharged_fraction"] =
+          jam_factor > 0.0 && !std::isfinite(la) && f > jam_factor * s_.f_star(G) ? 0.3 : 1.0;
       r.wall_seconds = 10.0 / std::sqrt(G);  // a run's cost ~ its simulated time ~ 1 / sqrt(G)
       ++runs_;
       out.push_back(r);
@@ -75,6 +78,7 @@ class SyntheticExecutor : public Executor {
   }
   int runs_made() const override { return runs_; }
   double fail_at = 0.0;
+  double jam_factor = 0.0;  // > 0: runs jam above jam_factor f*(G)
   std::vector<Override> seen;                     // every set of every request
   std::vector<std::vector<RunRequest>> batches;  // every batch, in order
 
@@ -286,6 +290,41 @@ TEST(Study, ReportFilesHoldTheNumbers) {
   EXPECT_NE(html.find("The centrifuge run's angle of repose comes from one flank"),
             std::string::npos);
   EXPECT_EQ(html.find("The uniform run's angle of repose comes from one flank"), std::string::npos);
+}
+
+// Runs above 1.5 f*(G) jam (the hourglass clogs: discharged_fraction 0.3). The calibration still
+// finds f* at every level (its range's top end jams), no jammed rate enters a mean, and the
+// jams are counted; with the sweep at a jamming adhesion the level's sweep rate is no number.
+TEST(Study, JammedRunsAreAnOutcomeTheCalibrationUses) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  ex.jam_factor = 1.5;
+  const StudyResults r = run_study(tight_study(), ex);
+  int jams = 0;
+  for (const LevelResult& L : r.levels) {
+    EXPECT_TRUE(L.calibrated) << L.G << ": " << L.stages[0].finder.message;
+    EXPECT_NEAR(L.f_adh / s.f_star(L.G), 1.0, 0.0067) << "G = " << L.G;
+    for (const FinderPoint& p : L.stages[0].points) {
+      if (p.jammed > 0) {
+        ++jams;
+        EXPECT_GT(p.x, 1.5 * s.f_star(L.G));
+        EXPECT_TRUE(p.values.empty());
+      }
+    }
+  }
+  EXPECT_GT(jams, 0);  // the range's top end (f = 1) is past 1.5 f* at every level
+  // a sweep whose own adhesion jams: counted, not averaged
+  SyntheticExecutor ex2(s);
+  ex2.jam_factor = 0.01;  // everything jams
+  StudyDef d = tight_study();
+  d.sweep_seeds = 2;
+  d.stages.clear();
+  const StudyResults r2 = run_study(d, ex2);
+  for (const LevelResult& L : r2.levels) {
+    EXPECT_EQ(L.sweep_jammed, 2);
+    EXPECT_EQ(L.sweep_n, 0);
+    EXPECT_TRUE(std::isnan(L.sweep_rate));
+  }
 }
 
 // study.json read as JSON (YAML parses it): the fitted numbers' standard errors, per level the
