@@ -145,9 +145,10 @@ std::string study_json(const StudyResults& r) {
       "  \"paper\": {{\"alpha\": {}, \"beta\": {}, \"a\": {}, \"b\": {}, \"r2\": {}}},\n",
       kPaperAlpha, kPaperBeta, kPaperA, kPaperB, kPaperR2);
   o += fmt::format(
-      "  \"targets\": {{\"alpha\": {}, \"beta\": {}, \"scale\": {}, \"scale_reason\": {}, "
-      "\"points\": {}, \"angle_of_repose\": {}}},\n",
-      j(d.alpha), j(d.beta), j(d.target_scale), q(d.target_scale_reason),
+      "  \"targets\": {{\"mode\": {}, \"alpha\": {}, \"beta\": {}, \"scale\": {}, "
+      "\"scale_reason\": {}, \"points\": {}, \"angle_of_repose\": {}}},\n",
+      q(d.ratio_targets ? "ratio" : "absolute"), j(d.alpha), j(d.beta), j(d.target_scale),
+      q(d.target_scale_reason),
       points_json(d.rate_points), points_json(d.aor_points));
   o += "  \"calibration\": [";
   for (size_t s = 0; s < d.stages.size(); ++s) {
@@ -261,7 +262,12 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
   o += "</table>\n";
   o += "<p>Pair that F refers to: " + h(pair_text(r)) +
        ". F = f_adh G g0 min(m1, m2) (Eq. 1 with the local gravity G g0).</p>\n";
-  if (d.target_scale != 1.0)
+  if (d.ratio_targets)
+    o += "<p>Ratio targets (<code>targets.mode: ratio</code>): the 1 G level keeps the case's own "
+         "values and is the anchor; the target at G is its sweep rate times the target's "
+         "v(G) / v(1 G), so the vessel's unknown size and the coarse grain's Beverloo bias "
+         "cancel.</p>\n";
+  else if (d.target_scale != 1.0)
     o += fmt::format("<p>Target rates are the paper's law times {:.4g}: {}.</p>\n", d.target_scale,
                      h(d.target_scale_reason));
   o += "<h2>Figures</h2>\n";

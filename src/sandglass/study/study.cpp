@@ -73,6 +73,7 @@ class Study {
     const auto t0 = std::chrono::steady_clock::now();
     ex_.set_expected_total(expected_runs(d_));
     sweep();
+    if (d_.ratio_targets) ratio_targets();
     for (size_t s = 0; s < d_.stages.size(); ++s) calibrate(static_cast<int>(s));
     forces();
     // the confirmations, the validation and the centrifuge pair need nothing of each other (the
@@ -161,6 +162,54 @@ class Study {
     }
   }
 
+  bool is_anchor(const LevelResult& L) const {
+    return d_.ratio_targets && std::fabs(L.G - 1.0) <= 1e-9;
+  }
+
+  // Ratio targets: the 1 G level, with the case's own values, is the anchor; level G's target is
+  // its sweep rate times the target's v(G) / v(1 G), the anchor's standard error carried along.
+  void ratio_targets() {
+    double v1 = nan(), se1 = 0.0;
+    for (const LevelResult& L : r_.levels)
+      if (is_anchor(L)) {
+        v1 = L.sweep_rate;
+        se1 = L.sweep_n > 1 ? L.sweep_rate_sd / std::sqrt(static_cast<double>(L.sweep_n)) : 0.0;
+      }
+    for (LevelResult& L : r_.levels) {
+      const double q = d_.target_ratio(L.G);
+      L.target = v1 * q;
+      L.target_unc = se1 * q;
+    }
+  }
+
+  // The anchor of ratio targets is not calibrated: the case's own value of the parameter, the
+  // sweep's rate and its standard error.
+  void anchor_stage(LevelResult& L, int s) {
+    StageLevel& SL = L.stages[s];
+    const std::string v = case_value(d_.stages[s].parameter);
+    double x = nan();
+    try {
+      x = v.empty() ? nan() : std::stod(v);
+    } catch (const std::exception&) {
+    }
+    if (!std::isfinite(x)) {
+      SL.finder.status = FinderStatus::failed;
+      SL.finder.message = "ratio targets: the anchor (1 G) keeps the case's own value of " +
+                          d_.stages[s].parameter + ", and the case has none";
+      return;
+    }
+    SL.finder.status = FinderStatus::converged;
+    SL.finder.x = x;
+    SL.finder.x_unc = 0.0;
+    SL.finder.value = L.sweep_rate;
+    SL.finder.value_sem =
+        L.sweep_n > 1 ? L.sweep_rate_sd / std::sqrt(static_cast<double>(L.sweep_n)) : 0.0;
+    SL.finder.message = "the anchor of the ratio targets: the case's own value, not calibrated";
+    SL.rate = SL.finder.value;
+    SL.rate_sem = SL.finder.value_sem;
+    L.cal_aor = L.sweep_aor;
+  }
+
   double stage_target(const CalibrationStage& st, const LevelResult& L) const {
     if (st.match == d_.rate_key) return L.target;
     for (const TargetPoint& p : d_.aor_points)
@@ -175,6 +224,12 @@ class Study {
     for (LevelResult& L : r_.levels) {
       FinderConfig c;
       c.target = stage_target(st, L);
+      if (is_anchor(L) && st.match == d_.rate_key) {
+        finders.emplace_back(c);
+        active.push_back(false);
+        anchor_stage(L, s);
+        continue;
+      }
       c.tolerance = st.tolerance * std::fabs(c.target);
       c.x_lo = st.lo;
       c.x_hi = st.hi;
@@ -222,7 +277,7 @@ class Study {
       }
     }
     for (size_t k = 0; k < finders.size(); ++k) {
-      if (!active[k]) continue;
+      if (!active[k]) continue;  // no target, or the anchor of ratio targets
       StageLevel& SL = r_.levels[k].stages[s];
       SL.finder = finders[k].result();
       SL.points = finders[k].points();
@@ -267,7 +322,7 @@ class Study {
         if ((rr.phase == "calibration" || rr.phase == "confirm") && rr.stage == s &&
             rr.G == r_.levels[k].G && rr.param == r_.levels[k].stages[s].finder.x)
           aor.push_back(rr.result.get(d_.aor_key).value_or(nan()));
-      r_.levels[k].cal_aor = stats(aor).mean;
+      if (!is_anchor(r_.levels[k])) r_.levels[k].cal_aor = stats(aor).mean;
     }
   }
 

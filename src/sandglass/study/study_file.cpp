@@ -153,7 +153,13 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
     if (s["seeds"]) d.sweep_seeds = rd.integer(s["seeds"], "sweep.seeds", 1, 100);
   }
   if (const YAML::Node t = root["targets"]) {
-    rd.keys(t, "targets", {"law", "points", "angle_of_repose", "scale", "scale_reason"});
+    rd.keys(t, "targets", {"law", "points", "angle_of_repose", "scale", "scale_reason", "mode"});
+    if (t["mode"]) {
+      const std::string m = rd.text(t["mode"], "targets.mode");
+      if (m != "absolute" && m != "ratio")
+        rd.fail(t["mode"], "targets.mode", "must be 'absolute' or 'ratio', got '" + m + "'");
+      d.ratio_targets = m == "ratio";
+    }
     if (const YAML::Node l = t["law"]) {
       rd.keys(l, "targets.law", {"alpha", "beta"});
       if (l["alpha"]) d.alpha = rd.number(l["alpha"], "targets.law.alpha");
@@ -239,6 +245,16 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
         rd.fail(c, "centrifuge", "level and radius must be > 0");
     }
   }
+  if (d.ratio_targets) {
+    const bool has1 = std::any_of(d.levels.begin(), d.levels.end(),
+                                  [](double g) { return std::fabs(g - 1.0) <= 1e-9; });
+    if (!has1)
+      rd.fail(root["targets"]["mode"], "targets.mode",
+              "ratio targets need a level at 1 G (the anchor: it keeps the case's own values)");
+    if (!d.rate_points.empty() && !std::isfinite(d.target_rate(1.0)))
+      rd.fail(root["targets"]["points"], "targets.points",
+              "ratio targets need a point at G = 1 (the ratios are to it)");
+  }
   if (const YAML::Node j = root["jam"]) {
     if (j.IsScalar() && j.Scalar() == "none") {
       d.jam_key.clear();
@@ -278,6 +294,11 @@ double StudyDef::target_rate(double G) const {
   for (const TargetPoint& p : rate_points)
     if (std::fabs(p.g - G) <= 1e-9 * std::max(1.0, G)) return target_scale * p.value;
   return std::nan("");
+}
+
+double StudyDef::target_ratio(double G) const {
+  const double v1 = target_rate(1.0);
+  return target_rate(G) / v1;
 }
 
 double StudyDef::target_rate_uncertainty(double G) const {

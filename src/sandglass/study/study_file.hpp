@@ -52,6 +52,10 @@ struct StudyDef {
   std::vector<TargetPoint> rate_points;  // non-empty: used instead of the law
   std::vector<TargetPoint> aor_points;   // measured angles of repose (deg), for the figure
   double target_scale = 1.0;             // every target rate times this (reduced geometry)
+  // targets.mode: absolute (the rates above) or ratio: the 1 G level keeps the case's own
+  // parameter values and is the anchor; level G's target is the anchor's rate times the target's
+  // ratio v(G) / v(1 G), so the unknown vessel size and the coarse grain's Beverloo bias cancel
+  bool ratio_targets = false;
   std::string target_scale_reason;
   std::vector<CalibrationStage> stages{CalibrationStage{}};
   std::string rate_key = "mass_flow_rate_g_per_s";
@@ -77,6 +81,8 @@ struct StudyDef {
 
   // Target rate at level G (g/s), scaled; NaN when measured points do not cover G.
   double target_rate(double G) const;
+  // The target's v(G) / v(1 G) (ratio targets); NaN when measured points do not cover G or 1 G.
+  double target_ratio(double G) const;
   double target_rate_uncertainty(double G) const;
 };
 

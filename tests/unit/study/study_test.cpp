@@ -327,6 +327,48 @@ TEST(Study, JammedRunsAreAnOutcomeTheCalibrationUses) {
   }
 }
 
+// Ratio targets: the 1 G level keeps the case's own adhesion (0.015 here, not f*(1) = 0.16), and
+// every other level is calibrated to the anchor's rate times G^(beta + 0.5). The synthetic rate
+// is v = law(G) (f*(G) / f)^0.3, so level G's root f solves (f*(G) / f)^0.3 = (f*(1) / 0.015)^0.3
+// (the anchor's excess carried to every level): f = f*(G) 0.015 / f*(1).
+TEST(Study, RatioTargetsAnchorAt1GAndCarryItsRateToEveryLevel) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  StudyDef d = load_study_text(
+      "targets: {mode: ratio}\ncalibration:\n  - {tolerance: 0.002, max_runs: 12, replicates: 1,"
+      " range: [0.001, 1.0]}\ncentrifuge: false\nvalidation: false\n",
+      "ratio.yaml", ".");
+  d.case_text =
+      "interactions:\n  - materials: [a, a]\n    adhesion: {model: constant, fraction: 0.015}\n";
+  ASSERT_TRUE(d.ratio_targets);
+  const StudyResults r = run_study(d, ex);
+  const LevelResult* one = nullptr;
+  for (const LevelResult& L : r.levels)
+    if (L.G == 1.0) one = &L;
+  ASSERT_NE(one, nullptr);
+  EXPECT_EQ(one->stages[0].finder.status, FinderStatus::converged);
+  EXPECT_EQ(one->f_adh, 0.015);  // the case's own
+  EXPECT_EQ(one->target, one->sweep_rate);
+  for (const LevelResult& L : r.levels) {
+    EXPECT_NEAR(L.target, one->sweep_rate * std::pow(L.G, d.beta + 0.5), 1e-9 * L.target);
+    if (L.G == 1.0) continue;
+    EXPECT_TRUE(L.calibrated) << L.G << ": " << L.stages[0].finder.message;
+    const double expect = s.f_star(L.G) * 0.015 / s.f_star(1.0);
+    EXPECT_NEAR(L.f_adh / expect, 1.0, 0.0067) << "G = " << L.G;
+  }
+  // no run calibrated the anchor
+  for (const RunRecord& rr : r.runs)
+    EXPECT_FALSE(rr.phase == "calibration" && rr.G == 1.0) << "the anchor was calibrated";
+  // a ratio study needs a 1 G level
+  try {
+    load_study_text("levels: [0.17, 0.5]\ntargets: {mode: ratio}\n", "r.yaml", ".");
+    ADD_FAILURE() << "ratio targets without a 1 G level accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2) << e.what();
+    EXPECT_EQ(e.key(), "targets.mode");
+  }
+}
+
 // study.json read as JSON (YAML parses it): the fitted numbers' standard errors, per level the
 // seeds and the rate's standard error, and validation_within as its definition gives it.
 TEST(Study, JsonCarriesStandardErrorsAndTheValidationVerdict) {
