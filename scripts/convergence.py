@@ -21,6 +21,7 @@ import glob
 import json
 import math
 import os
+import re
 import sys
 
 THROAT_M = 8e-3          # the vessel of examples/study/hourglass.yaml
@@ -31,6 +32,13 @@ BETA_PAPER = 0.0836
 JAM_BELOW = 0.95
 
 
+def adhesion_tag(rule, fraction):
+    """none, or RULE f=FRACTION (the real-bead fraction the case states)."""
+    if rule in ("none", "?") or fraction is None:
+        return rule
+    return f"{rule} f={fraction:g}"
+
+
 def load_runs(out):
     runs = []
     for p in sorted(glob.glob(os.path.join(out, "runs", "*", "summary.json"))):
@@ -39,13 +47,19 @@ def load_runs(out):
         if s.get("status") not in ("completed", "failed"):
             continue
         case = open(os.path.join(os.path.dirname(p), "case.yaml")).read()
+        # the beads' adhesion: the first interaction's block of the plain case (the stated,
+        # real-bead fraction); the flip: its phase's length
+        fraction = None
+        m = re.search(r"adhesion: \{model: constant, fraction: ([0-9.eE+-]+)", case)
+        if m:
+            fraction = float(m.group(1))
         flip = None
-        for line in case.splitlines():
-            if line.startswith("# set scenario.flip_duration="):
-                flip = float(line.split("=", 1)[1])
+        if s.get("flip_end_s") is not None and s.get("flip_start_s") is not None:
+            flip = round(s["flip_end_s"] - s["flip_start_s"], 4)
         runs.append({
             "k": s.get("coarse_grain"), "G": s.get("g_level"), "seed": s.get("seed"),
-            "rule": s.get("adhesion_coarse_grain_rule", "?"), "flip": flip,
+            "rule": adhesion_tag(s.get("adhesion_coarse_grain_rule", "?"), fraction),
+            "flip": flip,
             "status": s["status"], "rate": s.get("mass_flow_rate_g_per_s"),
             "steady": s.get("steady_mass_flow_rate_g_per_s"),
             "discharged": s.get("discharged_fraction"), "aor": s.get("angle_of_repose_deg"),
@@ -128,7 +142,9 @@ def pm(m, se, d=3):
     return f"{m:.{d}f} ± {se:.{d}f}" if math.isfinite(se) else f"{m:.{d}f}"
 
 
-RULES = [("none", "no adhesion"), ("stress", "stress rule (F ~ k²)"), ("bond", "bond rule (F ~ k³)")]
+RULES = [("none", "no adhesion"),
+         ("stress f=34", "7.3 uN, stress rule (F ~ k²)"), ("bond f=34", "7.3 uN, bond rule (F ~ k³)"),
+         ("stress f=2.56", "0.55 uN, stress rule"), ("bond f=2.56", "0.55 uN, bond rule")]
 
 
 def main():
@@ -156,10 +172,10 @@ def main():
           "(`sandglass study examples/study/convergence.yaml --out out/convergence`).", "",
           "The vessel is fixed (the default study's: 8 mm throat, 6.5 mm slab, 6.72 g of Table 1 "
           "beads); the beads are k times their size (k³ fewer). The adhesion, where there is "
-          "one, is the reference's magnitude at 1 G held fixed in G: f = 34 with `gravity: "
-          "earth`, F = 34 g0 m(222 um) = 7.3 uN for two of the smallest real beads (Eq. 4 gives "
-          "7.4 uN at 1 G), scaled to the coarse pair by the stress rule (k² F) or the bond rule "
-          "(k³ F) (`adhesion.coarse_grain_rule`, docs/case-format.md). Rates: Eq. 2's mass flow "
+          "one, is held fixed in G (`gravity: earth`) at one of two real-bead magnitudes: f = 34, "
+          "F = 34 g0 m(222 um) = 7.3 uN for two of the smallest real beads (Eq. 4's F at 1 G), or "
+          "f = 2.56, 0.55 uN (Eq. 4's F at 0.063 G); scaled to the coarse pair by the stress rule "
+          "(k² F) or the bond rule (k³ F) (`adhesion.coarse_grain_rule`, docs/case-format.md). Rates: Eq. 2's mass flow "
           "rate (`rate`) and the steady 20-80 % rate (`steady`), mean ± standard error over the "
           "seeds that emptied the upper part; n the seeds, `jam` those that did not (counted, "
           "never averaged).", ""]
