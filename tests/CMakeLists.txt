@@ -108,6 +108,9 @@ if(SANDGLASS_MPI_FOUND)
   target_compile_definitions(study_process_tests PRIVATE SANDGLASS_TEST_MPI=1)
 endif()
 add_dependencies(study_process_tests sandglass-cli fake_engine)
+# small studies of the real engine (about a minute of one core): not under the sanitizers
+sandglass_test(study_engine_tests heavy unit/study/study_engine_test.cpp)
+add_dependencies(study_engine_tests sandglass-cli)
 # the catalogue of bad study files through the real `sandglass study --dry-run`
 sandglass_test(study_input_tests unit unit/study/bad_studies_test.cpp)
 add_dependencies(study_input_tests sandglass-cli)

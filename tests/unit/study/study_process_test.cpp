@@ -3,11 +3,13 @@
 // resume after kill -9 (same results, finished runs not repeated), a failed level, the MPI split
 // (same results as one process), and the report in a headless browser.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -1,7 +1,6 @@
 // The sweep study kind (study/sweep.hpp): the grid's order, the statistics of a point, jammed and
 // failed runs kept out of the means, the file's errors at their line, the outputs read back as
-// JSON and CSV; and one small sweep of the real engine whose answer is known (the cohesionless
-// hourglass drains as sqrt(G)).
+// JSON and CSV. The real engine's sweep is in study_engine_test.cpp.
 #include "sandglass/study/sweep.hpp"
 
 #include <gtest/gtest.h>
@@ -190,58 +189,6 @@ TEST(Sweep, FileErrorsNameTheLineAndKey) {
   fails("kind: sweep\ncase: c.yaml\ngrid: {a.b: [1]}\n", 1, "keys");
   fails("kind: sweep\ncase: c.yaml\ngrid: {a.b: [1]}\nkeys: [x]\njam: {key: d, above: 1}\n", 5,
         "jam.above");
-}
-
-// A real-engine sweep: the reduced hourglass (2 g of beads at k = 6, ~300 beads) without
-// adhesion at 1 G and 0.25 G, 2 seeds each, through `sandglass study`. Every force of the
-// cohesionless model but the elastic one scales with G, so the discharge is self-similar:
-// R = v(0.25) / (v(1) sqrt(0.25)) = 1 for the steady 20-80 % rate, checked within 3 standard
-// errors of R from the seeds' scatter. (Eq. 2's rate is not: its interval starts mid-flip, and
-// the flip weighs differently in a 4x longer discharge; docs/convergence.md.)
-TEST(SweepEngine, CohesionlessSteadyRateScalesAsSqrtG) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("sweep_engine_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::string hg = slurp(fs::path(SANDGLASS_SOURCE_DIR) / "examples/study/hourglass.yaml");
-  const size_t at = hg.find("mass: 6.72 g");
-  ASSERT_NE(at, std::string::npos);
-  hg.replace(at, 12, "mass: 2 g");
-  std::ofstream(dir / "hg.yaml") << hg;
-  std::ofstream(dir / "sweep.yaml")
-      << "kind: sweep\nname: sqrt(G)\ncase: hg.yaml\ngrid:\n  scenario.g_level: [1.0, 0.25]\n"
-         "  interactions[0].adhesion: [{model: none}]\nseeds: 2\n"
-         "keys: [mass_flow_rate_g_per_s, steady_mass_flow_rate_g_per_s, discharged_fraction, "
-         "coarse_grain]\n";
-  const std::string cmd = std::string("SANDGLASS_PYTHON=/nonexistent ") + SANDGLASS_CLI +
-                          " study " + (dir / "sweep.yaml").string() + " --out " +
-                          (dir / "out").string() + " --workers 2 --quiet > " +
-                          (dir / "stdout").string() + " 2> " + (dir / "stderr").string();
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "stderr");
-  const YAML::Node j = YAML::LoadFile((dir / "out" / "study.json").string());
-  ASSERT_EQ(j["points"].size(), 2u);
-  for (const YAML::Node& p : j["points"]) {
-    EXPECT_EQ(p["completed"].as<int>(), 2);
-    for (const char* k : {"mass_flow_rate_g_per_s", "steady_mass_flow_rate_g_per_s"}) {
-      ASSERT_FALSE(p[k].IsNull()) << k;
-      EXPECT_GT(p[k].as<double>(), 0.0) << k;
-      EXPECT_EQ(p[std::string(k) + "_n"].as<int>(), 2);
-    }
-    EXPECT_EQ(p["discharged_fraction"].as<double>(), 1.0);
-    EXPECT_EQ(p["coarse_grain"].as<double>(), 6.0);
-  }
-  // the seeds are distinct runs
-  ASSERT_EQ(j["runs"].size(), 4u);
-  EXPECT_NE(j["runs"][0]["run"].as<std::string>(), j["runs"][1]["run"].as<std::string>());
-  EXPECT_NE(j["runs"][0]["steady_mass_flow_rate_g_per_s"].as<double>(),
-            j["runs"][1]["steady_mass_flow_rate_g_per_s"].as<double>());
-  const std::string k = "steady_mass_flow_rate_g_per_s";
-  const double v1 = j["points"][0][k].as<double>(), s1 = j["points"][0][k + "_stderr"].as<double>();
-  const double v4 = j["points"][1][k].as<double>(), s4 = j["points"][1][k + "_stderr"].as<double>();
-  const double R = v4 / (v1 * 0.5);
-  const double sR = R * std::hypot(s1 / v1, s4 / v4);
-  EXPECT_GT(sR, 0.0);
-  EXPECT_LT(std::fabs(R - 1.0), 3.0 * sR) << "R = " << R << " +- " << sR;
-  fs::remove_all(dir);
 }
 
 }  // namespace
