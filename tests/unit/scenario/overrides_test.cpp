@@ -173,6 +173,32 @@ TEST(Expand, PlainCaseIsAFixedPointAndParsesTheSame) {
   EXPECT_EQ(a.state.particles.x[0].z, b.state.particles.x[0].z);
 }
 
+// Every one-case scenario type of the examples (hourglass, repose, min_bulk_density): its
+// expansion is a plain case that expands to itself and loads to the same model and particles.
+// (The multi-run direct shear expands to a stream of sub-cases: not checked here.)
+TEST(Expand, EveryScenarioTypeExpandsToAFixedPoint) {
+  const std::string src = SANDGLASS_SOURCE_DIR;
+  for (const char* f : {"examples/hourglass-scenario/hourglass-scenario.yaml",
+                        "examples/repose/repose.yaml",
+                        "examples/min_bulk_density/min_bulk_density.yaml",
+                        "examples/study/hourglass.yaml"}) {
+    const std::string path = src + "/" + f;
+    const std::string once = expand_case_file(path);
+    EXPECT_EQ(once.find("scenario:"), std::string::npos) << f;
+    const std::string base = std::filesystem::path(path).parent_path().string();
+    EXPECT_EQ(expand_case_text(once, path, base), once) << f;
+    const Case a = load_case_file(path);
+    const Case b = load_case_text(once, path, base);
+    EXPECT_EQ(a.model.dt, b.model.dt) << f;
+    EXPECT_EQ(a.model.walls.size(), b.model.walls.size()) << f;
+    ASSERT_EQ(a.state.particles.size(), b.state.particles.size()) << f;
+    for (size_t q = 0; q < a.state.particles.size(); ++q)
+      ASSERT_EQ(a.state.particles.x[q].z, b.state.particles.x[q].z) << f << " particle " << q;
+    EXPECT_EQ(a.phases.size(), b.phases.size()) << f;
+    EXPECT_EQ(a.text, once) << f;  // the run keeps what expand prints
+  }
+}
+
 TEST(Expand, OverridesRoundTrip) {
   std::vector<Override> o = {parse_override("interactions[0].adhesion.fraction=0.25"),
                              parse_override("gravity=[0, 0, -1.62]")};
