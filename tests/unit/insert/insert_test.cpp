@@ -260,8 +260,20 @@ walls:
   initialize(model, s, ws);
   double t_full = -1.0, worst_balance = 0.0;
   int64_t last_batches = 0;
+  size_t checked = 0;  // particles already in place before the last batch
+  int overlaps = 0, batches_checked = 0;
   while (s.time < model.t_end) {
-    if (insert::pour_due(model, c.pours, s) > 0) rebuild_neighbors(model, s, ws);
+    if (insert::pour_due(model, c.pours, s) > 0) {
+      // no particle of the new batch overlaps one already resting (or falling), nor another new
+      // one: the batch is placed against the state as it is now
+      const Particles& p = s.particles;
+      for (size_t q = checked; q < p.size(); ++q)
+        for (size_t o = 0; o < q; ++o)
+          if (norm(p.x[q] - p.x[o]) < p.radius[q] + p.radius[o]) ++overlaps;
+      if (checked > 0) ++batches_checked;
+      checked = p.size();
+      rebuild_neighbors(model, s, ws);
+    }
     worst_balance = std::max(worst_balance, std::fabs(energy_balance(model, s)));
     const InsertProgress& g = s.inserts[0];
     if (g.batches != last_batches) {
@@ -277,6 +289,8 @@ walls:
   }
   const double n_batches = std::ceil(1e-3 / (rate * interval) - 1e-9);
   EXPECT_NEAR(t_full, start + (n_batches - 1.0) * interval, model.dt);
+  EXPECT_EQ(overlaps, 0);
+  EXPECT_GE(batches_checked, 2);  // batches placed among particles poured before them
   EXPECT_EQ(s.particles.size(), c.pours.radii[0].size());
   EXPECT_EQ(s.inserts[0].short_batches, 0);
   for (size_t i = 0; i < s.particles.size(); ++i)
