@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "sandglass/scenario/hourglass.hpp"
+#include "sandglass/scenario/repose.hpp"
 
 namespace sg::scenario {
 namespace {
@@ -175,6 +176,48 @@ TEST(HourglassFlow, AcceleratingDischargeIsNotSteady) {
   // the chord slope between 20 % and 80 %: (0.6 M) / (sqrt(0.8 M / a) - sqrt(0.2 M / a))
   EXPECT_NEAR(r.steady_rate_g_per_s, 0.6 * M / (std::sqrt(0.8 * M / a) - std::sqrt(0.2 * M / a)),
               0.5);
+}
+
+// The production repose analysis (analyse_repose) on a cone of known angle: beads whose tops lie
+// on z = H - rho tan(theta), one at each 1 mm bin centre along the x and y axes and two buried
+// below each, with flanks of 30 degrees on x (apex at the origin) and 30 degrees on y. Both views
+// give both flanks at 30 degrees to 1e-9, the mean too; the heap height is the highest bin's
+// surface, H - 0.5 mm tan 30 (the bins' centres are 0.5 mm either side of the apex).
+TEST(ReposeAnalysis, AConeOfKnownAngleGivesItsAngle) {
+  const double H = 10e-3, th = 30.0 * std::numbers::pi / 180.0, r = 0.3e-3;
+  State st;
+  auto bead = [&](double x, double y, double top) {
+    st.particles.add(0, r, 2500.0, {x, y, top - r}, {}, {});
+  };
+  for (int b = 0; b < 40; ++b) {
+    const double c = -19.5e-3 + b * 1e-3;
+    const double top = H - std::fabs(c) * std::tan(th);
+    if (top <= 0.0) continue;
+    for (int k = 0; k < 3; ++k) {  // the surface bead, two buried below it
+      bead(c, 0.0, top - k * 2.0 * r);
+      bead(0.0, c, top - k * 2.0 * r);
+    }
+  }
+  const caseio::Reader rd("cone.yaml");
+  const YAML::Node a = YAML::Load(
+      "{type: repose, extent: 20 mm, bin_width: 1 mm, apex_margin: 1.6 mm, toe_fraction: 0.15}");
+  const ScenarioResults res = analyse_repose(rd, a, st, 1e-3, "");
+  for (const char* k : {"angle_of_repose_left_deg", "angle_of_repose_right_deg",
+                        "angle_of_repose_front_deg", "angle_of_repose_back_deg",
+                        "angle_of_repose_deg"})
+    EXPECT_NEAR(res.get(k), 30.0, 1e-9) << k;
+  EXPECT_NEAR(res.get("heap_height_mm"), (H - 0.5e-3 * std::tan(th)) * 1e3, 1e-9);
+  EXPECT_TRUE(res.warnings.empty());
+  // a steeper cone reads steeper: the analysis follows the heap, not a constant
+  State st2;
+  for (int b = 0; b < 40; ++b) {
+    const double c = -19.5e-3 + b * 1e-3;
+    const double top = H - std::fabs(c) * std::tan(40.0 * std::numbers::pi / 180.0);
+    if (top <= 0.0) continue;
+    st2.particles.add(0, r, 2500.0, {c, 0.0, top - r}, {}, {});
+    st2.particles.add(0, r, 2500.0, {0.0, c, top - r}, {}, {});
+  }
+  EXPECT_NEAR(analyse_repose(rd, a, st2, 1e-3, "").get("angle_of_repose_deg"), 40.0, 1e-9);
 }
 
 }  // namespace
