@@ -632,10 +632,14 @@ void analyze(const YAML::Node& a, const Case& c, const std::string& dir, RunSumm
     const YAML::Node a = YAML::Load(c.text)["interactions"][0]["adhesion"];
     const bool has = caseio::is_map(a) && caseio::is_scalar(a["model"]) &&
                      a["model"].Scalar() != "none";
-    s.result_texts.emplace_back(
-        "adhesion_coarse_grain_rule",
+    const std::string rule =
         !has ? "none" : caseio::is_scalar(a["coarse_grain_rule"]) ? a["coarse_grain_rule"].Scalar()
-                                                                  : "bond");
+                                                                  : "bond";
+    s.result_texts.emplace_back("adhesion_coarse_grain_rule", rule);
+    // the factor on the stated (real-bead) fraction of a constant law: 1 (bond), 1 / k (stress)
+    if (has && a["model"].Scalar() == "constant")
+      s.results.emplace_back("adhesion_coarse_grain_factor",
+                             rule == "stress" ? 1.0 / p.coarse_grain : 1.0);
   }
   s.results.emplace_back("seed", p.seed);
   s.results.emplace_back("total_mass_g", in.total_mass_g);

@@ -114,7 +114,9 @@ std::string points_json(const std::vector<TargetPoint>& p) {
 std::string study_json(const StudyResults& r) {
   const StudyDef& d = r.def;
   const LineFit& f = r.force_fit;
-  const double cg3 = std::pow(cg_of(r), 3.0);
+  // the simulated pair's force over the real pair's: k^3 times the rule's factor
+  const double cg3 =
+      std::pow(cg_of(r), 3.0) * (r.levels.empty() ? 1.0 : r.levels.front().adhesion_factor);
   std::string o = "{\n";
   o += fmt::format("  \"name\": {},\n  \"version\": {},\n", q(d.name), q(r.version));
   o += fmt::format(
@@ -228,7 +230,8 @@ std::string row(std::initializer_list<std::string> cells, bool head = false) {
 std::string html(const StudyResults& r, const std::string& out, const ReportFiles& rf) {
   const StudyDef& d = r.def;
   const LineFit& f = r.force_fit;
-  const double cg3 = std::pow(cg_of(r), 3.0);
+  const double cg3 =
+      std::pow(cg_of(r), 3.0) * (r.levels.empty() ? 1.0 : r.levels.front().adhesion_factor);
   std::string o = html_head(d.name);
   o += "<h1>" + h(d.name) + "</h1>\n";
   o += fmt::format(

@@ -146,6 +146,7 @@ class Study {
       std::vector<double> rate, aor;
       for (int s = 0; s < d_.sweep_seeds; ++s, ++i) {
         if (auto cg = res[i].get("coarse_grain")) L.coarse_grain = *cg;
+        if (auto af = res[i].get("adhesion_coarse_grain_factor")) L.adhesion_factor = *af;
         if (jammed(res[i])) {  // counted, never averaged as a slow run
           ++L.sweep_jammed;
           continue;
@@ -352,8 +353,8 @@ class Study {
       }
       L.f_adh = f.x;
       L.f_unc = f.x_unc;
-      L.F = f.x * L.G * kG0 * L.m_min;
-      L.F_unc = f.x_unc * L.G * kG0 * L.m_min;
+      L.F = f.x * L.adhesion_factor * L.G * kG0 * L.m_min;
+      L.F_unc = f.x_unc * L.adhesion_factor * L.G * kG0 * L.m_min;
       L.F_real = f.x * L.G * kG0 * sphere_mass(d_.density, d_.diameter);
       G.push_back(L.G);
       F.push_back(L.F);

@@ -44,12 +44,15 @@ struct LevelResult {
   int sweep_jammed = 0;                          // seeds whose run jammed (not in the mean)
   double sweep_aor = 0.0, sweep_aor_sd = 0.0;
   double coarse_grain = 1.0;
+  // the factor the case's coarse-graining rule puts on the stated (real-bead) fraction of a
+  // constant adhesion law (adhesion_coarse_grain_factor of the summary): 1 bond, 1 / k stress
+  double adhesion_factor = 1.0;
   std::vector<StageLevel> stages;
   bool calibrated = false;  // the force stage found a value (converged or max_runs)
   double f_adh = 0.0, f_unc = 0.0;
   double m_min = 0.0;           // kg, smallest bead at the simulated size
-  double F = 0.0, F_unc = 0.0;  // N, at the simulated size
-  double F_real = 0.0;          // N, for the real bead with the same f_adh (same Bond number)
+  double F = 0.0, F_unc = 0.0;  // N, at the simulated size: f_adh x adhesion_factor G g0 m_min
+  double F_real = 0.0;          // N, for the real bead: f_adh G g0 m(diameter), the stated f
   double eq5_F = 0.0;           // N
   double val_rate = 0.0, val_aor = 0.0;  // fitted-law validation (NaN if not run/failed)
   // the validation within the force stage's tolerance of the target plus two standard errors

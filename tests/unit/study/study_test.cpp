@@ -67,6 +67,7 @@ class SyntheticExecutor : public Executor {
       r.values["angle_of_repose_left_deg"] = 24.0 + 2.0 * G;
       if (!centrifuge) r.values["angle_of_repose_right_deg"] = 24.0 + 2.0 * G;  // one flank
       r.values["coarse_grain"] = s_.coarse_grain;
+      if (adhesion_factor > 0.0) r.values["adhesion_coarse_grain_factor"] = adhesion_factor;
       // a clog: above jam_factor times the level's f*, the upper part never empties
       r.values["discharged_fraction"] =
           jam_factor > 0.0 && !std::isfinite(la) && f > jam_factor * s_.f_star(G) ? 0.3 : 1.0;
@@ -79,6 +80,7 @@ class SyntheticExecutor : public Executor {
   int runs_made() const override { return runs_; }
   double fail_at = 0.0;
   double jam_factor = 0.0;  // > 0: runs jam above jam_factor f*(G)
+  double adhesion_factor = 0.0;  // > 0: the summaries state this coarse-graining factor
   std::vector<Override> seen;                     // every set of every request
   std::vector<std::vector<RunRequest>> batches;  // every batch, in order
 
@@ -367,6 +369,31 @@ TEST(Study, RatioTargetsAnchorAt1GAndCarryItsRateToEveryLevel) {
     EXPECT_EQ(e.line(), 2) << e.what();
     EXPECT_EQ(e.key(), "targets.mode");
   }
+}
+
+// A case whose adhesion is stated for the real beads and scaled by the stress rule (the summary's
+// adhesion_coarse_grain_factor 1 / k): the simulated pair's force is f / k G g0 m_min, the real
+// pair's f G g0 m(222 um), and a_real_bead = a / (k^3 / k).
+TEST(Study, TheCoarseGrainingRulesFactorEntersTheForces) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  ex.adhesion_factor = 1.0 / 6.0;
+  const StudyResults r = run_study(tight_study(), ex);
+  const double m_real = sphere_mass(3827.0, 222e-6);
+  for (const LevelResult& L : r.levels) {
+    ASSERT_TRUE(L.calibrated) << L.G;
+    EXPECT_DOUBLE_EQ(L.adhesion_factor, 1.0 / 6.0);
+    const double m_cg = sphere_mass(3827.0, 222e-6 * L.coarse_grain);
+    EXPECT_NEAR(L.F, L.f_adh / 6.0 * L.G * kG0 * m_cg, 1e-12 * L.F);
+    EXPECT_NEAR(L.F_real, L.f_adh * L.G * kG0 * m_real, 1e-12 * L.F_real);
+  }
+  const std::string out = testing::TempDir() + "/study_factor";
+  std::filesystem::remove_all(out);
+  write_report(r, out, false);
+  const YAML::Node j = YAML::LoadFile(out + "/study.json");
+  const double k3 = std::pow(r.levels.front().coarse_grain, 3.0);
+  EXPECT_NEAR(j["a_real_bead"].as<double>(), r.force_fit.a / (k3 / 6.0),
+              1e-9 * std::fabs(r.force_fit.a / (k3 / 6.0)));
 }
 
 // study.json read as JSON (YAML parses it): the fitted numbers' standard errors, per level the
