@@ -10,13 +10,14 @@
 // the local artificial gravity at the contact); the bracket only when a reference mass m_ref is
 // given (then every pair gets the force the constant model gives it when f_adh G g0 m_ref =
 // a G + b; without it every pair gets a G + b).
+#include "sandglass/core/constants.hpp"
 #include "sandglass/core/hd.hpp"
 
 namespace sg::contact {
 
 enum class AdhesionModel : int { none = 0, constant = 1, linear_gravity = 2 };
 
-inline constexpr double kAdhesionG0 = 9.80665;  // m/s^2, the G unit of linear_gravity
+inline constexpr double kAdhesionG0 = kG0;  // m/s^2, the G unit of linear_gravity
 
 // delta: overlap (m), negative for a gap. Returns the magnitude of the attraction (N).
 SG_FORCE_INLINE SG_HD inline double adhesion_constant(double f_adh, double g, double m_min,

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <string_view>
 
+#include "sandglass/core/constants.hpp"
+
 namespace sg {
 namespace {
 
@@ -42,7 +44,7 @@ constexpr Unit kUnits[] = {
     {"cm/s", 1e-2, Dim::velocity},
     {"m/s^2", 1.0, Dim::acceleration},
     {"m/s2", 1.0, Dim::acceleration},
-    {"G", 9.80665, Dim::acceleration},
+    {"G", kG0, Dim::acceleration},
     {"rad/s", 1.0, Dim::angular_velocity},
     {"rpm", 2.0 * std::numbers::pi / 60.0, Dim::angular_velocity},
     {"N", 1.0, Dim::force},

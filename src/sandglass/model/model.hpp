@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/contact/contact_law.hpp"
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/geometry/triangle_mesh.hpp"
@@ -50,7 +51,7 @@ struct InteractionDef {
 // pair's: the bond rule multiplies it by k^3, the stress rule by k^2.
 double adhesion_coarse_grain_factor(const InteractionDef& d);
 
-constexpr double kEarthGravity = 9.80665;  // m/s^2
+constexpr double kEarthGravity = kG0;  // m/s^2 (core/constants.hpp)
 
 struct Model {
   std::vector<Material> materials;

@@ -26,13 +26,14 @@
 // r_perp = R (g0 = 9.80665 m/s^2).
 #include <cmath>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/core/hd.hpp"
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/motion/pose.hpp"
 
 namespace sg::motion {
 
-constexpr double kStandardGravity = 9.80665;  // m/s^2, as sg::kEarthGravity (model/model.hpp)
+constexpr double kStandardGravity = kG0;  // m/s^2 (core/constants.hpp)
 
 struct RotatingFrame {
   Vec3 axis{0.0, 0.0, 1.0};   // unit

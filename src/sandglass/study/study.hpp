@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/study/executor.hpp"
 #include "sandglass/study/fit.hpp"
 #include "sandglass/study/root_finder.hpp"
@@ -19,7 +20,7 @@
 
 namespace sg::study {
 
-constexpr double kG0 = 9.80665;  // m/s^2
+using sg::kG0;  // m/s^2 (core/constants.hpp)
 
 struct RunRecord {    // one run as the study used it
   std::string phase;  // sweep | calibration | confirm | validation | centrifuge
