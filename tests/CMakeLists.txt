@@ -79,6 +79,8 @@ sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
 sandglass_test(physics_periodic_tests physics physics/periodic_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
+# thread-count determinism of the hourglass (mesh flip, pours) and of a servo, sink and centrifuge
+sandglass_test(thread_determinism_tests heavy unit/run/thread_determinism_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
 sandglass_test(scenario_tests unit unit/scenario/overrides_test.cpp unit/scenario/fit_test.cpp
   unit/scenario/scenario_test.cpp)
