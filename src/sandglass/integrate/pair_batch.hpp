@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "sandglass/contact/contact_law.hpp"
+#include "sandglass/core/simd.hpp"
 #include "sandglass/model/model.hpp"
 #include "sandglass/model/periodic.hpp"
 #include "sandglass/state/state.hpp"
@@ -28,25 +29,17 @@ inline constexpr int kLanes = 8;
 #define SG_VECTORISE_LOOP
 #endif
 
-// The same code compiled for wider vectors, chosen at run time from what the CPU has (x86-64
-// with GCC or Clang, when the build itself does not target AVX2 already). No multiply-add is
-// contracted (-ffp-contract=off), so the rounding of every operation stays that of the baseline
-// build and the results do not depend on the CPU.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__AVX2__)
-#define SG_BATCH_DISPATCH 1
+// The same code compiled for wider vectors, chosen at run time (core/simd.hpp: Model::simd, the
+// widest level the CPU has unless SANDGLASS_SIMD says otherwise; x86-64 with GCC or Clang, when
+// the build itself does not target AVX2 already). No multiply-add is contracted
+// (-ffp-contract=off), so the rounding of every operation stays that of the baseline build and
+// the results do not depend on the level.
+#if defined(SG_BATCH_DISPATCH)
 #if defined(__clang__)
 #define SG_TARGET_AVX512 [[gnu::target("avx512f,avx512vl")]]
 #else
 #define SG_TARGET_AVX512 [[gnu::target("avx512f,avx512vl,prefer-vector-width=512")]]
 #endif
-enum class VectorLevel { baseline, avx2, avx512 };
-inline VectorLevel vector_level() {
-  static const VectorLevel level =
-      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") ? VectorLevel::avx512
-      : __builtin_cpu_supports("avx2")                                         ? VectorLevel::avx2
-                                                                               : VectorLevel::baseline;
-  return level;
-}
 #endif
 
 // SG_WIDE_LANES: the AVX-512 gather and store of a batch's lanes (integrate/pair_gather_avx512.hpp)
@@ -396,35 +389,43 @@ template <class Kernel, class... Args>
 }
 #endif
 
+// Runs the kernel at model.simd (an available level: run/simulation.cpp checks
+// SANDGLASS_SIMD) and returns the level it ran at.
 template <class Kernel, class... Args>
-void run_kernel(Args&&... a) {
+VectorLevel run_kernel(const Model& model, Args&&... a) {
 #ifdef SG_BATCH_DISPATCH
-  switch (vector_level()) {
+  switch (model.simd) {
     case VectorLevel::avx512:
-      return run_avx512<Kernel>(a...);
+      run_avx512<Kernel>(model, a...);
+      return VectorLevel::avx512;
     case VectorLevel::avx2:
-      return run_avx2<Kernel>(a...);
+      run_avx2<Kernel>(model, a...);
+      return VectorLevel::avx2;
     case VectorLevel::baseline:
       break;
   }
+  Kernel::template run<false>(model, a...);
+  return VectorLevel::baseline;
+#else
+  Kernel::template run<kNativeWide>(model, a...);
+  return widest_vector_level(available_vector_levels());  // the build's one level
 #endif
-  Kernel::template run<kNativeWide>(a...);
 }
 
 template <bool kPeriodic, contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
-void pair_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
-                bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
-                WorstOverlap& worst, BlockSums& sums) {
-  run_kernel<PairKernel<kPeriodic, kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp,
-                                                         e, worst, sums);
+VectorLevel pair_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
+                       bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
+                       WorstOverlap& worst, BlockSums& sums) {
+  return run_kernel<PairKernel<kPeriodic, kRolling, kAdhesion>>(model, state, ws, ks, n,
+                                                                springs_move, pp, e, worst, sums);
 }
 
 template <contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
-void plane_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
-                 bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
-                 WorstOverlap& worst, BlockSums& sums) {
-  run_kernel<PlaneKernel<kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp, e, worst,
-                                               sums);
+VectorLevel plane_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
+                        bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
+                        WorstOverlap& worst, BlockSums& sums) {
+  return run_kernel<PlaneKernel<kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp,
+                                                      e, worst, sums);
 }
 
 }  // namespace sg

@@ -31,6 +31,7 @@ struct RunSummary {
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;
   int threads = 1;
+  std::string simd;  // vector level of the batch kernels (core/simd.hpp); empty: not a run's
   int64_t n_rebuilds = 0;
   size_t n_records = 0;
   double kinetic_energy = 0.0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sandglass/contact/contact_law.hpp"
+#include "sandglass/core/simd.hpp"
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/geometry/triangle_mesh.hpp"
 #include "sandglass/model/periodic.hpp"
@@ -79,6 +80,9 @@ struct Model {
   bool track_energy = true;  // keep State::energy (energy.csv); costs one pass over the contacts
   bool has_frame = false;
   motion::RotatingFrame frame;
+  // the vector level of the batch kernels (core/simd.hpp): the widest this CPU has, or what
+  // SANDGLASS_SIMD asks for (run/simulation.cpp); every level gives the same bits
+  VectorLevel simd = widest_vector_level(available_vector_levels());
 
   int n_materials() const { return static_cast<int>(materials.size()); }
   const contact::PairParams& pair(int a, int b) const { return pairs[a * n_materials() + b]; }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -56,6 +57,7 @@ void fill_summary(RunSummary& s, const Model& model, const State& state, double 
   s.n_removed = state.n_removed;
   s.steps = state.step;
   s.time_step = model.dt;
+  s.simd = vector_level_name(model.simd);
   s.impact_speed = model.impact_speed;
   s.steps_per_contact = model.contact_time > 0.0 ? model.contact_time / model.dt : 0.0;
   s.simulated_time = state.time;
@@ -128,6 +130,8 @@ Simulation::Simulation(std::unique_ptr<Case> owned, Case& c, const RunOptions& o
                        const OutputPosition* resume)
     : owned_(std::move(owned)), c_(&c), options_(options) {
   const auto t0 = clock_type::now();
+  // the batch kernels' vector level: refused before anything is written
+  c.model.simd = choose_vector_level(std::getenv("SANDGLASS_SIMD"), available_vector_levels());
   const std::string dir = output_directory(c, options);
   if (!resume) {
     check_start_overlaps(c);  // bad input: refused before anything is written

@@ -16,7 +16,7 @@ namespace {
 #ifdef SG_WIDE_LANES
 bool has_wide_lanes() {
 #ifdef SG_BATCH_DISPATCH
-  return vector_level() == VectorLevel::avx512;
+  return has_vector_level(available_vector_levels(), VectorLevel::avx512);
 #else
   return true;
 #endif
