@@ -27,6 +27,7 @@ sandglass_test(unit_tests unit
   unit/integrate/determinism_test.cpp
   unit/integrate/pair_batch_test.cpp
   unit/integrate/pair_gather_test.cpp
+  unit/integrate/vector_levels_test.cpp
   unit/io/export_walls_test.cpp
   unit/io/lammps_data_test.cpp
   unit/io/steps_per_contact_test.cpp
