@@ -839,7 +839,9 @@ Energies energies_of(const Model& model, const State& state, Of&& of) {
     if (!of(static_cast<size_t>(i)) && !(j >= 0 && of(static_cast<size_t>(j)))) continue;
     const int mj = j >= 0 ? p.material[j] : model.walls[-(j + 1)].material;
     const contact::PairParams& pp = model.pair(p.material[i], mj);
-    if (cs.delta[k] <= 0.0 && pp.adhesion == contact::AdhesionModel::none) continue;
+    // an inactive contact (no overlap, no adhesion force) stores nothing; its delta may be stale
+    // (a candidate out of reach is not evaluated, and a new one starts at 0)
+    if (!cs.is_active[k]) continue;
     // adhesion potential of one contact with overlap delta and normal n (the law's force is
     // constant over delta >= -delta_adh, so its potential is linear there)
     const auto adhesion = [&](double delta, Vec3 n) {
