@@ -777,10 +777,24 @@ void step(const Model& model, State& state, Workspace& ws) {
       const Vec3 x = p.x[q];
       keep[q] = !(x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z);
     }
-    // the energy they and their contacts hold leaves with them: booked as external work
-    if (model.track_energy)
-      state.energy.external_work -=
-          energies_of(model, state, [&](size_t q) { return keep[q] == 0; }).total();
+    // the energy they and their contacts hold leaves with them: booked as external work, as the
+    // ledger last counted it, at the start of the step: v(n) = v(n+1/2) - dt/2 f(n)/m (f is still
+    // that force) and x(n) = x(n+1) - dt v(n+1/2) (a wrap is booked above); the contacts'
+    // overlaps are still those of the last force pass. The energy at v(n+1/2) and x(n+1) would
+    // differ by about -dt/2 f(n).v(n) a particle, a first-order error in the balance
+    // (tests/physics/energy_ledger_test.cpp: a free fall through the sink closes to rounding).
+    if (model.track_energy) {
+      double leaving = energies_of(model, state, [&](size_t q) { return keep[q] == 0; }).total();
+      for (int q = 0; q < n; ++q) {
+        if (keep[q]) continue;
+        const Vec3 v0 = p.v[q] - (h / p.mass[q]) * p.f[q];
+        const Vec3 w0 = p.w[q] - (h / p.inertia[q]) * p.torque[q];
+        leaving -= 0.5 * p.mass[q] * (norm2(p.v[q]) - norm2(v0)) +
+                   0.5 * p.inertia[q] * (norm2(p.w[q]) - norm2(w0)) -
+                   p.mass[q] * dot(model.gravity, dt * p.v[q]);
+      }
+      state.energy.external_work -= leaving;
+    }
     remove_keeping_list(state, ws, keep);
     // the predicted velocities follow the compacted arrays (f is still the last step's force)
     const size_t m = p.size();
