@@ -40,6 +40,7 @@ sandglass_test(physics_normal_tests physics
   physics/oblique_impact_test.cpp
   physics/pair_contact_test.cpp
 )
+sandglass_test(physics_energy_tests physics physics/energy_ledger_test.cpp)
 sandglass_test(physics_friction_tests physics
   physics/coulomb_incline_test.cpp
   physics/rolling_resistance_test.cpp
