@@ -23,9 +23,11 @@ sandglass_test(unit_tests unit
   unit/neighbor/mesh_grid_test.cpp
   unit/neighbor/particle_order_test.cpp
   unit/core/aligned_test.cpp
+  unit/core/simd_test.cpp
   unit/integrate/determinism_test.cpp
   unit/integrate/pair_batch_test.cpp
   unit/integrate/pair_gather_test.cpp
+  unit/integrate/vector_levels_test.cpp
   unit/io/export_walls_test.cpp
   unit/io/lammps_data_test.cpp
   unit/io/steps_per_contact_test.cpp
@@ -38,6 +40,7 @@ sandglass_test(physics_normal_tests physics
   physics/oblique_impact_test.cpp
   physics/pair_contact_test.cpp
 )
+sandglass_test(physics_energy_tests physics physics/energy_ledger_test.cpp)
 sandglass_test(physics_friction_tests physics
   physics/coulomb_incline_test.cpp
   physics/rolling_resistance_test.cpp
