@@ -168,8 +168,13 @@ def main():
           "` from the runs of `examples/study/convergence.yaml`" +
           (" and `examples/study/flip.yaml`" if a.flip else "") +
           f" as far as they have run: {len(runs)} runs, {total_wall / 3600:.2f} core-hours. "
-          "Rerun it on the same output to update this page; the study resumes where it stopped "
-          "(`sandglass study examples/study/convergence.yaml --out out/convergence`).", "",
+          "The finished runs' summaries are kept in git (`docs/data/convergence`, "
+          "`docs/data/flip`, by `scripts/keep-runs.sh`); to go on, seed a study with them and "
+          "rerun it, then keep and rewrite: `mkdir -p out/convergence && cp -r "
+          "docs/data/convergence/runs out/convergence/ && build/release/sandglass study "
+          "examples/study/convergence.yaml --out out/convergence && scripts/keep-runs.sh "
+          "out/convergence docs/data/convergence && scripts/convergence.py docs/data/convergence "
+          "docs/data/flip` (likewise for flip.yaml).", "",
           "The vessel is fixed (the default study's: 8 mm throat, 6.5 mm slab, 6.72 g of Table 1 "
           "beads); the beads are k times their size (k³ fewer). The adhesion, where there is "
           "one, is held fixed in G (`gravity: earth`) at one of two real-bead magnitudes: f = 34, "
