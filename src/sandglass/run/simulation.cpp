@@ -487,20 +487,22 @@ RunSummary Simulation::finish() {
   return summary_;
 }
 
-void Simulation::set_velocities(const std::vector<Vec3>& v) {
+// Replace one of the particles' velocity fields; the change of kinetic energy is external work.
+void Simulation::set_kinetic_field(std::vector<Vec3> Particles::*field, const std::vector<Vec3>& v,
+                                   const char* what) {
   State& state = c_->state;
-  check_size(v, state.particles.size(), "set_velocities");
+  check_size(v, state.particles.size(), what);
   const double before = energies(c_->model, state).kinetic;
-  state.particles.v = v;
+  state.particles.*field = v;
   state.energy.external_work += energies(c_->model, state).kinetic - before;
 }
 
+void Simulation::set_velocities(const std::vector<Vec3>& v) {
+  set_kinetic_field(&Particles::v, v, "set_velocities");
+}
+
 void Simulation::set_angular_velocities(const std::vector<Vec3>& w) {
-  State& state = c_->state;
-  check_size(w, state.particles.size(), "set_angular_velocities");
-  const double before = energies(c_->model, state).kinetic;
-  state.particles.w = w;
-  state.energy.external_work += energies(c_->model, state).kinetic - before;
+  set_kinetic_field(&Particles::w, w, "set_angular_velocities");
 }
 
 void Simulation::set_positions(const std::vector<Vec3>& x) {

@@ -72,6 +72,8 @@ class Simulation {
   Simulation(std::unique_ptr<Case> owned, Case& c, const RunOptions& options,
              const OutputPosition* resume);
   void set_threads() const;
+  void set_kinetic_field(std::vector<Vec3> Particles::*field, const std::vector<Vec3>& v,
+                         const char* what);
   void step_once();
   void start_phases();
   void record_probes(bool all);

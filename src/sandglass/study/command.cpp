@@ -210,10 +210,31 @@ int dry_run(const StudyDef& d, const std::string& engine, const std::string& cas
   return 0;
 }
 
+// A kind's body with its errors turned into the command's messages and exit codes: bad input
+// (restated in the study file's terms by restate) 2, a stop by a signal 128 + signal, else 1.
+template <class Body, class Restate>
+int guarded(const StudyCommand& cmd, Body body, Restate restate) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    const InputError said = restate(e);
+    std::fprintf(stderr, "error: %s\n", said.what());
+    if (cmd.error) *cmd.error = said.what();
+    return 2;
+  } catch (const StudyInterrupted& e) {
+    std::fprintf(stderr, "sandglass study: %s\n", e.what());
+    return cmd.stop && *cmd.stop ? 128 + static_cast<int>(*cmd.stop) : 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    if (cmd.error) *cmd.error = e.what();
+    return 1;
+  }
+}
+
 // The gravity study (kind: gravity, the default): the reference's Section 4.
 int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
-  StudyDef d;  // outside the try: an engine's error about an override is restated in its terms
-  try {
+  StudyDef d;  // outside the body: an engine's error about an override is restated in its terms
+  return guarded(cmd, [&]() -> int {
     d = cmd.study_file.empty()
             ? load_study_text(default_study_text(), "<built-in default study>", ".")
             : load_study_file(cmd.study_file);
@@ -285,25 +306,13 @@ int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
       std::printf("%s", summary_text(r, out).c_str());
     }
     return 0;
-  } catch (const InputError& e) {
-    const InputError said = in_study_terms(d, e);
-    std::fprintf(stderr, "error: %s\n", said.what());
-    if (cmd.error) *cmd.error = said.what();
-    return 2;
-  } catch (const StudyInterrupted& e) {
-    std::fprintf(stderr, "sandglass study: %s\n", e.what());
-    return cmd.stop && *cmd.stop ? 128 + static_cast<int>(*cmd.stop) : 130;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    if (cmd.error) *cmd.error = e.what();
-    return 1;
-  }
+  }, [&](const InputError& e) { return in_study_terms(d, e); });
 }
 
 // A sweep (kind: sweep): a grid of --set values times seeds (sweep.hpp).
 int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int ranks) {
-  SweepDef d;  // outside the try: an engine's error about an override is restated in its terms
-  try {
+  SweepDef d;  // outside the body: an engine's error about an override is restated in its terms
+  return guarded(cmd, [&]() -> int {
     const std::string base_dir = fs::path(cmd.study_file).parent_path().empty()
                                      ? "."
                                      : fs::path(cmd.study_file).parent_path().string();
@@ -390,19 +399,7 @@ int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int
     const SweepResults r = run_sweep(d, *ex);
     if (rank == 0) std::printf("%s", write_sweep_outputs(r, out, true).c_str());
     return 0;
-  } catch (const InputError& e) {
-    const InputError said = in_sweep_terms(d, e);
-    std::fprintf(stderr, "error: %s\n", said.what());
-    if (cmd.error) *cmd.error = said.what();
-    return 2;
-  } catch (const StudyInterrupted& e) {
-    std::fprintf(stderr, "sandglass study: %s\n", e.what());
-    return cmd.stop && *cmd.stop ? 128 + static_cast<int>(*cmd.stop) : 130;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    if (cmd.error) *cmd.error = e.what();
-    return 1;
-  }
+  }, [&](const InputError& e) { return in_sweep_terms(d, e); });
 }
 
 // The study kinds: `kind:` in a study file picks one (gravity when absent). A new kind is a
