@@ -77,7 +77,16 @@ def main():
     # mass flow rate against G (Fig. 6)
     fig, ax = plt.subplots(figsize=(6, 4))
     t = st["targets"]
-    if t.get("points"):
+    if t.get("mode") == "ratio":
+        # ratio targets: the 1 G level's (anchor's) rate times the target's v(G) / v(1 G)
+        tg = finite(G, col(rows, "target_g_per_s"))
+        ax.plot(tg[0], tg[1], "k*", ms=9, label="targets: the 1 G rate x v(G)/v(1 G) of the paper")
+        anchor = [v for g, v in zip(tg[0], tg[1]) if abs(g - 1.0) < 1e-9]
+        if anchor and not t.get("points"):
+            b = t["beta"]
+            ax.plot(gg, [anchor[0] * g ** (b + 0.5) for g in gg], "k-", lw=1,
+                    label=f"{anchor[0]:.4g} G^{b + 0.5:.4g} g/s (paper's shape)")
+    elif t.get("points"):
         ax.errorbar([p[0] for p in t["points"]], [p[1] * t["scale"] for p in t["points"]],
                     yerr=[p[2] * t["scale"] for p in t["points"]], fmt="k*", capsize=3, label="target (measured)")
     else:
