@@ -416,7 +416,7 @@ void write_summary(const std::string& dir, const RunSummary& s) {
       s.impact_speed > 0.0 ? fmt::format("{:.6g}", s.impact_speed) : std::string("null"),
       s.steps_per_contact > 0.0 ? fmt::format("{:.6g}", s.steps_per_contact) : std::string("null"),
       s.simulated_time, s.wall_seconds, s.particle_steps_per_second, s.threads,
-      s.simd.empty() ? std::string("null") : "\"" + esc(s.simd) + "\"", s.n_rebuilds,
+      s.simd.empty() ? std::string("null") : fmt::format("\"{}\"", esc(s.simd)), s.n_rebuilds,
       s.n_records, s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed, [&] {
         std::string w;
         for (const std::string& x : s.warnings) w += (w.empty() ? "\"" : ", \"") + esc(x) + "\"";
