@@ -86,12 +86,6 @@ if(SANDGLASS_BUILD_FUZZ)
 endif()
 add_subdirectory(src/sandglass)
 add_subdirectory(apps/sandglass)
-if(SANDGLASS_PYTHON_FOUND)
-  # the library goes into a shared module: position-independent code, and no interposition of
-  # its own functions, so calls inside it are inlined as in the executable
-  set_target_properties(sandglass PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_compile_options(sandglass PRIVATE -fno-semantic-interposition)
-endif()
 
 if(SANDGLASS_BUILD_TESTS)
   enable_testing()

@@ -3,7 +3,7 @@
 # PYTHONPATH=build/release/python imports it from the build tree; `cmake --install` puts the
 # package into the interpreter's platform site directory under the install prefix.
 pybind11_add_module(_sandglass MODULE bindings.cpp)
-target_link_libraries(_sandglass PRIVATE sandglass::sandglass sandglass_warnings)
+target_link_libraries(_sandglass PRIVATE sandglass_pic sandglass_warnings)
 target_include_directories(_sandglass PRIVATE ${PROJECT_BINARY_DIR}/src/sandglass/generated)
 add_dependencies(_sandglass sandglass_version)
 set(SANDGLASS_PY_DIR ${CMAKE_CURRENT_BINARY_DIR}/sandglass)

@@ -81,20 +81,33 @@ add_library(sandglass
   study/sweep.cpp
   study/command.cpp
 )
-add_dependencies(sandglass sandglass_version)
 add_library(sandglass::sandglass ALIAS sandglass)
 # the plotting scripts the scenarios call after a run (python3, failing soft without matplotlib)
 set_source_files_properties(scenario/scenario.cpp scenario/direct_shear.cpp scenario/repose.cpp
                             scenario/min_bulk_density.cpp PROPERTIES COMPILE_DEFINITIONS
                             SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_compile_features(sandglass PUBLIC cxx_std_20)
-target_include_directories(sandglass PUBLIC ${PROJECT_SOURCE_DIR}/src
-                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(sandglass PUBLIC yaml-cpp fmt::fmt PRIVATE sandglass_warnings)
-if(SANDGLASS_OPENMP)
-  target_link_libraries(sandglass PUBLIC OpenMP::OpenMP_CXX)
-endif()
-if(SANDGLASS_MPI_FOUND)
-  target_link_libraries(sandglass PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(sandglass PRIVATE SANDGLASS_HAVE_MPI=1)
+# the library's settings, for the engine's library and (below) the Python module's copy
+function(sandglass_library_settings lib)
+  add_dependencies(${lib} sandglass_version)
+  target_compile_features(${lib} PUBLIC cxx_std_20)
+  target_include_directories(${lib} PUBLIC ${PROJECT_SOURCE_DIR}/src
+                             PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(${lib} PUBLIC yaml-cpp fmt::fmt PRIVATE sandglass_warnings)
+  if(SANDGLASS_OPENMP)
+    target_link_libraries(${lib} PUBLIC OpenMP::OpenMP_CXX)
+  endif()
+  if(SANDGLASS_MPI_FOUND)
+    target_link_libraries(${lib} PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(${lib} PRIVATE SANDGLASS_HAVE_MPI=1)
+  endif()
+endfunction()
+sandglass_library_settings(sandglass)
+# The Python module needs position-independent code; a second copy of the library is built so
+# for it alone: built PIC, the engine's force pass ran 12 % slower (sandglass_discharge 5000, one
+# thread, 8.8 against 10.0 Mps/s, interleaved), so the executable keeps the non-PIC library.
+if(SANDGLASS_PYTHON_FOUND)
+  get_target_property(SANDGLASS_SOURCES sandglass SOURCES)
+  add_library(sandglass_pic STATIC ${SANDGLASS_SOURCES})
+  set_target_properties(sandglass_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  sandglass_library_settings(sandglass_pic)
 endif()
