@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -46,11 +45,11 @@ class SyntheticExecutor : public Executor {
         if (o.path == "interactions[0].adhesion.fraction") f = std::stod(o.value);
         if (o.path == "scenario.gravity_mode") centrifuge = o.value == "centrifuge";
         if (o.path == "interactions[0].adhesion") {
-          std::smatch m;
-          if (std::regex_search(o.value, m, std::regex(R"(a: ([^,}]+))"))) la = std::stod(m[1]);
-          if (std::regex_search(o.value, m, std::regex(R"(b: ([^,}]+))"))) lb = std::stod(m[1]);
-          if (std::regex_search(o.value, m, std::regex(R"(reference_mass: ([^,}]+))")))
-            mref = std::stod(m[1]);
+          // a flow map: its numbers lead their scalars ("7.31e-06 N" reads as 7.31e-06)
+          const YAML::Node n = YAML::Load(o.value);
+          if (n["a"]) la = std::stod(n["a"].Scalar());
+          if (n["b"]) lb = std::stod(n["b"].Scalar());
+          if (n["reference_mass"]) mref = std::stod(n["reference_mass"].Scalar());
         }
       }
       RunResult r;
@@ -269,15 +268,21 @@ TEST(Study, ReportFilesHoldTheNumbers) {
   write_report(r, out, false);
   for (const char* f : {"results.csv", "levels.csv", "study.json", "report.html"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
-  std::ifstream in(out + "/study.json");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string j = ss.str();
-  for (const char* k : {"\"alpha\":", "\"beta\":", "\"a\":", "\"b\":", "\"r2\":"})
-    EXPECT_NE(j.find(k), std::string::npos) << k;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(j, m, std::regex(R"("a": ([0-9.eE+-]+))")));
-  EXPECT_NEAR(std::stod(m[1]), r.force_fit.a, 1e-9 * r.force_fit.a);
+  // study.json parsed (JSON is YAML), not searched: each fitted number is a finite number equal
+  // to the fit's, and the real-bead force and the fit block agree with it
+  const YAML::Node j = YAML::LoadFile(out + "/study.json");
+  ASSERT_TRUE(r.force_fit.ok);
+  for (const char* k : {"alpha", "beta", "a", "b", "r2", "a_stderr", "b_stderr"}) {
+    ASSERT_TRUE(j[k].IsScalar()) << k;
+    EXPECT_TRUE(std::isfinite(j[k].as<double>())) << k;
+  }
+  EXPECT_NEAR(j["a"].as<double>(), r.force_fit.a, 1e-9 * std::fabs(r.force_fit.a));
+  EXPECT_NEAR(j["b"].as<double>(), r.force_fit.b, 1e-9 * std::fabs(r.force_fit.b));
+  EXPECT_NEAR(j["r2"].as<double>(), r.force_fit.r2, 1e-9);
+  EXPECT_NEAR(j["a_uN"].as<double>(), r.force_fit.a * 1e6, 1e-9 * std::fabs(r.force_fit.a * 1e6));
+  EXPECT_NEAR(j["force_fit"]["a_N"].as<double>(), r.force_fit.a, 1e-9 * std::fabs(r.force_fit.a));
+  EXPECT_EQ(j["force_fit"]["ok"].as<bool>(), true);
+  EXPECT_EQ(j["force_fit"]["n"].as<int>(), r.force_fit.n);
   // the synthetic centrifuge run's heap has one flank: the report says so, once in the runs'
   // table and once under the centrifuge comparison; no other run is flagged
   std::ifstream page(out + "/report.html");
