@@ -2,8 +2,8 @@
 # its calibration (Section 2.2): a dense and a loose packing, each sheared at three normal
 # stresses; peak and residual strength per run, Mohr-Coulomb lines over the stresses.
 # Run: build/release/sandglass run examples/direct_shear/direct_shear.yaml
-# Reduced to run in a few minutes on 2 cores (see README): a 16 x 8 mean-diameter box (the
-# scenario's default is 30 x 20), a 10-diameter specimen (default 16), ~1,570 beads.
+# Reduced to run in a few minutes on 2 cores (see docs/examples.md): a 16 x 8 mean-diameter box
+# (the scenario's default is 30 x 20), a 10-diameter specimen (default 16), ~1,570 beads.
 scenario:
   type: direct_shear
   packing: [dense, loose]
