@@ -20,16 +20,18 @@ FENCE = re.compile(r"^\s*(```|~~~)")
 CODE_SPAN = re.compile(r"(`+).*?\1")
 
 
-def prose_lines(path):
-    """(line number, text) of the lines outside fenced code, inline code removed."""
-    fenced = False
+def prose(path):
+    """The page with fenced code blanked and inline code removed, line numbers kept (a link's
+    text may span lines)."""
+    fenced, out = False, []
     with open(path, encoding="utf-8") as f:
-        for n, line in enumerate(f, 1):
+        for line in f:
             if FENCE.match(line):
                 fenced = not fenced
-                continue
-            if not fenced:
-                yield n, CODE_SPAN.sub("", line)
+                out.append("")
+            else:
+                out.append("" if fenced else CODE_SPAN.sub("", line.rstrip("\n")))
+    return "\n".join(out)
 
 
 def slug(heading):
@@ -60,21 +62,22 @@ def anchors(path, cache={}):
 def check(path):
     errors = []
     base = os.path.dirname(os.path.abspath(path))
-    for n, line in prose_lines(path):
-        for m in LINK.finditer(line):
-            target = m.group(1)
-            if re.match(r"^[a-z][a-z0-9+.-]*:", target, re.I):  # http:, https:, mailto:
-                continue
-            file_part, _, anchor = target.partition("#")
-            dest = os.path.abspath(path) if not file_part else os.path.normpath(
-                os.path.join(base, file_part))
-            where = f"{os.path.relpath(path, ROOT)}:{n}: {target}"
-            if os.path.commonpath([dest, ROOT]) != ROOT:
-                errors.append(f"{where}: outside the repository")
-            elif not os.path.exists(dest):
-                errors.append(f"{where}: no such file")
-            elif anchor and dest.endswith(".md") and anchor.lower() not in anchors(dest):
-                errors.append(f"{where}: no heading with anchor #{anchor}")
+    text = prose(path)
+    for m in LINK.finditer(text):
+        n = text.count("\n", 0, m.end()) + 1
+        target = m.group(1)
+        if re.match(r"^[a-z][a-z0-9+.-]*:", target, re.I):  # http:, https:, mailto:
+            continue
+        file_part, _, anchor = target.partition("#")
+        dest = os.path.abspath(path) if not file_part else os.path.normpath(
+            os.path.join(base, file_part))
+        where = f"{os.path.relpath(path, ROOT)}:{n}: {target}"
+        if os.path.commonpath([dest, ROOT]) != ROOT:
+            errors.append(f"{where}: outside the repository")
+        elif not os.path.exists(dest):
+            errors.append(f"{where}: no such file")
+        elif anchor and dest.endswith(".md") and anchor.lower() not in anchors(dest):
+            errors.append(f"{where}: no heading with anchor #{anchor}")
     return errors
 
 
