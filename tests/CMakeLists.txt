@@ -91,6 +91,8 @@ add_dependencies(scenario_tests sandglass-cli)
 sandglass_test(shear_tests unit unit/scenario/shear_analysis_test.cpp
   unit/scenario/direct_shear_cli_test.cpp)
 sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)
+# the shear over three seeds (about a minute of one core): label heavy, not under the sanitizers
+sandglass_test(physics_direct_shear_seeds_tests heavy physics/direct_shear_seeds_test.cpp)
 sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_test.cpp)
 sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp)
 # the repose physics: the fast version in the default suite, the Table 1 one labelled long
@@ -100,6 +102,8 @@ sandglass_test(physics_heap_tests physics physics/heap_repose_test.cpp)
 sandglass_test(physics_hourglass_flow_tests heavy physics/hourglass_flow_test.cpp)
 sandglass_test(physics_heap_long_tests long physics/heap_repose_test.cpp)
 target_compile_definitions(physics_heap_long_tests PRIVATE SANDGLASS_LONG_TESTS=1)
+# the minimum bulk density of Table 1 beads (about a minute of one core): label heavy
+sandglass_test(physics_min_bulk_density_tests heavy physics/min_bulk_density_test.cpp)
 sandglass_test(study_tests unit unit/study/fit_test.cpp unit/study/root_finder_test.cpp
                unit/study/study_test.cpp unit/study/sweep_test.cpp)
 add_executable(fake_engine support/fake_engine.cpp)

@@ -1,7 +1,6 @@
 // Direct shear scenario, physics: a packing deposited without friction is denser than one
-// deposited with the real friction (default suite: the preparations only), and, sheared at the
-// same normal stress, the dense one has the higher peak strength while the residual strengths
-// agree (label long: the full runs).
+// deposited with the real friction (the preparations only; the shear itself over several seeds
+// is direct_shear_seeds_test.cpp, label heavy, and direct_shear_long_test.cpp, label long).
 #include "sandglass/scenario/direct_shear.hpp"
 
 #include <gtest/gtest.h>
@@ -27,7 +26,6 @@ std::string small_case(const std::string& extra) {
   return R"(scenario:
   type: direct_shear
   packing: [dense, loose]
-  normal_stress: 10 kPa
   coarse_grain: 6
   box_length: 15.5 mm
   box_width: 9.3 mm
@@ -62,7 +60,9 @@ TEST(DirectShear, FrictionlessDepositionIsDenser) {
       (fs::temp_directory_path() / ("sg_direct_shear_prep_" + std::to_string(getpid()))).string();
   fs::remove_all(dir);
   const YAML::Node root = YAML::Load(
-      small_case("  shear_displacement: 0.05 mm\n  consolidation_time: 2 ms\n  samples: 10\n"));
+      small_case(
+      "  normal_stress: 10 kPa\n  shear_displacement: 0.05 mm\n  consolidation_time: 2 ms\n"
+      "  samples: 10\n"));
   RunOptions o;
   o.progress = false;
   const DirectShearOutcome r = run_direct_shear(root, "small.yaml", dir, o);
@@ -79,6 +79,7 @@ TEST(DirectShear, FrictionlessDepositionIsDenser) {
   EXPECT_GT(loose, 0.45);
   fs::remove_all(dir);
 }
+
 
 }  // namespace
 }  // namespace sg::scenario
