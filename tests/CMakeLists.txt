@@ -84,6 +84,8 @@ sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
 # thread-count determinism of the hourglass (mesh flip, pours) and of a servo, sink and centrifuge
 sandglass_test(thread_determinism_tests heavy unit/run/thread_determinism_test.cpp)
+# re-analysis of a stored run (one small real hourglass run, a few seconds): label heavy
+sandglass_test(reanalyse_tests heavy unit/run/reanalyse_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
 sandglass_test(scenario_tests unit unit/scenario/overrides_test.cpp unit/scenario/fit_test.cpp
   unit/scenario/scenario_test.cpp)

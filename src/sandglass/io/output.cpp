@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <set>
 #include <filesystem>
 #include <fstream>
 #include <utility>
@@ -443,6 +446,79 @@ void write_summary(const std::string& dir, const RunSummary& s) {
     json += fmt::format(",\n  \"{}\": \"{}\"", esc(key), esc(text));
   json += "\n}\n";
   write_file_atomic(dir + "/summary.json", json);
+}
+
+RunSummary read_summary(const std::string& dir) {
+  const std::string path = dir + "/summary.json";
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);  // JSON is YAML
+  } catch (const YAML::Exception& e) {
+    throw RunError(path + ": cannot read the run's summary (" + e.what() + ")");
+  }
+  if (!root.IsMap() || !root["status"] || !root["steps"])
+    throw RunError(path + ": not a run's summary.json (no status and steps)");
+  auto num = [&](const char* k) {
+    const YAML::Node n = root[k];
+    if (!n || n.IsNull() || n.Scalar() == "null") return std::numeric_limits<double>::quiet_NaN();
+    return n.as<double>();
+  };
+  RunSummary s;
+  s.status = root["status"].as<std::string>();
+  s.message = root["message"] ? root["message"].as<std::string>() : "";
+  s.n_particles = static_cast<size_t>(num("n_particles"));
+  s.steps = static_cast<int64_t>(num("steps"));
+  s.time_step = num("time_step");
+  s.impact_speed = std::isfinite(num("impact_speed")) ? num("impact_speed") : 0.0;
+  s.steps_per_contact = std::isfinite(num("steps_per_contact")) ? num("steps_per_contact") : 0.0;
+  s.simulated_time = num("simulated_time");
+  s.wall_seconds = num("wall_seconds");
+  s.particle_steps_per_second = num("particle_steps_per_second");
+  s.threads = static_cast<int>(num("threads"));
+  if (root["simd"] && !root["simd"].IsNull() && root["simd"].Scalar() != "null")
+    s.simd = root["simd"].as<std::string>();
+  s.n_rebuilds = static_cast<int64_t>(num("neighbor_rebuilds"));
+  s.n_records = static_cast<size_t>(num("records"));
+  s.kinetic_energy = num("kinetic_energy");
+  s.max_overlap_fraction = num("max_overlap_fraction");
+  s.n_active_contacts = static_cast<size_t>(num("active_contacts"));
+  s.n_removed = static_cast<int64_t>(num("removed"));
+  for (const YAML::Node& w : root["warnings"]) s.warnings.push_back(w.as<std::string>());
+  for (const YAML::Node& p : root["phases"]) {
+    PhaseRecord r;
+    r.name = p["name"].as<std::string>();
+    r.start_s = p["start_s"].as<double>();
+    r.ended = p["end_s"] && !p["end_s"].IsNull() && p["end_s"].Scalar() != "null";
+    r.end_s = r.ended ? p["end_s"].as<double>() : 0.0;
+    r.end_reason = p["end_reason"].as<std::string>();
+    s.phases.push_back(r);
+  }
+  // the results: every other top-level key, in file order
+  static const std::set<std::string> fields = {
+      "status", "message", "n_particles", "steps", "time_step", "impact_speed",
+      "steps_per_contact", "simulated_time", "wall_seconds", "particle_steps_per_second",
+      "threads", "simd", "neighbor_rebuilds", "records", "kinetic_energy",
+      "max_overlap_fraction", "active_contacts", "removed", "warnings", "phases"};
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (fields.count(k)) continue;
+    if (kv.second.IsNull() || (kv.second.IsScalar() && kv.second.Tag() != "!" &&
+                               kv.second.Scalar() == "null")) {  // a number written as null
+      s.results.emplace_back(k, std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    if (!kv.second.IsScalar()) continue;
+    if (kv.second.Tag() == "!") {  // a quoted scalar: a text
+      s.result_texts.emplace_back(k, kv.second.Scalar());
+      continue;
+    }
+    try {
+      s.results.emplace_back(k, kv.second.as<double>());
+    } catch (const YAML::Exception&) {
+      s.result_texts.emplace_back(k, kv.second.Scalar());
+    }
+  }
+  return s;
 }
 
 }  // namespace sg

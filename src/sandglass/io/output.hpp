@@ -52,6 +52,11 @@ struct RunSummary {
 // caller that adds results after the run and writes the summary again.
 void write_summary(const std::string& dir, const RunSummary& s);
 
+// The summary.json in dir read back (what write_summary wrote: the top-level keys after those of
+// RunSummary's fields are the results, numbers or texts, in file order; null reads as NaN).
+// Throws RunError naming the file when it is missing or not such a summary.
+RunSummary read_summary(const std::string& dir);
+
 // CSV files grow as NAME.csv.part during a run and are renamed to NAME.csv when it ends (or stops
 // with a diagnosis), so a file under its final name is always complete. On resume the .part
 // files are cut back to where the checkpoint saw them and continued.

@@ -8,12 +8,23 @@ namespace sg::scenario {
 
 std::vector<ScenarioType>& scenario_types() {
   static std::vector<ScenarioType> table = {
-      {"hourglass", hourglass::expand, hourglass::check_analysis, hourglass::analyze},
-      {"min_bulk_density", min_bulk_density::expand, min_bulk_density::check_analysis,
-       min_bulk_density::analyze},
-      {"repose", repose::expand, repose::check_analysis, repose::analyze},
+      {.name = "hourglass",
+       .expand = hourglass::expand,
+       .check_analysis = hourglass::check_analysis,
+       .analyze = hourglass::analyze,
+       .analysis_version = 1},
+      {.name = "min_bulk_density",
+       .expand = min_bulk_density::expand,
+       .check_analysis = min_bulk_density::check_analysis,
+       .analyze = min_bulk_density::analyze,
+       .analysis_version = 1},
+      {.name = "repose",
+       .expand = repose::expand,
+       .check_analysis = repose::check_analysis,
+       .analyze = repose::analyze,
+       .analysis_version = 1},
       // several plain cases, one per sub-directory (scenario/multi_run.hpp)
-      {"direct_shear", nullptr, nullptr, nullptr, &kDirectShearRuns},
+      {.name = "direct_shear", .multi_run = &kDirectShearRuns},
   };
   return table;
 }

@@ -80,6 +80,7 @@ void run_analysis(const Case& c, const std::string& dir, RunSummary& s) {
   if (!t || !t->analyze) return;  // refused when the case was read
   try {
     t->analyze(c.analysis, c, dir, s);
+    s.results.emplace_back("analysis_version", static_cast<double>(t->analysis_version));
   } catch (const std::exception& e) {
     const std::string w = "analysis " + type + " failed: " + e.what();
     s.warnings.push_back(w);

@@ -63,6 +63,11 @@ struct ScenarioType {
   // A multi-run type has only this (expand, check_analysis and analyze are nullptr): the case
   // file is read by open_multi_run (multi_run.hpp), not by load_case_file.
   const MultiRun* multi_run = nullptr;
+  // The version of `analyze`, written to summary.json as analysis_version. Raise it when a change
+  // to the analysis changes its numbers (a heap fit, a rate's definition): a study then
+  // re-analyses its stored runs of an older version from their final state (run/reanalyse.hpp)
+  // instead of reusing stale results.
+  int analysis_version = 0;
 };
 
 // The table of scenario types (registry.cpp). Mutable so that tests can add a type.

@@ -20,6 +20,9 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/core/hash.hpp"
+#include "sandglass/io/output.hpp"
+#include "sandglass/run/reanalyse.hpp"
+#include "sandglass/run/runner.hpp"
 
 namespace fs = std::filesystem;
 
@@ -219,6 +222,25 @@ std::optional<RunResult> read_finished_run(const std::string& dir) {
   return r;
 }
 
+bool refresh_analysis(RunResult& r, bool& stale) {
+  stale = false;
+  if (!r.ok()) return false;
+  const RunSummary s = read_summary(r.dir);
+  const int now = current_analysis_version(s);
+  if (now < 0 || stored_analysis_version(s) >= now) return false;
+  if (!fs::exists(r.dir + "/" + kCheckpointFile)) {
+    stale = true;
+    return false;
+  }
+  reanalyse_run(r.dir);
+  const std::optional<RunResult> fresh = read_finished_run(r.dir);
+  if (!fresh) throw RunError(r.dir + "/summary.json: unreadable after its re-analysis");
+  const bool reused = r.reused;
+  r = *fresh;
+  r.reused = reused;
+  return true;
+}
+
 std::string expand_case(const std::string& engine, const std::string& case_path,
                         const std::vector<Override>& sets) {
   int fds[2];
@@ -300,6 +322,8 @@ class ProcessExecutor final : public Executor {
   void set_expected_total(int total) override { expected_total_ = total; }
   int runs_made() const override { return made_; }
   int runs_reused() const override { return reused_; }
+  int runs_reanalysed() const override { return reanalysed_; }
+  int runs_stale() const override { return stale_; }
 
   std::vector<RunResult> execute(const std::vector<RunRequest>& batch) override {
     std::vector<RunResult> results(batch.size());
@@ -368,6 +392,9 @@ class ProcessExecutor final : public Executor {
       const std::string dir = opt_.out_dir + "/runs/" + keys[i];
       if (auto r = read_finished_run(dir)) {
         r->reused = true;
+        bool stale = false;
+        if (refresh_analysis(*r, stale)) ++reanalysed_;
+        if (stale) ++stale_;
         mine.emplace_back(i, *r);
         ++reused_;
         ++done_;
@@ -503,7 +530,7 @@ class ProcessExecutor final : public Executor {
 
   ProcessOptions opt_;
   std::map<std::string, std::pair<std::string, std::string>> expanded_;  // sets -> key, text
-  int expected_total_ = 0, done_ = 0, made_ = 0, reused_ = 0;
+  int expected_total_ = 0, done_ = 0, made_ = 0, reused_ = 0, reanalysed_ = 0, stale_ = 0;
   double wall_sum_ = 0.0;
   long ticks_ = 0;
 };

@@ -47,6 +47,10 @@ class Executor {
   virtual void set_expected_total(int total) { (void)total; }
   virtual int runs_made() const { return 0; }
   virtual int runs_reused() const { return 0; }
+  // Reused runs whose results came from an older analysis: re-analysed from their final state
+  // (run/reanalyse.hpp), or, without one (a run kept without its checkpoint), reused as stale.
+  virtual int runs_reanalysed() const { return 0; }
+  virtual int runs_stale() const { return 0; }
 };
 
 struct StudyInterrupted : std::runtime_error {
@@ -58,6 +62,11 @@ std::string run_key(const std::string& expanded_case_text);
 
 // summary.json of a finished run in dir, if any (status completed or failed).
 std::optional<RunResult> read_finished_run(const std::string& dir);
+
+// A finished run read back: when it completed with the results of an older analysis than this
+// engine's, re-analyse it from its final state (true) if its checkpoint is there; stale is set
+// when it is not (the results stay as they were).
+bool refresh_analysis(RunResult& r, bool& stale);
 
 struct ProcessOptions {
   std::string engine;     // the sandglass binary (default /proc/self/exe)

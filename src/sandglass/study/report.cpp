@@ -202,6 +202,8 @@ std::string study_json(const StudyResults& r) {
   o += "],\n";
   o += fmt::format("  \"runs\": {}, \"runs_made\": {}, \"runs_reused\": {}, \"runs_failed\": {},\n",
                    r.runs.size(), r.runs_made, r.runs_reused, r.runs_failed);
+  o += fmt::format("  \"runs_reanalysed\": {}, \"runs_stale_analysis\": {},\n", r.runs_reanalysed,
+                   r.runs_stale);
   o += fmt::format("  \"workers\": {}, \"ranks\": {},\n  \"wall_seconds\": {}\n}}\n", r.workers,
                    r.ranks, j(r.wall_seconds));
   return o;
@@ -446,6 +448,14 @@ std::string summary_text(const StudyResults& r, const std::string& out) {
                      v(100.0 * (r.cf_centrifuge_rate - r.cf_uniform_rate) / r.cf_uniform_rate, 3));
   o += fmt::format("  {} runs ({} made, {} reused, {} failed), wall time {:.1f} s\n", r.runs.size(),
                    r.runs_made, r.runs_reused, r.runs_failed, r.wall_seconds);
+  if (r.runs_reanalysed > 0)
+    o += fmt::format("  {} reused runs re-analysed (their analysis was older than this engine's)\n",
+                     r.runs_reanalysed);
+  if (r.runs_stale > 0)
+    o += fmt::format(
+        "  warning: {} reused runs carry results of an older analysis and no final state to "
+        "re-analyse; delete their OUT/runs/KEY folders to rerun them\n",
+        r.runs_stale);
   o += fmt::format("  report: {}/report.html\n", out);
   return o;
 }

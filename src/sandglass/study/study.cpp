@@ -101,6 +101,8 @@ class Study {
     r_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r_.runs_made = ex_.runs_made();
     r_.runs_reused = ex_.runs_reused();
+    r_.runs_reanalysed = ex_.runs_reanalysed();
+    r_.runs_stale = ex_.runs_stale();
     for (const RunRecord& rr : r_.runs)
       if (!rr.result.ok()) ++r_.runs_failed;
     return r_;

@@ -78,6 +78,7 @@ struct StudyResults {
   std::string cf_message;
   double wall_seconds = 0.0;
   int runs_made = 0, runs_reused = 0, runs_failed = 0;
+  int runs_reanalysed = 0, runs_stale = 0;  // Executor::runs_reanalysed, runs_stale
   std::string version;
   int workers = 1, ranks = 1;
 };

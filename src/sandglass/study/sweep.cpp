@@ -210,6 +210,8 @@ SweepResults run_sweep(const SweepDef& d, Executor& ex) {
   }
   r.runs_made = ex.runs_made();
   r.runs_reused = ex.runs_reused();
+  r.runs_reanalysed = ex.runs_reanalysed();
+  r.runs_stale = ex.runs_stale();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -318,8 +320,10 @@ std::string sweep_json(const SweepResults& r) {
   }
   o += "  ],\n";
   o += fmt::format(
-      "  \"runs_total\": {}, \"runs_made\": {}, \"runs_reused\": {},\n  \"wall_seconds\": {}\n}}\n",
-      r.runs.size(), r.runs_made, r.runs_reused, json_number(r.wall_seconds));
+      "  \"runs_total\": {}, \"runs_made\": {}, \"runs_reused\": {},\n"
+      "  \"runs_reanalysed\": {}, \"runs_stale_analysis\": {},\n  \"wall_seconds\": {}\n}}\n",
+      r.runs.size(), r.runs_made, r.runs_reused, r.runs_reanalysed, r.runs_stale,
+      json_number(r.wall_seconds));
   return o;
 }
 
@@ -336,6 +340,12 @@ std::string html(const SweepResults& r, const std::string& out, const ReportFile
       "runs ({} made now, {} reused; {} jammed, {} failed) &middot; wall time {:.1f} s</p>\n",
       html_escape(r.version), html_escape(d.case_path), r.points.size(), d.seeds, r.runs.size(),
       r.runs_made, r.runs_reused, jammed, failed, r.wall_seconds);
+  if (r.runs_reanalysed > 0 || r.runs_stale > 0)
+    o += fmt::format(
+        "<p>{} reused runs re-analysed from their final state (their analysis was older than "
+        "this engine's); {} reused with the results of an older analysis (no final state kept)."
+        "</p>\n",
+        r.runs_reanalysed, r.runs_stale);
   o += "<h2>Grid</h2>\n<ul>\n";
   for (const SweepAxis& a : d.grid) {
     std::string vals;
@@ -418,6 +428,12 @@ std::string write_sweep_outputs(const SweepResults& r, const std::string& out, b
   std::string t = fmt::format("sweep {}: {} points x {} seed(s), {} runs ({} made, {} reused)\n",
                               d.name, r.points.size(), d.seeds, r.runs.size(), r.runs_made,
                               r.runs_reused);
+  if (r.runs_reanalysed > 0) t += fmt::format("  {} reused runs re-analysed\n", r.runs_reanalysed);
+  if (r.runs_stale > 0)
+    t += fmt::format(
+        "  warning: {} reused runs carry results of an older analysis and no final state to "
+        "re-analyse; delete their OUT/runs/KEY folders to rerun them\n",
+        r.runs_stale);
   for (const SweepPoint& p : r.points) {
     std::string line;
     for (size_t a = 0; a < d.grid.size(); ++a)

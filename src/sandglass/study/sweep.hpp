@@ -69,6 +69,7 @@ struct SweepResults {
   std::vector<SweepRun> runs;      // grid points in row-major order (last axis fastest), seeds
   std::vector<SweepPoint> points;  // the same order
   int runs_made = 0, runs_reused = 0;
+  int runs_reanalysed = 0, runs_stale = 0;  // Executor::runs_reanalysed, runs_stale
   double wall_seconds = 0.0;
   std::string version;
 };
