@@ -5,14 +5,15 @@
 #
 # Usage: scripts/validate.sh [--quick] [--only NAME,NAME] [--out DIR] [--threads N]
 #                            [--bin PATH] [--doc FILE] [--note TEXT] [--estimate]
-#   --quick      skip the two slowest (the default study and the direct shear); their rows are
-#                kept from the previous table, with their own date and commit
+#   --quick      skip the slowest (the default study); its rows are kept from the previous
+#                table, with their own date and commit
 #   --only LIST  run only these examples (names as in the table; --estimate lists them)
 #   --out DIR    where the runs go (default out/validate); each example's folder is emptied first
 #   --threads N  threads per run, workers of the study (default 1: one core, the setting of a
 #                study run; a second core stays free for whatever else the machine does)
 #   --bin PATH   the engine (default build/release/sandglass, built beforehand: scripts/test.sh
-#                or `cmake --build --preset release`); its Python module is PATH's python/
+#                or `cmake --build --preset release`); its Python module is PATH's python/. Both
+#                are copied into DIR first, so a rebuild during the run does not reach it
 #   --doc FILE   the page to write (default docs/validation.md; the data beside it in
 #                docs/data/validation.json when FILE is the default, else FILE's .json)
 #   --note TEXT  a line for the page about what else ran on the machine
@@ -53,17 +54,17 @@ helper=(scripts/validate_table.py --doc "$doc" --data "$data" --out "$out")
 # the examples, fastest first: name and command (ENGINE, OUTDIR, THREADS, PYMOD filled in below)
 names=(pour insert python-taps python-hourglass hourglass hourglass-scenario repose
        min_bulk_density direct_shear study)
-slow=" direct_shear study "
+slow=" study "
 command_of() {
   case "$1" in
     pour|insert|hourglass|hourglass-scenario|repose|min_bulk_density|direct_shear)
-      echo "\"$bin\" run examples/$1/$1.yaml --out \"$2\" --threads $threads --quiet" ;;
+      echo "\"$engine_bin\" run examples/$1/$1.yaml --out \"$2\" --threads $threads --quiet" ;;
     python-taps)
       echo "PYTHONPATH=\"$pymod\" $py examples/python/tap_density.py --out \"$2\" --threads $threads" ;;
     python-hourglass)
       echo "PYTHONPATH=\"$pymod\" $py examples/python/hourglass_two_levels.py --out \"$2\" --threads $threads" ;;
     study)
-      echo "\"$bin\" study examples/study/study.yaml --out \"$2\" --workers $threads --quiet" ;;
+      echo "\"$engine_bin\" study examples/study/study.yaml --out \"$2\" --workers $threads --quiet" ;;
   esac
 }
 
@@ -88,8 +89,16 @@ fi
 [ "$estimate" -eq 1 ] && exit 0
 
 [ -x "$bin" ] || { echo "validate.sh: no engine at $bin (build it: scripts/test.sh)" >&2; exit 2; }
-pymod="$(cd "$(dirname "$bin")" && pwd)/python"
 mkdir -p "$out"
+# a private copy of the engine and its Python module (a study starts its runs from its own path)
+rm -rf -- "$out/bin" "$out/python"
+mkdir -p "$out/bin"
+cp "$bin" "$out/bin/sandglass" || exit 2
+if [ -d "$(dirname "$bin")/python/sandglass" ]; then
+  mkdir -p "$out/python" && cp -r "$(dirname "$bin")/python/sandglass" "$out/python/" || exit 2
+fi
+engine_bin="$(cd "$out/bin" && pwd)/sandglass"
+pymod="$(cd "$out" && pwd)/python"
 commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 if [ -n "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]; then commit="$commit+dirty"; fi
 version_h="$(dirname "$bin")/src/sandglass/generated/sandglass/version.hpp"
@@ -105,6 +114,7 @@ run_id="$(date -u +%Y%m%dT%H%M%SZ)"
   echo "engine=${engine:-unknown}"
   echo "threads=$threads"
   echo "bin=$bin"
+  echo "engine_bin=$engine_bin"
   echo "note=$note"
   echo "selected=${selected[*]}"
 } >"$out/run.env"

@@ -13,9 +13,11 @@ result could not be read (the row then says why).
 
 import argparse
 import csv
+import glob
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -117,7 +119,7 @@ def densities(case_file):
 def rows_pour(d):
     s = summary(d)
     return [energy_row(d),
-            ("largest overlap / radius (max_overlap_fraction)", fmt(num(s, "max_overlap_fraction"), 3), "-"),
+            ("largest overlap / smaller radius at the end (max_overlap_fraction)", fmt(num(s, "max_overlap_fraction"), 3), "-"),
             ("kinetic energy at the end, J", fmt(num(s, "kinetic_energy"), 3), "- (settled: small)")]
 
 
@@ -156,7 +158,7 @@ def rows_hourglass(d):
     below = sum(1 for r in rows if float(r["z"]) < 0.0)
     return [(f"beads below the throat at t = {t:.2f} s (particles.csv)",
              f"{below} of {len(rows)}", "-"),
-            ("largest overlap / radius (max_overlap_fraction)", fmt(num(s, "max_overlap_fraction"), 3), "-"),
+            ("largest overlap / smaller radius at the end (max_overlap_fraction)", fmt(num(s, "max_overlap_fraction"), 3), "-"),
             energy_row(d)]
 
 
@@ -239,6 +241,36 @@ def rows_study(d):
             ("runs (failed)", f"{int(num(s, 'runs'))} ({int(num(s, 'runs_failed'))})", "- (0)")]
 
 
+def warnings_row(d):
+    """The warnings of the example's summary.json files (a run's own; a multi-run's combined)."""
+    found = [os.path.join(d, "summary.json")] if os.path.exists(os.path.join(d, "summary.json")) \
+        else sorted(glob.glob(os.path.join(d, "*", "summary.json")))
+    texts = []
+    for f in found:
+        texts += [w for w in load_json(f).get("warnings", []) if isinstance(w, str)]
+    if not found:
+        return []
+    if not texts:
+        return [("warnings in summary.json", "0", "0")]
+    return [("warnings in summary.json", f"{len(texts)}: " + "; ".join(map(short_warning, texts)), "0")]
+
+
+def short_warning(w):
+    """A warning in a few words: where (a sub-run's folder name) and what."""
+    where, what = "", w
+    m = re.match(r"^(\S+?): (.*)$", w)
+    if m and "/" in m.group(1):
+        where, what = os.path.basename(m.group(1)) + " ", m.group(2)
+    m = re.search(r"servo ends at .*?\(([-+0-9.]+ %) off\)", what)
+    if m:
+        what = what.split("servo ends")[0] + f"servo {m.group(1)} off its target"
+    elif "kinetic energy" in what and "settle" in what:
+        what = what.split(" ends with")[0] + " not settled"
+    elif len(what) > 60:
+        what = what[:57] + "..."
+    return (where + what).replace("|", "/")
+
+
 # name -> (case or script, rows, expected seconds on one thread of the project machine)
 EXAMPLES = {
     "pour": ("examples/pour/pour.yaml", rows_pour, 5),
@@ -305,8 +337,8 @@ def render(data, doc):
         "`scripts/validate.sh` runs every example in `examples/` and the default gravity study on the",
         "current build, one thread each, and writes this page from each run's own output files",
         "(`summary.json`, `study.json`, the CSVs): no number here is copied by hand. `--quick` skips",
-        "the two slowest (the default study and the direct shear) and `--only` runs some; the rows",
-        "of the others are kept from the previous run, with that run's date and commit. What each",
+        "the slowest (the default study) and `--only NAME,...` runs some; the rows of the others",
+        "are kept from the previous run, with that run's date and commit. What each",
         "example is and how to read it: [examples.md](examples.md). Reference values are the",
         "reference paper's (`../shared/reference/`: Section 2.2.3, Eqs. 3 and 4) where it gives a",
         "number, else an analytic value, else \"-\".",
@@ -373,6 +405,7 @@ def main():
             if st["rc"] != "0":
                 raise Unreadable(f"exit status {st['rc']} (log: {os.path.join(a.out, n)}.log)")
             rows = EXAMPLES[n][1](os.path.join(a.out, n))
+            rows += warnings_row(os.path.join(a.out, n))
         except (Unreadable, OSError, KeyError, ValueError, ZeroDivisionError) as e:
             failed = True
             print(f"validate: {n}: {e}", file=sys.stderr)
