@@ -82,6 +82,7 @@ sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
 sandglass_test(physics_periodic_tests physics physics/periodic_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
 sandglass_test(phase_tests unit unit/run/phases_test.cpp)
+sandglass_test(thread_governor_tests unit unit/run/thread_governor_test.cpp)
 # thread-count determinism of the hourglass (mesh flip, pours) and of a servo, sink and centrifuge
 sandglass_test(thread_determinism_tests heavy unit/run/thread_determinism_test.cpp)
 # re-analysis of a stored run (one small real hourglass run, a few seconds): label heavy

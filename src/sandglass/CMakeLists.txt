@@ -44,6 +44,7 @@ add_library(sandglass
   io/checkpoint.cpp
   io/overrides.cpp
   run/runner.cpp
+  run/thread_governor.cpp
   run/reanalyse.cpp
   run/simulation.cpp
   run/run_file.cpp

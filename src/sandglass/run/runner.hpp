@@ -13,6 +13,13 @@ namespace sg {
 struct RunOptions {
   std::string out_dir;   // overrides the case's output.directory when not empty
   int threads = 0;       // 0: OpenMP default
+  // Let the run drop to one thread while that is faster (another job holds a core) and come back
+  // (run/thread_governor.hpp); the numbers are the same either way. Off with the environment
+  // variable SANDGLASS_ADAPTIVE_THREADS=0.
+  bool adaptive_threads = true;
+  // Tests: switch between one thread and `threads` every this many 64-step windows instead
+  // (0: the governor decides), to show that a change of thread count mid-run changes no number.
+  int alternate_threads = 0;
   bool progress = true;  // progress line on stderr when it is a terminal
   // set (by a signal handler) to make the run write a checkpoint and return "interrupted"
   const volatile std::sig_atomic_t* stop = nullptr;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -144,6 +145,9 @@ Simulation::Simulation(std::unique_ptr<Case> owned, Case& c, const RunOptions& o
 #ifdef _OPENMP
   threads_ = omp_get_max_threads();
 #endif
+  if (const char* e = std::getenv("SANDGLASS_ADAPTIVE_THREADS"); e && std::string(e) == "0")
+    options_.adaptive_threads = false;
+  governor_ = ThreadGovernor(threads_);
   const Model& model = c.model;
   n_steps_ = cap_steps(model);
   record_every_ = steps_per(c.output.interval, model.dt);
@@ -231,6 +235,35 @@ const std::string& Simulation::directory() const {
 void Simulation::set_threads() const {
 #ifdef _OPENMP
   if (options_.threads > 0) omp_set_num_threads(options_.threads);
+  if (threads_ > 1 && governor_.threads() != threads_) omp_set_num_threads(governor_.threads());
+#endif
+}
+
+namespace {
+
+// CPU time of the process, all its threads (s); -1 when the clock cannot be read.
+double process_cpu_seconds() {
+  timespec now{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now) != 0) return -1.0;
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+}  // namespace
+
+void Simulation::pace_threads(double window_seconds) {
+  const double cpu = process_cpu_seconds();
+  const double cpu_used = cpu >= 0.0 && cpu_mark_ >= 0.0 ? cpu - cpu_mark_ : -1.0;
+  cpu_mark_ = cpu;
+  int t = threads_;
+  if (options_.alternate_threads > 0) {
+    t = (++windows_ / options_.alternate_threads) % 2 == 1 ? 1 : threads_;
+  } else if (options_.adaptive_threads) {
+    t = governor_.window(ThreadGovernor::kWindowSteps, window_seconds, cpu_used);
+  }
+#ifdef _OPENMP
+  if (t != omp_get_max_threads()) omp_set_num_threads(t);
+#else
+  (void)t;
 #endif
 }
 
@@ -372,13 +405,16 @@ int64_t Simulation::advance(int64_t n) {
   interrupted_ = false;
   int64_t taken = 0;
   auto t0 = clock_type::now();
+  cpu_mark_ = process_cpu_seconds();
   try {
     while (taken < n && !done()) {
       step_once();
       ++taken;
       if ((taken & 63) == 0) {  // the clock read every 64 steps only
-        seconds_ += seconds_since(t0);
+        const double w = seconds_since(t0);
+        seconds_ += w;
         t0 = clock_type::now();
+        pace_threads(w);
         progress_line(c_->state.step);
       }
       if (options_.stop && *options_.stop && !done()) {

@@ -11,6 +11,7 @@
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
 #include "sandglass/run/runner.hpp"
+#include "sandglass/run/thread_governor.hpp"
 #include "sandglass/state/workspace.hpp"
 
 namespace sg {
@@ -89,6 +90,10 @@ class Simulation {
   phase::Progress pr_;
   RunSummary summary_;
   int threads_ = 1;
+  ThreadGovernor governor_{1};
+  int64_t windows_ = 0;    // 64-step windows run (for alternate_threads)
+  double cpu_mark_ = -1.0;  // the process's CPU time at the last window's end (s)
+  void pace_threads(double window_seconds);
   int64_t n_steps_ = 0, record_every_ = 1, ckpt_every_ = 1;
   std::vector<int64_t> probe_every_;
   bool show_ = false;
