@@ -1,5 +1,5 @@
-// Same case, same seed, different thread counts: the same numbers, with the features a step
-// treats apart from plain pairs and planes. Each case is run to its end by run_case at 1 and at
+// Same case, same seed, different thread counts, also changed mid-run: the same numbers, with the
+// features a step treats apart from plain pairs and planes. Each case is run to its end by run_case at 1 and at
 // 2 threads and the final states compared bit for bit (positions, velocities, spins, the energy
 // ledger, the removed count), so a sum whose order followed the thread count would show. Each
 // case has more than kMinParallel particles plus contacts, so its loops really split.
@@ -31,10 +31,13 @@ struct Final {
   size_t n = 0;
 };
 
-Final run_at(const std::string& text, const std::string& name, int threads) {
+// alternate > 0: the run switches between 1 and `threads` threads every `alternate` windows of 64
+// steps (RunOptions::alternate_threads), as the thread governor may under load.
+Final run_at(const std::string& text, const std::string& name, int threads, int alternate = 0) {
   Case c = load_case_text(text, name, SANDGLASS_SOURCE_DIR "/examples/study");
   RunOptions o;
   o.threads = threads;
+  o.alternate_threads = alternate;
   o.progress = false;
   o.out_dir = (fs::path(testing::TempDir()) / ("thread_det_" + name + std::to_string(threads)))
                   .string();
@@ -81,6 +84,8 @@ TEST(ThreadDeterminism, HourglassMeshFlipPourAndProbes) {
   const Final two = run_at(text, "hourglass", 2);
   EXPECT_GT(one.n, 900u);
   expect_same(one, two);
+  // the thread count changed every 64 steps, mid-run
+  expect_same(one, run_at(text, "hourglass_alternating", 2, 1));
 }
 
 TEST(ThreadDeterminism, ServoLidSinkAndCentrifugeFrame) {
@@ -122,6 +127,7 @@ output: {interval: 20 ms, particles_csv: false, contacts_csv: false, vtk: false}
   EXPECT_GT(one.n + static_cast<size_t>(one.removed), 1024u);
   EXPECT_GT(one.removed, 0) << "nothing fell through the sink: the case does not test it";
   expect_same(one, two);
+  expect_same(one, run_at(text, "servo_alternating", 2, 1));
 }
 
 }  // namespace
