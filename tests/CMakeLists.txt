@@ -97,7 +97,8 @@ sandglass_test(physics_direct_shear_tests physics physics/direct_shear_test.cpp)
 # the shear over three seeds (about a minute of one core): label heavy, not under the sanitizers
 sandglass_test(physics_direct_shear_seeds_tests heavy physics/direct_shear_seeds_test.cpp)
 sandglass_test(physics_direct_shear_long_tests long physics/direct_shear_long_test.cpp)
-sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp)
+sandglass_test(scenario_heap_tests unit unit/scenario/heap_analysis_test.cpp
+  unit/scenario/registry_test.cpp)
 # the repose physics: the fast version in the default suite, the Table 1 one labelled long
 sandglass_test(physics_heap_tests physics physics/heap_repose_test.cpp)
 # the hourglass discharge without adhesion scales as sqrt(g) (two levels, two seeds each, about
