@@ -227,7 +227,7 @@ def rows_direct_shear(d):
 def rows_study(d):
     s = summary(d, "study.json")
     levels = s.get("levels") or []
-    within = [fmt(float(lv["G"]), 3) for lv in levels if lv.get("validation_within")]
+    within = [f"{float(lv['G']):g}" for lv in levels if lv.get("validation_within")]
     return [("β of Eq. 3, calibrated rates (± se)",
              f"{fmt(num(s, 'beta'), 3)} ± {fmt(num(s, 'beta_stderr'), 2)}", f"{PAPER_BETA} (its target)"),
             ("β, uncalibrated sweep", fmt(num(s, "beta_sweep"), 3), "-"),
