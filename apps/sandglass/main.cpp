@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   CLI::App* check = app.add_subcommand("check", "Read and validate a case file, run nothing");
   check->add_option("case", case_path, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  bool check_json = false;
+  check->add_flag("--json", check_json,
+                  "Print the findings as one JSON object (particles, pours, walls, step, steps)");
   CLI::App* expand =
       app.add_subcommand("expand",
                          "Print the complete plain case (YAML) that run would run: --set applied, "
@@ -108,7 +111,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (check->parsed()) {
-      std::fputs(sg::scenario::check_case_file(case_path, overrides).c_str(), stdout);
+      std::fputs(check_json ? sg::scenario::check_case_json(case_path, overrides).c_str()
+                            : sg::scenario::check_case_file(case_path, overrides).c_str(),
+                 stdout);
       return 0;
     }
     if (walls->parsed()) {

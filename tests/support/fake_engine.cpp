@@ -115,8 +115,10 @@ int main(int argc, char** argv) {
   if (a.empty()) return 1;
   if (a[0] == "expand" || a[0] == "check") {
     std::string out = slurp(a.at(1));
-    for (size_t k = 2; k + 1 < a.size(); k += 2) {
-      if (a[k] != "--set") continue;
+    bool json = false;
+    for (size_t k = 2; k < a.size(); ++k) {
+      if (a[k] == "--json") json = true;
+      if (a[k] != "--set" || k + 1 >= a.size()) continue;
       if (a[k + 1].find("bad") == 0) {  // as the engine says it: `--set PATH: key 'PATH': ...`
         const std::string path = a[k + 1].substr(0, a[k + 1].find('='));
         std::fprintf(stderr, "error: --set %s: key '%s': unknown key (allowed here: type)\n",
@@ -124,9 +126,15 @@ int main(int argc, char** argv) {
         return 2;
       }
       out += "# set " + a[k + 1] + "\n";
+      ++k;
     }
     if (a[0] == "expand")
       std::cout << out;
+    else if (json)  // as check_case_json writes it
+      std::cout << "{\"case\": \"" << a[1]
+                << "\", \"status\": \"ok\", \"scenario\": null, \"particles\": 100, \"poured\": 0, "
+                   "\"particles_total\": 100, \"walls\": 3, \"time_step\": 1e-05, \"steps\": 1000, "
+                   "\"phases\": 0}\n";
     else
       std::cout << a[1] << ": ok (100 particles, 3 walls, step 1e-05 s, 1000 steps)\n";
     return 0;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/io/json.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 
 namespace sg {
@@ -394,17 +395,9 @@ void OutputWriter::write_summary(const RunSummary& s) const {
 }
 
 void write_summary(const std::string& dir, const RunSummary& s) {
-  auto esc = [](const std::string& in) {
-    std::string o;
-    for (char ch : in) {
-      if (ch == '"' || ch == '\\') o += '\\';
-      if (ch == '\n') {
-        o += "\\n";
-        continue;
-      }
-      o += ch;
-    }
-    return o;
+  auto esc = [](const std::string& in) {  // io/json.hpp's quoting, without the quotes
+    const std::string q = json_string(in);
+    return q.substr(1, q.size() - 2);
   };
   auto num = [](double x) { return std::isfinite(x) ? fmt::format("{:.14g}", x) : "null"; };
   std::string json = fmt::format(

@@ -1,8 +1,12 @@
 #include "sandglass/scenario/multi_run.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+
+#include "sandglass/io/json.hpp"
 
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/run/start_check.hpp"
@@ -51,6 +55,31 @@ std::string check_case_file(const std::string& path, const std::vector<Override>
     std::snprintf(line, sizeof line, "ok (%zu particles, %zu walls, step %.6g s, %zu phases)",
                   c.state.particles.size(), c.model.walls.size(), c.model.dt, c.phases.size());
   return inserted + c.file + ": " + line + "\n";
+}
+
+std::string check_case_json(const std::string& path, const std::vector<Override>& overrides) {
+  if (const auto m = open_multi_run(path, overrides)) {
+    m->type->multi_run->check(m->rd, m->root, m->base_dir);
+    return fmt::format(
+        "{{\"case\": {}, \"status\": \"ok\", \"scenario\": {}, \"particles\": null, "
+        "\"poured\": null, \"particles_total\": null, \"walls\": null, \"time_step\": null, "
+        "\"steps\": null, \"phases\": null}}\n",
+        json_string(path), json_string(m->type->name));
+  }
+  const Case c = load_case_file(path, overrides);
+  check_start_overlaps(c);
+  size_t poured = 0;
+  for (const auto& r : c.pours.radii) poured += r.size();
+  const std::string steps =
+      std::isfinite(c.model.t_end)
+          ? std::to_string(static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)))
+          : std::string("null");
+  return fmt::format(
+      "{{\"case\": {}, \"status\": \"ok\", \"scenario\": null, \"particles\": {}, "
+      "\"poured\": {}, \"particles_total\": {}, \"walls\": {}, \"time_step\": {}, "
+      "\"steps\": {}, \"phases\": {}}}\n",
+      json_string(path), c.state.particles.size(), poured, c.state.particles.size() + poured,
+      c.model.walls.size(), json_number(c.model.dt, 14), steps, c.phases.size());
 }
 
 std::string inserted_report(const Case& c) {

@@ -35,6 +35,13 @@ std::optional<MultiRunCase> open_multi_run(const std::string& path,
 // Returns the text `check` prints (the inserted_report, then "FILE: ok (...)").
 std::string check_case_file(const std::string& path, const std::vector<Override>& overrides = {});
 
+// The same check, its findings as one JSON object (`sandglass check --json`, what a study reads):
+// {"case": PATH, "status": "ok", "scenario": TYPE or null (a multi-run type; its sub-cases are
+// not counted), "particles": at t = 0, "poured": during the run, "particles_total",
+// "walls", "time_step": s, "steps": to time.end or null when the phases end the run,
+// "phases": count}. Bad input throws InputError as check_case_file does.
+std::string check_case_json(const std::string& path, const std::vector<Override>& overrides = {});
+
 // What each insert block placed at t = 0: number, mass and mass fractions by size, a line each.
 std::string inserted_report(const Case& c);
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -10,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -55,21 +55,25 @@ struct CaseSize {
 
 CaseSize check_size(const std::string& engine, const std::string& case_path,
                     const std::vector<Override>& sets) {
-  std::vector<std::string> a{engine, "check", case_path};
+  std::vector<std::string> a{engine, "check", case_path, "--json"};
   for (const Override& o : sets) {
     a.push_back("--set");
     a.push_back(o.path + "=" + o.value);
   }
   int code = 0;
   const std::string out = capture(a, code);
-  CaseSize s;
-  std::smatch m;
-  if (std::regex_search(out, m, std::regex(R"(\((\d+) particles)"))) s.particles = std::stol(m[1]);
-  // poured during the run: the line "... poured during the run (N in all)" gives the total
-  if (std::regex_search(out, m, std::regex(R"(poured during the run \((\d+) in all\))")))
-    s.particles = std::stol(m[1]);
-  if (std::regex_search(out, m, std::regex(R"((\d+) steps\))"))) s.steps = std::stoll(m[1]);
   if (code != 0) engine_failed(engine, "check", case_path, sets, code, out);
+  // `check --json`: one object (scenario/multi_run.hpp, check_case_json)
+  CaseSize s;
+  try {
+    const YAML::Node j = YAML::Load(out);
+    if (j["particles_total"] && !j["particles_total"].IsNull())
+      s.particles = j["particles_total"].as<long>();
+    if (j["steps"] && !j["steps"].IsNull()) s.steps = j["steps"].as<long long>();
+  } catch (const YAML::Exception& e) {
+    throw RunError(engine + " check --json " + case_path + ": unreadable answer (" + e.what() +
+                   "): " + out);
+  }
   return s;
 }
 
@@ -143,13 +147,12 @@ double timed_sample(const std::string& engine, const std::string& case_text, con
     kill(pid, SIGTERM);
     waitpid(pid, &status, 0);
   }
-  std::ifstream in(dir + "/summary.json");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::smatch m;
-  const std::string s = ss.str();
-  if (std::regex_search(s, m, std::regex(R"("particle_steps_per_second":\s*([0-9.eE+-]+))")))
-    return std::stod(m[1]);
+  try {  // the run's summary.json (JSON is YAML)
+    const YAML::Node j = YAML::LoadFile(dir + "/summary.json");
+    if (j["particle_steps_per_second"] && !j["particle_steps_per_second"].IsNull())
+      return j["particle_steps_per_second"].as<double>();
+  } catch (const YAML::Exception&) {
+  }
   return 0.0;
 }
 

@@ -23,6 +23,7 @@
 #include "sandglass/io/output.hpp"
 #include "sandglass/run/reanalyse.hpp"
 #include "sandglass/run/runner.hpp"
+#include "sandglass/scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
 
@@ -225,9 +226,16 @@ std::optional<RunResult> read_finished_run(const std::string& dir) {
 bool refresh_analysis(RunResult& r, bool& stale) {
   stale = false;
   if (!r.ok()) return false;
-  const RunSummary s = read_summary(r.dir);
-  const int now = current_analysis_version(s);
-  if (now < 0 || stored_analysis_version(s) >= now) return false;
+  std::string type;  // the scenario whose analysis made the results (a text key)
+  try {
+    const YAML::Node root = YAML::LoadFile(r.dir + "/summary.json");
+    if (root["scenario"] && root["scenario"].IsScalar()) type = root["scenario"].Scalar();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+  const scenario::ScenarioType* t = scenario::find_type(type);
+  if (!t || !t->analyze) return false;
+  if (r.get("analysis_version").value_or(0.0) >= t->analysis_version) return false;
   if (!fs::exists(r.dir + "/" + kCheckpointFile)) {
     stale = true;
     return false;

@@ -25,23 +25,6 @@ std::string read_bytes(const std::string& path) {
 
 }  // namespace
 
-std::string json_number(double v) {
-  return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null";
-}
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      o += '\\';
-      o += ch;
-    } else if (ch == '\n') {
-      o += "\\n";
-    } else if (static_cast<unsigned char>(ch) >= 0x20) {
-      o += ch;
-    }
-  }
-  return o + "\"";
-}
 std::string csv_quote(const std::string& s) {
   std::string o = "\"";
   for (char ch : s) {

@@ -5,10 +5,12 @@
 // never runs physics.
 #include <string>
 
+#include "sandglass/io/json.hpp"
+
 namespace sg::study {
 
-std::string json_number(double v);          // "null" when not finite
-std::string json_string(const std::string& s);
+using sg::json_number;  // io/json.hpp
+using sg::json_string;
 std::string csv_quote(const std::string& s);
 std::string html_escape(const std::string& s);
 
