@@ -349,7 +349,8 @@ def main():
                      capsize=3, label=name)
         if (rule, 0) in extrap:
             R1, s1 = extrap[(rule, 0)]
-            ax1.errorbar([1.0], [R1], yerr=[s1], marker="x", capsize=3, color="k", alpha=0.5)
+            ax1.errorbar([1.0], [R1], yerr=[s1] if math.isfinite(s1) else None, marker="x",
+                         capsize=3, color="k", alpha=0.5)
     ax1.axhline(G_LOW ** BETA_PAPER, color="k", ls=":", label=f"experiment (beta {BETA_PAPER})")
     ax1.set_xlabel("coarse grain k")
     ax1.set_ylabel("R(0.063 G), Eq. 2 rate")
