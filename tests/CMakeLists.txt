@@ -89,7 +89,8 @@ sandglass_test(thread_determinism_tests heavy unit/run/thread_determinism_test.c
 sandglass_test(reanalyse_tests heavy unit/run/reanalyse_test.cpp)
 sandglass_test(probe_tests unit unit/probe/probe_test.cpp)
 sandglass_test(scenario_tests unit unit/scenario/overrides_test.cpp unit/scenario/fit_test.cpp
-  unit/scenario/scenario_test.cpp unit/scenario/check_json_test.cpp)
+  unit/scenario/scenario_test.cpp unit/scenario/check_json_test.cpp
+  unit/scenario/coarse_grain_adhesion_test.cpp)
 add_dependencies(scenario_tests sandglass-cli)
 sandglass_test(shear_tests unit unit/scenario/shear_analysis_test.cpp
   unit/scenario/direct_shear_cli_test.cpp)

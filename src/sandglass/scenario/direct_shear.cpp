@@ -11,10 +11,11 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
 #include "sandglass/io/yaml_reader.hpp"
 #include "sandglass/model/model.hpp"
+#include "sandglass/io/case_file.hpp"
+#include "sandglass/scenario/scenario.hpp"
 #include "sandglass/scenario/shear_analysis.hpp"
 
 namespace sg::scenario {
@@ -158,6 +159,7 @@ DirectShearSpec read_direct_shear(const Reader& rd, const YAML::Node& root) {
   require(rd, k >= 1 && k <= 1000, sc["coarse_grain"], "scenario.coarse_grain",
           "must be a whole number in [1, 1000]");
   s.coarse_grain = static_cast<int>(k);
+  check_adhesion_coarse_grain(rd, root, static_cast<double>(k));
   s.seed = rd.integer_or(sc, P, "seed", 1);
 
   if (sc["diameters"].IsDefined()) {
@@ -305,7 +307,7 @@ void put(YAML::Node m, const char* key, const T& v) {
 // The user's case without the scenario block: materials, interactions, time settings, neighbor,
 // guards, output flags stay theirs, as the user's own nodes, so that an error in them names the
 // user's file line (or --set); the sections the sub-cases write into are maps of their own.
-YAML::Node base_case(const YAML::Node& root) {
+YAML::Node base_case(const YAML::Node& root, int coarse_grain) {
   YAML::Node c(YAML::NodeType::Map);
   for (const auto& kv : root)
     if (!(caseio::is_scalar(kv.first) && kv.first.Scalar() == "scenario")) c[kv.first] = kv.second;
@@ -313,8 +315,17 @@ YAML::Node base_case(const YAML::Node& root) {
     if (caseio::is_map(root[k])) c[k] = shallow_map(root[k]);
   if (caseio::is_seq(root["interactions"])) {
     YAML::Node seq(YAML::NodeType::Sequence);
-    for (const YAML::Node& e : root["interactions"])
-      seq.push_back(caseio::is_map(e) ? shallow_map(e) : e);
+    for (const YAML::Node& e : root["interactions"]) {
+      YAML::Node m = caseio::is_map(e) ? shallow_map(e) : e;
+      // a real bead's adhesion (checked by read_direct_shear): the beads' coarse grain with it
+      if (caseio::is_map(e) && caseio::is_map(e["adhesion"]) && caseio::is_scalar(e["adhesion"]["model"]) &&
+          e["adhesion"]["model"].Scalar() != "none" && !e["adhesion"]["coarse_grain"].IsDefined()) {
+        YAML::Node a = shallow_map(e["adhesion"]);
+        a["coarse_grain"] = coarse_grain;
+        m["adhesion"] = a;
+      }
+      seq.push_back(m);
+    }
     c["interactions"] = seq;
   }
   return c;
@@ -452,7 +463,7 @@ void domain_block(YAML::Node& c, const DirectShearSpec& s) {
 }  // namespace
 
 YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p) {
-  YAML::Node c = base_case(root);
+  YAML::Node c = base_case(root, s.coarse_grain);
   put(c["time"], "end", num(s.settle_time));
   c["gravity"] = vec(0, 0, -s.preparation_g_level * kEarthGravity);
   if (p == Packing::dense) {
@@ -496,7 +507,7 @@ YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Pa
 
 YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double sigma, double lid_z,
                       double dt) {
-  YAML::Node c = base_case(root);
+  YAML::Node c = base_case(root, s.coarse_grain);
   const double t_shear = s.shear_displacement / s.shear_speed;
   const double t0 = s.consolidation_time, t1 = t0 + t_shear;
   put(c["time"], "end", num(t1));

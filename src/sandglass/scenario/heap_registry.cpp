@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
+#include "sandglass/io/case_file.hpp"
 #include "sandglass/scenario/min_bulk_density.hpp"
 #include "sandglass/scenario/repose.hpp"
 #include "sandglass/scenario/scenario.hpp"
@@ -19,8 +19,14 @@ using Expand = YAML::Node (*)(const Reader&, const YAML::Node&);
 using Analyse = ScenarioResults (*)(const Reader&, const YAML::Node&, const State&, double,
                                     const std::string&);
 
-void merge_into(YAML::Node& root, const YAML::Node& out) {
+// The expansion's sections into the user's root, and the scenario's coarse grain into its
+// adhesion blocks (a real bead's adhesion, scaled by its coarse_grain_rule).
+void merge_into(const Reader& rd, YAML::Node& root, const YAML::Node& out) {
+  const double k =
+      rd.number_or(root["scenario"], "scenario", "coarse_grain", sg::Dim::none, 1.0);
+  check_adhesion_coarse_grain(rd, root, k);  // on the user's nodes: their lines
   for (const auto& kv : out) root[kv.first.Scalar()] = kv.second;
+  coarse_grain_adhesion(rd, root, k);
 }
 
 // The analysis keys are checked by running the analysis on an empty state (it reads its keys
@@ -55,7 +61,7 @@ void analyze_with(Analyse analyse, const YAML::Node& a, const Case& c, const std
 
 namespace min_bulk_density {
 void expand(const Reader& rd, YAML::Node& root, const YAML::Node&) {
-  merge_into(root, expand_min_bulk_density(rd, root));
+  merge_into(rd, root, expand_min_bulk_density(rd, root));
 }
 void check_analysis(const Reader& rd, const YAML::Node& a) {
   check_with(analyse_min_bulk_density, rd, a);
@@ -67,7 +73,7 @@ void analyze(const YAML::Node& a, const Case& c, const std::string& dir, RunSumm
 
 namespace repose {
 void expand(const Reader& rd, YAML::Node& root, const YAML::Node&) {
-  merge_into(root, expand_repose(rd, root));
+  merge_into(rd, root, expand_repose(rd, root));
 }
 void check_analysis(const Reader& rd, const YAML::Node& a) {
   check_with(analyse_repose, rd, a);

@@ -288,21 +288,7 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
 
   // the adhesion blocks state the real bead's adhesion: they get the beads' coarse grain, and
   // their coarse_grain_rule (default bond) scales it (model/model.hpp)
-  if (const YAML::Node its = root["interactions"]; caseio::is_seq(its))
-    for (size_t q = 0; q < its.size(); ++q) {
-      YAML::Node a = its[q]["adhesion"];
-      if (!caseio::is_map(a) || !caseio::is_scalar(a["model"]) || a["model"].Scalar() == "none")
-        continue;
-      const std::string ap = "interactions[" + std::to_string(q) + "].adhesion.coarse_grain";
-      if (a["coarse_grain"].IsDefined()) {
-        const double given = rd.scalar(a["coarse_grain"], ap, Dim::none);
-        require(rd, std::fabs(given - k) <= 1e-12 * k, a["coarse_grain"], ap,
-                "must be the scenario's coarse_grain (" + fmt_num(k) + ") or left out: the "
-                "scenario sets it");
-      } else {
-        a["coarse_grain"] = number_node(k);
-      }
-    }
+  coarse_grain_adhesion(rd, root, k);
 
   // ---- probes: the mass in each half, in the wall's t = 0 coordinates, moving with it
   const double m = std::max(2.0 * d_max, 1e-3);

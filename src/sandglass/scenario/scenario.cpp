@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -63,6 +64,40 @@ void expand_scenario(const caseio::Reader& rd, YAML::Node& root) {
   const ScenarioType& t = type_of(rd, scen, "scenario", true);
   t.expand(rd, root, scen);
   root.remove("scenario");
+}
+
+namespace {
+
+// The interactions' adhesion blocks with a model, each with its --set path of coarse_grain.
+template <class F>
+void each_adhesion(const YAML::Node& root, F&& f) {
+  const YAML::Node its = root["interactions"];
+  if (!caseio::is_seq(its)) return;
+  for (size_t q = 0; q < its.size(); ++q) {
+    YAML::Node a = its[q]["adhesion"];
+    if (!caseio::is_map(a) || !caseio::is_scalar(a["model"]) || a["model"].Scalar() == "none")
+      continue;
+    f(a, "interactions[" + std::to_string(q) + "].adhesion.coarse_grain");
+  }
+}
+
+}  // namespace
+
+void check_adhesion_coarse_grain(const caseio::Reader& rd, const YAML::Node& root, double k) {
+  each_adhesion(root, [&](const YAML::Node& a, const std::string& path) {
+    if (!a["coarse_grain"].IsDefined()) return;
+    const double given = rd.scalar(a["coarse_grain"], path, sg::Dim::none);
+    caseio::require(rd, std::fabs(given - k) <= 1e-12 * k, a["coarse_grain"], path,
+                    "must be the scenario's coarse_grain (" + caseio::fmt_num(k) +
+                        ") or left out: the scenario sets it");
+  });
+}
+
+void coarse_grain_adhesion(const caseio::Reader& rd, YAML::Node& root, double k) {
+  check_adhesion_coarse_grain(rd, root, k);
+  each_adhesion(root, [&](YAML::Node a, const std::string&) {
+    if (!a["coarse_grain"].IsDefined()) a["coarse_grain"] = number_node(k);
+  });
 }
 
 void check_analysis(const caseio::Reader& rd, const YAML::Node& root) {

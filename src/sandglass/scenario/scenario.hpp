@@ -77,6 +77,14 @@ const ScenarioType* find_type(const std::string& name);
 // Expand root["scenario"] in place (InputError for a bad block, naming file, line and key).
 void expand_scenario(const caseio::Reader& rd, YAML::Node& root);
 
+// The adhesion blocks of root's interactions state the real bead's adhesion: every one that has a
+// model gets the scenario's coarse grain k as its `coarse_grain`, and its `coarse_grain_rule`
+// (bond by default) scales the force for the coarse beads (model/model.hpp). An adhesion block
+// that gives its own coarse_grain must give k (InputError at its file:line:key). The check
+// alone, without setting anything: check_adhesion_coarse_grain.
+void coarse_grain_adhesion(const caseio::Reader& rd, YAML::Node& root, double k);
+void check_adhesion_coarse_grain(const caseio::Reader& rd, const YAML::Node& root, double k);
+
 // Check root["analysis"] if present (type known, its keys valid).
 void check_analysis(const caseio::Reader& rd, const YAML::Node& root);
 

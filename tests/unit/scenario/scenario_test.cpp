@@ -14,8 +14,8 @@
 #include <string>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
+#include "sandglass/io/case_file.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/scenario/hourglass.hpp"
 
@@ -107,8 +107,11 @@ TEST_F(WithDrop, ExpandsIntoAPlainCaseThatRunsTheSame) {
     o.out_dir = (dir / std::to_string(k)).string();
     o.progress = false;
     const RunSummary s = run_case(run, o);
-    ASSERT_EQ(s.results.size(), 1u);
+    // the type's result, then the version of the analysis that made it (0: a type without one)
+    ASSERT_EQ(s.results.size(), 2u);
     EXPECT_EQ(s.results[0].first, "final_height_mm");
+    EXPECT_EQ(s.results[1].first, "analysis_version");
+    EXPECT_EQ(s.results[1].second, 0.0);
     summaries[k] = slurp(dir / std::to_string(k) / "summary.json");
     EXPECT_NE(summaries[k].find("\"final_height_mm\": "), std::string::npos) << summaries[k];
     EXPECT_NE(summaries[k].find("\"scenario\": \"drop\""), std::string::npos) << summaries[k];
@@ -181,7 +184,7 @@ TEST_F(WithDrop, StoppedRunResumesFromTheExpandedCase) {
   EXPECT_THROW(resume_run(o.out_dir, file, o), RunError);
   const RunSummary s = resume_run(o.out_dir, file, o, sets);
   EXPECT_EQ(s.status, "completed");
-  ASSERT_EQ(s.results.size(), 1u);
+  ASSERT_EQ(s.results.size(), 2u);  // final_height_mm, analysis_version
   EXPECT_GT(s.results[0].second, 0.0);
   EXPECT_LT(s.results[0].second, 0.6);  // mm: the bead fell from 0.6 mm
   fs::remove_all(dir);
