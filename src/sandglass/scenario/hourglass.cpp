@@ -85,12 +85,12 @@ std::string material_name(const YAML::Node& mats, size_t k) {
 
 void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
   const std::string P = "scenario";
-  rd.check_keys(s, P, {"type",          "g_level",       "gravity_mode",  "radius",
-                       "mass",          "coarse_grain",  "seed",          "flip_duration",
-                       "chamber_width", "thickness",     "total_length",  "hopper_half_angle",
-                       "throat_width",  "throat_length", "diameters",     "mass_fractions",
-                       "material",      "wall_material", "fill_time",     "settle_speed",
-                       "settle_for",    "settle_max",    "discharge_max", "stop_window",
+  rd.check_keys(s, P, {"type",           "g_level",       "gravity_mode",  "radius",
+                       "mass",           "coarse_grain",  "seed",          "flip_duration",
+                       "chamber_width",  "thickness",     "total_length",  "hopper_half_angle",
+                       "throat_width",   "throat_length", "diameters",     "mass_fractions",
+                       "material",       "wall_material", "fill_time",     "settle_speed",
+                       "settle_for",     "settle_max",    "discharge_max", "stop_window",
                        "probe_interval", "plot"});
   const std::string T = "hourglass";
   refuse_key(rd, root, "walls", T,
@@ -596,8 +596,7 @@ void analyze(const YAML::Node& a, const Case& c, const std::string& dir, RunSumm
       double fit = kNaN;
       if (b.use == BinUse::left) fit = heap.left.intercept + heap.left.slope * b.x;
       if (b.use == BinUse::right) fit = heap.right.intercept + heap.right.slope * b.x;
-      csv +=
-          fmt::format("{:.9g},{:.9g},{},{:.9g}\n", b.x, b.top, bin_use_name(b.use), fit);
+      csv += fmt::format("{:.9g},{:.9g},{},{:.9g}\n", b.x, b.top, bin_use_name(b.use), fit);
     }
     write_file_atomic(dir + "/hourglass_heap.csv", csv);
   }
@@ -615,15 +614,16 @@ void analyze(const YAML::Node& a, const Case& c, const std::string& dir, RunSumm
   s.results.emplace_back("g_level", p.g_level);
   s.results.emplace_back("coarse_grain", p.coarse_grain);
   {  // how the stated (real-bead) adhesion of the beads' pair was scaled to the coarse beads
-    const YAML::Node a = YAML::Load(c.text)["interactions"][0]["adhesion"];
-    const bool has = caseio::is_map(a) && caseio::is_scalar(a["model"]) &&
-                     a["model"].Scalar() != "none";
-    const std::string rule =
-        !has ? "none" : caseio::is_scalar(a["coarse_grain_rule"]) ? a["coarse_grain_rule"].Scalar()
-                                                                  : "bond";
+    const YAML::Node ad = YAML::Load(c.text)["interactions"][0]["adhesion"];
+    const bool has =
+        caseio::is_map(ad) && caseio::is_scalar(ad["model"]) && ad["model"].Scalar() != "none";
+    const std::string rule = !has ? "none"
+                             : caseio::is_scalar(ad["coarse_grain_rule"])
+                                 ? ad["coarse_grain_rule"].Scalar()
+                                 : "bond";
     s.result_texts.emplace_back("adhesion_coarse_grain_rule", rule);
     // the factor on the stated (real-bead) fraction of a constant law: 1 (bond), 1 / k (stress)
-    if (has && a["model"].Scalar() == "constant")
+    if (has && ad["model"].Scalar() == "constant")
       s.results.emplace_back("adhesion_coarse_grain_factor",
                              rule == "stress" ? 1.0 / p.coarse_grain : 1.0);
   }
