@@ -22,7 +22,7 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/integrate/step.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/state/workspace.hpp"
 
 using namespace sg;

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/checkpoint.hpp"
 #include "sandglass/io/overrides.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/run_file.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/run/simulation.hpp"

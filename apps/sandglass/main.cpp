@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/run_file.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/scenario/multi_run.hpp"

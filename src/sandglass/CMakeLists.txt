@@ -26,6 +26,7 @@ add_custom_target(sandglass_version
 add_library(sandglass
   model/model.cpp
   model/restitution.cpp
+  model/time_step.cpp
   state/state.cpp
   neighbor/neighbor_list.cpp
   neighbor/mesh_grid.cpp
@@ -49,6 +50,7 @@ add_library(sandglass
   run/simulation.cpp
   run/run_file.cpp
   run/start_check.cpp
+  run/load_case.cpp
   wall/wall.cpp
   wall/servo.cpp
   phase/phase.cpp

@@ -14,7 +14,7 @@
 #include <numbers>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "support/scene.hpp"
 
 #ifdef _OPENMP

@@ -47,8 +47,8 @@
 #include "sandglass/geometry/mesh_query.hpp"
 #include "sandglass/geometry/primitives.hpp"
 #include "sandglass/geometry/triangle_mesh.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "support/scene.hpp"
 
 #ifdef _OPENMP

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "support/scene.hpp"
 
 #ifdef _OPENMP

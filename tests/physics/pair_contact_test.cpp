@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #include "support/scene.hpp"
 

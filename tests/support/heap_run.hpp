@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <string>
 
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/yaml_reader.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/scenario/min_bulk_density.hpp"
 #include "sandglass/scenario/repose.hpp"

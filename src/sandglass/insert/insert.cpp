@@ -326,4 +326,37 @@ BatchResult place_batch(const Model& model, const InsertSpec& s, const std::vect
   return out;
 }
 
+StartPlacement place_start_blocks(const Model& model, const std::vector<InsertSpec>& specs,
+                                  State& state) {
+  StartPlacement out;
+  for (size_t k = 0; k < specs.size(); ++k) {
+    const InsertSpec& s = specs[k];
+    const std::vector<double> radii = particle_radii(s);
+    if (!s.at_start()) {
+      out.pours.specs.push_back(s);
+      out.pours.radii.push_back(radii);
+      continue;
+    }
+    Rng rng = position_rng(s.seed);
+    const BatchResult r = place_batch(model, s, radii, 0.0, rng, state);
+    Placed placed{s.key, r.placed, r.mass, {}};
+    if (r.placed < static_cast<int64_t>(radii.size())) {
+      out.full = static_cast<int>(k);
+      out.wanted = static_cast<int64_t>(radii.size());
+      for (const Region& g : s.regions) out.region_volume += centre_volume(g, 0.0);
+      out.placed.push_back(std::move(placed));
+      return out;
+    }
+    // realised mass by size
+    const Particles& p = state.particles;
+    placed.mass_by_size.assign(s.sizes.diameters.size(), 0.0);
+    for (size_t q = p.size() - static_cast<size_t>(r.placed); q < p.size(); ++q)
+      for (size_t d = 0; d < s.sizes.diameters.size(); ++d)
+        if (p.radius[q] == 0.5 * s.diameter(d)) placed.mass_by_size[d] += p.mass[q];
+    out.placed.push_back(std::move(placed));
+  }
+  state.inserts = initial_progress(out.pours);
+  return out;
+}
+
 }  // namespace sg::insert

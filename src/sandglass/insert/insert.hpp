@@ -127,6 +127,20 @@ struct Pours {
 // Initial progress of the pours (state.inserts), at a fresh start.
 std::vector<InsertProgress> initial_progress(const Pours& pours);
 
+// A case's insert blocks at set-up: those that start at t = 0 placed into state (place_batch, in
+// block order), the others made the run's pours, with their progress in state.inserts. A block
+// whose regions have no room for all its particles ends the placement (the case is refused):
+// `full` is its index, and its entry in `placed` says how far it got.
+struct StartPlacement {
+  Pours pours;
+  std::vector<Placed> placed;  // per t = 0 block, in order
+  int full = -1;               // the block that found no room; -1: none
+  int64_t wanted = 0;          // that block's particles
+  double region_volume = 0.0;  // that block's regions' volume (m^3)
+};
+StartPlacement place_start_blocks(const Model& model, const std::vector<InsertSpec>& specs,
+                                  State& state);
+
 // The phase hook: pours with `phase: name` start at time t (their first batch then).
 void start_phase(const Pours& pours, State& state, const std::string& name, double t);
 

@@ -11,7 +11,6 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_sections.hpp"
 #include "sandglass/io/default_case.hpp"
-#include "sandglass/scenario/scenario.hpp"
 
 namespace sg {
 namespace {
@@ -31,9 +30,14 @@ CaseLines locate_sections(const YAML::Node& root) {
   return l;
 }
 
-Case parse(const Reader& rd, const YAML::Node& root, const std::string& file,
-           const std::string& base_dir, int64_t max_particles) {
-  Case c;
+}  // namespace
+
+namespace caseio {
+
+CaseReading read_case_model(const Reader& rd, const YAML::Node& root, const std::string& file,
+                            const std::string& base_dir, int64_t max_particles) {
+  CaseReading r;
+  Case& c = r.c;
   c.file = file;
   c.base_dir = base_dir;
   Model& model = c.model;
@@ -47,23 +51,30 @@ Case parse(const Reader& rd, const YAML::Node& root, const std::string& file,
   read_materials(rd, root, model);
   model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
   read_frame(rd, root, model);
-  std::vector<YAML::Node> inter_nodes, wall_nodes;
+  std::vector<YAML::Node> inter_nodes;
   const std::vector<InteractionDef> inter = read_interactions(rd, root, model, inter_nodes);
   resolve_interactions(model, inter);
   read_particles(rd, root, c, max_particles);
   const Particles& p = c.state.particles;
-  std::vector<YAML::Node> insert_nodes;
-  const std::vector<insert::InsertSpec> inserts =
-      read_inserts(rd, root, model, insert_nodes, max_particles - static_cast<int64_t>(p.size()));
+  r.inserts = read_inserts(rd, root, model, r.insert_nodes,
+                           max_particles - static_cast<int64_t>(p.size()));
   // the time step and the interactions see every size and material the run will hold
-  Particles sizes = p;
-  for (const insert::InsertSpec& s : inserts)
+  r.sizes = p;
+  for (const insert::InsertSpec& s : r.inserts)
     for (size_t k = 0; k < s.sizes.diameters.size(); ++k)
-      sizes.add(s.material, 0.5 * s.diameter(k), s.density, {}, {}, {});
-  read_time(rd, root, model, sizes);
+      r.sizes.add(s.material, 0.5 * s.diameter(k), s.density, {}, {}, {});
+  read_time(rd, root, model, r.sizes);
   read_phases(rd, root, c);
-  read_walls(rd, root, model, wall_nodes, base_dir, c.phases);
-  place_inserts(rd, inserts, insert_nodes, c);
+  read_walls(rd, root, model, r.wall_nodes, base_dir, c.phases);
+  return r;
+}
+
+Case read_case_settings(const Reader& rd, const YAML::Node& root, CaseReading&& reading) {
+  Case c = std::move(reading.c);
+  Model& model = c.model;
+  const Particles& p = c.state.particles;
+  const Particles& sizes = reading.sizes;
+  const std::vector<YAML::Node>& wall_nodes = reading.wall_nodes;
   read_probes(rd, root, c);
   link_phase_probes(rd, root, c);
 
@@ -106,44 +117,12 @@ Case parse(const Reader& rd, const YAML::Node& root, const std::string& file,
   c.output.probes_csv = !c.probes.empty();
   for (probe::ProbeDef& d : c.probes)
     if (d.interval <= 0.0) d.interval = c.output.interval;
-  scenario::check_analysis(rd, root);
   if (root["analysis"].IsDefined()) c.analysis = root["analysis"];
   c.lines = locate_sections(root);
   return c;
 }
 
-YAML::Node load_yaml(const std::string& text, const std::string& name) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(name, e.mark.line + 1, "(syntax)", e.msg);
-  }
-}
-
-// The case tree after overrides and scenario expansion, with the reader that names their origin.
-struct Prepared {
-  YAML::Node root;
-  Reader rd;
-  bool changed = false;  // overrides or a scenario: the text to keep is the emitted tree
-};
-
-Prepared prepare(const std::string& text, const std::string& name,
-                 const std::vector<Override>& overrides) {
-  YAML::Node root = load_yaml(text, name);
-  std::vector<OverrideOrigin> origins;
-  if (!overrides.empty()) {
-    if (!is_map(root)) Reader(name).fail(root, "(top level)", "a case file is a mapping of keys");
-    origins = apply_overrides(root, overrides);
-  }
-  Prepared p{root, Reader(name, std::move(origins)), !overrides.empty()};
-  if (is_map(p.root) && p.root["scenario"].IsDefined()) {
-    scenario::expand_scenario(p.rd, p.root);
-    p.changed = true;
-  }
-  return p;
-}
-
-}  // namespace
+}  // namespace caseio
 
 std::string emit_case_yaml(const YAML::Node& root) {
   YAML::Emitter out;
@@ -154,55 +133,36 @@ std::string emit_case_yaml(const YAML::Node& root) {
   return s;
 }
 
-Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
-                    const std::vector<Override>& overrides, int64_t max_particles) {
-  Prepared p = prepare(text, name, overrides);
-  Case c = parse(p.rd, p.root, name, base_dir, max_particles);
-  c.text = p.changed ? emit_case_yaml(p.root) : text;
-  return c;
+YAML::Node load_yaml(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(name, e.mark.line + 1, "(syntax)", e.msg);
+  }
 }
 
-Case load_case_tree(const Reader& rd, const YAML::Node& root, const std::string& name,
-                    const std::string& base_dir) {
-  if (is_map(root) && root["scenario"].IsDefined())
-    rd.fail(root["scenario"], "scenario", "a sub-case of a multi-run scenario is a plain case");
-  Case c = parse(rd, root, name, base_dir, kMaxParticles);
-  c.text = emit_case_yaml(root);
-  return c;
+CaseTree read_case_tree(const std::string& text, const std::string& name,
+                        const std::vector<Override>& overrides) {
+  YAML::Node root = load_yaml(text, name);
+  std::vector<OverrideOrigin> origins;
+  if (!overrides.empty()) {
+    if (!is_map(root)) Reader(name).fail(root, "(top level)", "a case file is a mapping of keys");
+    origins = apply_overrides(root, overrides);
+  }
+  return CaseTree{root, Reader(name, std::move(origins))};
 }
 
-Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
-                    int64_t max_particles) {
-  return load_case_text(text, name, base_dir, std::vector<Override>{}, max_particles);
-}
-
-namespace {
-std::string read_text(const std::string& path) {
+std::string read_case_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "(file)", "cannot open the case file");
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
-std::string folder_of(const std::string& path) {
+
+std::string case_folder(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   return parent.empty() ? "." : parent.string();
-}
-}  // namespace
-
-Case load_case_file(const std::string& path, const std::vector<Override>& overrides) {
-  return load_case_text(read_text(path), path, folder_of(path), overrides);
-}
-
-std::string expand_case_text(const std::string& text, const std::string& name,
-                             const std::string& base_dir, const std::vector<Override>& overrides) {
-  Prepared p = prepare(text, name, overrides);
-  parse(p.rd, p.root, name, base_dir, kMaxParticles);  // every key checked as a run would
-  return emit_case_yaml(p.root);
-}
-
-std::string expand_case_file(const std::string& path, const std::vector<Override>& overrides) {
-  return expand_case_text(read_text(path), path, folder_of(path), overrides);
 }
 
 const std::string& default_case_text() {

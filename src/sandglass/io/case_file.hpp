@@ -1,7 +1,8 @@
 #pragma once
 // Case files (YAML, SI units or "VALUE UNIT" strings) -> Model + initial State + output settings.
 // The format is documented in docs/case-format.md. Every unknown key and every bad value throws
-// InputError naming the file, line, key and reason.
+// InputError naming the file, line, key and reason. io/ only reads: loading a case (overrides,
+// scenario expansion, the placement of its packings) is run/load_case.hpp.
 #include <yaml-cpp/yaml.h>
 
 #include <string>
@@ -54,33 +55,42 @@ struct Case {
   YAML::Node analysis;  // the `analysis:` block (checked), a null node if none; run after the run
 };
 
-// Load a case from a file, with `--set PATH=VALUE` overrides applied before a `scenario:` block
-// is expanded (scenario/) and the case is parsed.
-Case load_case_file(const std::string& path, const std::vector<Override>& overrides = {});
-
 // Largest number of particles a case may create (fill blocks are refused beyond it).
 inline constexpr int64_t kMaxParticles = 50'000'000;
 
-// Load a case from YAML text; `name` is used in messages, `base_dir` for relative paths.
-Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
-                    int64_t max_particles = kMaxParticles);
-Case load_case_text(const std::string& text, const std::string& name, const std::string& base_dir,
-                    const std::vector<Override>& overrides, int64_t max_particles = kMaxParticles);
+// Reading a case is io's part of loading one (run/load_case.hpp: --set overrides, scenario
+// expansion, reading, placement, the analysis check). A syntax error throws InputError.
+YAML::Node load_yaml(const std::string& text, const std::string& name);
+// The text of a case file (InputError when it cannot be opened) and the folder it lies in.
+std::string read_case_text(const std::string& path);
+std::string case_folder(const std::string& path);
 
-// A plain case from a tree that a multi-run scenario built from the user's nodes (the nodes it
-// kept are the user's own, so rd, the reader of the user's file with its --set origins, names
-// their file line or --set). `name` is the case's name in run messages (its sub-directory's
-// case.yaml); text is the emitted tree. No scenario expansion: root must be plain.
-Case load_case_tree(const caseio::Reader& rd, const YAML::Node& root, const std::string& name,
-                    const std::string& base_dir);
+// A case's tree with the `--set PATH=VALUE` overrides applied, and the reader that names their
+// origins (a `scenario:` block is left as it is).
+struct CaseTree {
+  YAML::Node root;
+  caseio::Reader rd;
+};
+CaseTree read_case_tree(const std::string& text, const std::string& name,
+                        const std::vector<Override>& overrides);
 
-// The complete plain case (YAML text) that the case runs: overrides applied, scenario expanded,
-// every key checked as load_case_* does (without the start-overlap check of the run). A case
-// without scenario and overrides comes back normalised (same keys and values, comments dropped).
-std::string expand_case_text(const std::string& text, const std::string& name,
-                             const std::string& base_dir,
-                             const std::vector<Override>& overrides = {});
-std::string expand_case_file(const std::string& path, const std::vector<Override>& overrides = {});
+namespace caseio {
+// The case's sections, read in two parts around the placement of the insert blocks that start at
+// t = 0 (insert::place_start_blocks), which the caller does in between: the first part reads
+// what the placement needs (materials, interactions, particles, insert specs, time, phases,
+// walls); the second reads probes and settings and checks the particles as placed (pairs that
+// can touch have an interaction, the skin, the speed guard and the domain count the placed
+// particles). root must be a plain case (no `scenario:` block).
+struct CaseReading {
+  Case c;
+  std::vector<insert::InsertSpec> inserts;
+  std::vector<YAML::Node> insert_nodes, wall_nodes;  // where each block and wall was read
+  Particles sizes;  // every size and material the run will hold (the inserts' too, unplaced)
+};
+CaseReading read_case_model(const Reader& rd, const YAML::Node& root, const std::string& file,
+                            const std::string& base_dir, int64_t max_particles);
+Case read_case_settings(const Reader& rd, const YAML::Node& root, CaseReading&& reading);
+}  // namespace caseio
 
 // The YAML text of a case tree (block style, flow style kept where the tree has it).
 std::string emit_case_yaml(const YAML::Node& root);

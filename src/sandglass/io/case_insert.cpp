@@ -1,6 +1,7 @@
 // Case file section `insert:` (random packings with a size distribution, insert/insert.hpp):
-// the keys are read into InsertSpecs; blocks that start at t = 0 are placed while the case is
-// read (after the walls), the others become the run's pours.
+// the keys are read into InsertSpecs. Placing them is insert/'s (insert::place_start_blocks, which
+// run/load_case.cpp calls between the two parts of the reading: t = 0 blocks placed, the others
+// the run's pours).
 #include <cmath>
 #include <numbers>
 
@@ -176,43 +177,6 @@ std::vector<insert::InsertSpec> read_inserts(const Reader& rd, const YAML::Node&
     out.push_back(std::move(s));
   }
   return out;
-}
-
-void place_inserts(const Reader& rd, const std::vector<insert::InsertSpec>& specs,
-                   const std::vector<YAML::Node>& nodes, Case& c) {
-  for (size_t k = 0; k < specs.size(); ++k) {
-    const insert::InsertSpec& s = specs[k];
-    const std::vector<double> radii = insert::particle_radii(s);
-    if (!s.at_start()) {
-      c.pours.specs.push_back(s);
-      c.pours.radii.push_back(radii);
-      continue;
-    }
-    Rng rng = insert::position_rng(s.seed);
-    const insert::BatchResult r = insert::place_batch(c.model, s, radii, 0.0, rng, c.state);
-    insert::Placed placed{s.key, r.placed, r.mass, {}};
-    if (r.placed < static_cast<int64_t>(radii.size())) {
-      double region_volume = 0.0;
-      for (const insert::Region& g : s.regions) region_volume += insert::centre_volume(g, 0.0);
-      const YAML::Node e = nodes[k];
-      const bool by_mass = s.count < 0;
-      rd.fail(by_mass ? e["mass"] : e["count"], s.key + (by_mass ? ".mass" : ".count"),
-              "the regions took only " + std::to_string(r.placed) + " of " +
-                  std::to_string(radii.size()) + " particles (" + fmt_num(1e3 * r.mass) +
-                  " g, solid fraction " + fmt_num(r.mass / s.density / region_volume) +
-                  " of the regions' volume) before a particle found no room in " +
-                  std::to_string(insert::kMaxAttempts) +
-                  " random tries; enlarge the regions or insert less");
-    }
-    // realised mass by size
-    const Particles& p = c.state.particles;
-    placed.mass_by_size.assign(s.sizes.diameters.size(), 0.0);
-    for (size_t q = p.size() - static_cast<size_t>(r.placed); q < p.size(); ++q)
-      for (size_t d = 0; d < s.sizes.diameters.size(); ++d)
-        if (p.radius[q] == 0.5 * s.diameter(d)) placed.mass_by_size[d] += p.mass[q];
-    c.inserted.push_back(std::move(placed));
-  }
-  c.state.inserts = insert::initial_progress(c.pours);
 }
 
 }  // namespace sg::caseio

@@ -32,13 +32,10 @@ void link_phase_probes(const Reader& rd, const YAML::Node& root, Case& c);
 // phases' bounds (duration, until time, max_duration); infinite when a phase has none.
 double run_horizon(const Model& model, const std::vector<phase::PhaseDef>& phases);
 void read_frame(const Reader& rd, const YAML::Node& root, Model& model);
-// insert: read (after materials), then placed (after walls): t = 0 blocks into c.state, the
-// others into c.pours with their progress in c.state.inserts
+// insert: read (after materials); placed by the caller of read_case_model (after the walls)
 std::vector<insert::InsertSpec> read_inserts(const Reader& rd, const YAML::Node& root,
                                              const Model& model, std::vector<YAML::Node>& nodes,
                                              int64_t max_particles);
-void place_inserts(const Reader& rd, const std::vector<insert::InsertSpec>& specs,
-                   const std::vector<YAML::Node>& nodes, Case& c);
 // neighbor, guards, domain (after particles and time)
 void read_limits(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p);
 // output and checkpoint (after time)

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "sandglass/io/case_sections.hpp"
+#include "sandglass/model/time_step.hpp"
 
 namespace sg::caseio {
 
@@ -21,35 +22,16 @@ void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Par
   const double fraction = rd.number_or(t, "time", "rayleigh_fraction", Dim::none, 0.2);
   require(rd, fraction > 0.0 && fraction <= 1.0, t["rayleigh_fraction"], "time.rayleigh_fraction",
           "must be in (0, 1]");
-  double t_rayleigh = std::numeric_limits<double>::infinity();
-  for (size_t q = 0; q < p.size(); ++q)
-    t_rayleigh = std::min(t_rayleigh, rayleigh_time(model.materials[p.material[q]], p.radius[q]));
   const YAML::Node st = t["step"];
   const bool is_auto = !st.IsDefined() || (is_scalar(st) && st.Scalar() == "auto");
-  // the contact time of the fastest stated impact: the shortest over the particle pairs (each
-  // material's smallest particle against each's smallest)
   if (t["impact_speed"].IsDefined()) {
     model.impact_speed = rd.number(t, "time", "impact_speed", Dim::velocity);
     require(rd, model.impact_speed > 0.0, t["impact_speed"], "time.impact_speed", "must be > 0");
-    std::vector<double> r_min(model.materials.size(), 0.0);
-    for (size_t q = 0; q < p.size(); ++q)
-      if (r_min[p.material[q]] == 0.0 || p.radius[q] < r_min[p.material[q]])
-        r_min[p.material[q]] = p.radius[q];
-    double t_c = std::numeric_limits<double>::infinity();
-    for (size_t a = 0; a < r_min.size(); ++a)
-      for (size_t b = 0; b < r_min.size(); ++b) {
-        if (r_min[a] == 0.0 || r_min[b] == 0.0) continue;
-        const Material& ma = model.materials[a];
-        const Material& mb = model.materials[b];
-        const double m_a = ma.density * 4.0 / 3.0 * M_PI * std::pow(r_min[a], 3);
-        const double m_b = mb.density * 4.0 / 3.0 * M_PI * std::pow(r_min[b], 3);
-        t_c = std::min(t_c, contact::hertz_contact_time(
-                                model.pair(static_cast<int>(a), static_cast<int>(b)).E_star,
-                                r_min[a] * r_min[b] / (r_min[a] + r_min[b]),
-                                m_a * m_b / (m_a + m_b), model.impact_speed));
-      }
-    if (std::isfinite(t_c)) model.contact_time = t_c;
   }
+  // the scales of the step (model/time_step.hpp)
+  const TimeScales scales = time_scales(model, p, model.impact_speed);
+  const double t_rayleigh = scales.rayleigh;
+  if (std::isfinite(scales.contact)) model.contact_time = scales.contact;
   if (t["steps_per_contact"].IsDefined()) {
     const YAML::Node n = t["steps_per_contact"];
     if (!is_auto)
@@ -61,16 +43,16 @@ void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Par
     const double steps = rd.number(t, "time", "steps_per_contact", Dim::none);
     require(rd, steps >= 1.0, n, "time.steps_per_contact", "must be >= 1");
     if (p.size() == 0) rd.fail(n, "time.steps_per_contact", "needs at least one particle");
-    model.dt = model.contact_time / steps;
+    model.dt = time_step(StepRule::steps_per_contact, steps, scales);
     require(rd, model.dt <= t_rayleigh, n, "time.steps_per_contact",
             "gives a step of " + fmt_num(model.dt) + " s, above the Rayleigh time " +
                 fmt_num(t_rayleigh) + " s of the smallest particle (unstable): raise it");
   } else if (is_auto) {
     if (p.size() == 0)
       rd.fail(st.IsDefined() ? st : t, "time.step", "'auto' needs at least one particle");
-    model.dt = fraction * t_rayleigh;
+    model.dt = time_step(StepRule::rayleigh_fraction, fraction, scales);
   } else {
-    model.dt = rd.scalar(st, "time.step", Dim::time);
+    model.dt = time_step(StepRule::given, rd.scalar(st, "time.step", Dim::time), scales);
     require(rd, model.dt > 0.0, st, "time.step", "must be > 0 or 'auto'");
     require(rd, model.dt <= t_rayleigh, st, "time.step",
             "step " + fmt_num(model.dt) + " s exceeds the Rayleigh time " + fmt_num(t_rayleigh) +

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/scenario/multi_run.hpp"
 
 namespace sg {

@@ -19,6 +19,7 @@
 #include "sandglass/integrate/step.hpp"
 #include "sandglass/io/checkpoint.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/start_check.hpp"
 #include "sandglass/scenario/scenario.hpp"
 #ifdef _OPENMP

@@ -14,7 +14,7 @@
 #include "sandglass/io/output.hpp"
 #include "sandglass/io/yaml_reader.hpp"
 #include "sandglass/model/model.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/scenario/scenario.hpp"
 #include "sandglass/scenario/shear_analysis.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "sandglass/io/output.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/scenario/min_bulk_density.hpp"
 #include "sandglass/scenario/repose.hpp"
 #include "sandglass/scenario/scenario.hpp"

@@ -8,7 +8,7 @@
 
 #include "sandglass/io/json.hpp"
 
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/start_check.hpp"
 
 namespace sg::scenario {

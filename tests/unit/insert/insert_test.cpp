@@ -17,8 +17,8 @@
 #include "sandglass/geometry/frustum.hpp"
 #include "sandglass/geometry/mesh_query.hpp"
 #include "sandglass/integrate/step.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/state/workspace.hpp"
 
 namespace sg {

@@ -1,6 +1,6 @@
 // Case files: the minimal case of the spec, defaults, every rejected input (InputError with the
 // file, line and key), and one end-to-end run of the sandglass CLI.
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

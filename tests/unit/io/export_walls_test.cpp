@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "sandglass/geometry/stl_reader.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
+#include "sandglass/run/load_case.hpp"
 
 namespace sg {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "sandglass/contact/contact_law.hpp"
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 
 namespace sg {
 namespace {

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 
 namespace sg {

@@ -29,8 +29,8 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/checkpoint.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #ifdef _OPENMP
 #include <omp.h>

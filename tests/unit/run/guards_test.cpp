@@ -13,8 +13,8 @@
 #include <string>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/checkpoint.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/run/start_check.hpp"
 #ifdef _OPENMP

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 
 namespace sg {

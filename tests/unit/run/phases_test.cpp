@@ -19,7 +19,7 @@
 #include <string>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 
 namespace sg {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/overrides.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 
 namespace sg {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/scenario/direct_shear.hpp"
 #include "sandglass/scenario/multi_run.hpp"
 

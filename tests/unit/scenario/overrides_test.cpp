@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 
 namespace sg {
 namespace {

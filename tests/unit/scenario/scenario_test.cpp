@@ -15,7 +15,7 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/output.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/scenario/hourglass.hpp"
 
