@@ -4,6 +4,7 @@
 // contact stiffness (overlaps of order (rho g d / E)^(2/3), 1e-3 of a diameter) and the chaos of
 // the flow differ; the tolerance is derived from the run-to-run scatter over seeds (see below).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -60,9 +61,11 @@ Rates run_at(double G, int seed) {
   Case c = load_case_text(kSmall, "small_hourglass.yaml", ".", o);
   RunOptions opt;
   opt.progress = false;
-  opt.out_dir = (fs::temp_directory_path() /
-                 ("sg_hourglass_" + std::to_string(G) + "_" + std::to_string(seed)))
-                    .string();
+  // one folder per process: another checkout's suite may run this test at the same time
+  opt.out_dir =
+      (fs::temp_directory_path() / ("sg_hourglass_" + std::to_string(G) + "_" +
+                                    std::to_string(seed) + "_" + std::to_string(getpid())))
+          .string();
   const RunSummary sum = run_case(c, opt);
   Rates r;
   for (const auto& [k, v] : sum.results) {
@@ -99,8 +102,8 @@ TEST(HourglassFlow, RateScalesAsSqrtG) {
     quarter += 0.5 * b.eq2;
     one_s += 0.5 * a.steady;
     quarter_s += 0.5 * b.steady;
-    std::printf("seed %d: Eq. 2 %.4g g/s (1 G), %.4g g/s (0.25 G); steady %.4g, %.4g g/s\n",
-                seed, a.eq2, b.eq2, a.steady, b.steady);
+    std::printf("seed %d: Eq. 2 %.4g g/s (1 G), %.4g g/s (0.25 G); steady %.4g, %.4g g/s\n", seed,
+                a.eq2, b.eq2, a.steady, b.steady);
   }
   // two seeds, not one run twice: the beads are placed differently, so the steady rate (a line
   // fitted to every sample from 20 to 80 % discharged) differs. Eq. 2's rate may not: the same

@@ -1,6 +1,7 @@
 // Walls exported to STL read back as the same geometry (mesh walls exactly, to the 17 digits
 // written), so a user can inspect in CAD what the run uses.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -24,7 +25,8 @@ walls:
   - {type: plane, material: a, point: [0, 0, -0.05], normal: [0, 0, 1]}
 )";
   const Case c = load_case_text(text, "t.yaml", ".");
-  const auto dir = std::filesystem::temp_directory_path() / "sg_export_walls_test";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sg_export_walls_test_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   write_walls_stl(c.model, c.state, dir.string());
   const geometry::TriangleMesh back = geometry::read_stl((dir / "wall_0.stl").string());

@@ -1,13 +1,14 @@
 // Same case, same seed, different thread counts, also changed mid-run: the same numbers, with the
-// features a step treats apart from plain pairs and planes. Each case is run to its end by run_case at 1 and at
-// 2 threads and the final states compared bit for bit (positions, velocities, spins, the energy
-// ledger, the removed count), so a sum whose order followed the thread count would show. Each
-// case has more than kMinParallel particles plus contacts, so its loops really split.
+// features a step treats apart from plain pairs and planes. Each case is run to its end by run_case
+// at 1 and at 2 threads and the final states compared bit for bit (positions, velocities, spins,
+// the energy ledger, the removed count), so a sum whose order followed the thread count would show.
+// Each case has more than kMinParallel particles plus contacts, so its loops really split.
 //   - the hourglass scenario (965 beads): a triangle-mesh wall turned by a phase's motion, beads
 //     poured by an insert block in batches, phases ended by probes;
 //   - a bed under a servo lid, on a floor with a hole over a domain sink that removes what falls
 //     through, in the frame of a centrifuge.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -39,7 +40,9 @@ Final run_at(const std::string& text, const std::string& name, int threads, int 
   o.threads = threads;
   o.alternate_threads = alternate;
   o.progress = false;
-  o.out_dir = (fs::path(testing::TempDir()) / ("thread_det_" + name + std::to_string(threads)))
+  // one folder per process: another checkout's suite may run this test at the same time
+  o.out_dir = (fs::path(testing::TempDir()) /
+               ("thread_det_" + name + std::to_string(threads) + "_" + std::to_string(getpid())))
                   .string();
   const RunSummary s = run_case(c, o);
   EXPECT_EQ(s.status, "completed") << s.message;

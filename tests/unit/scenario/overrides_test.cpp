@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -178,10 +179,9 @@ TEST(Expand, PlainCaseIsAFixedPointAndParsesTheSame) {
 // (The multi-run direct shear expands to a stream of sub-cases: not checked here.)
 TEST(Expand, EveryScenarioTypeExpandsToAFixedPoint) {
   const std::string src = SANDGLASS_SOURCE_DIR;
-  for (const char* f : {"examples/hourglass-scenario/hourglass-scenario.yaml",
-                        "examples/repose/repose.yaml",
-                        "examples/min_bulk_density/min_bulk_density.yaml",
-                        "examples/study/hourglass.yaml"}) {
+  for (const char* f :
+       {"examples/hourglass-scenario/hourglass-scenario.yaml", "examples/repose/repose.yaml",
+        "examples/min_bulk_density/min_bulk_density.yaml", "examples/study/hourglass.yaml"}) {
     const std::string path = src + "/" + f;
     const std::string once = expand_case_file(path);
     EXPECT_EQ(once.find("scenario:"), std::string::npos) << f;
@@ -218,18 +218,19 @@ TEST(Overrides, FindPathReadsWithoutChangingTheTree) {
       YAML::Load("interactions:\n  - {adhesion: {distance: 20 nm}}\nscenario: {g_level: 0.5}\n");
   EXPECT_EQ(find_path(root, "interactions[0].adhesion.distance").Scalar(), "20 nm");
   EXPECT_EQ(find_path(root, "scenario.g_level").Scalar(), "0.5");
-  EXPECT_FALSE(find_path(root, "interactions[1].adhesion").IsDefined());   // out of range
-  EXPECT_FALSE(find_path(root, "scenario.g_level.x").IsDefined());         // through a scalar
-  EXPECT_FALSE(find_path(root, "time.end").IsDefined());                   // missing key
-  EXPECT_FALSE(root["time"].IsDefined());  // nothing was inserted
-  EXPECT_EQ(YAML::Dump(root), YAML::Dump(YAML::Load(
-      "interactions:\n  - {adhesion: {distance: 20 nm}}\nscenario: {g_level: 0.5}\n")));
+  EXPECT_FALSE(find_path(root, "interactions[1].adhesion").IsDefined());  // out of range
+  EXPECT_FALSE(find_path(root, "scenario.g_level.x").IsDefined());        // through a scalar
+  EXPECT_FALSE(find_path(root, "time.end").IsDefined());                  // missing key
+  EXPECT_FALSE(root["time"].IsDefined());                                 // nothing was inserted
+  EXPECT_EQ(YAML::Dump(root),
+            YAML::Dump(YAML::Load(
+                "interactions:\n  - {adhesion: {distance: 20 nm}}\nscenario: {g_level: 0.5}\n")));
   EXPECT_THROW(find_path(root, "a..b"), InputError);
 }
 
 TEST(Overrides, CommandLine) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "sg_overrides_cli";
+  const fs::path dir = fs::temp_directory_path() / ("sg_overrides_cli_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path file = dir / "case.yaml";

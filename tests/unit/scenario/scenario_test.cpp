@@ -4,6 +4,7 @@
 #include "sandglass/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -97,7 +98,7 @@ TEST_F(WithDrop, ExpandsIntoAPlainCaseThatRunsTheSame) {
   EXPECT_DOUBLE_EQ(c.state.particles.x[0].z, 7e-4);
 
   // both run to the same summary, results included
-  const fs::path dir = fs::temp_directory_path() / "sg_scenario_drop";
+  const fs::path dir = fs::temp_directory_path() / ("sg_scenario_drop_" + std::to_string(getpid()));
   fs::remove_all(dir);
   std::string summaries[2];
   for (int k = 0; k < 2; ++k) {
@@ -165,7 +166,8 @@ TEST_F(WithDrop, BadBlocksNameFileLineAndKey) {
 // The checkpoint keeps the expanded, overridden case: a stopped scenario run resumes, and its
 // analysis runs at the end of the resumed run.
 TEST_F(WithDrop, StoppedRunResumesFromTheExpandedCase) {
-  const fs::path dir = fs::temp_directory_path() / "sg_scenario_resume";
+  const fs::path dir =
+      fs::temp_directory_path() / ("sg_scenario_resume_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string file = (dir / "drop.yaml").string();
@@ -309,7 +311,8 @@ TEST(HourglassScenario, ConflictingAndBadKeysAreRefused) {
 // The hourglass analysis on a synthetic run: probes.csv with a linear discharge, phases.csv with
 // the flip, and a final state with a heap of known flank angles.
 TEST(HourglassAnalysis, SyntheticRunGivesExactResults) {
-  const fs::path dir = fs::temp_directory_path() / "sg_hourglass_analysis";
+  const fs::path dir =
+      fs::temp_directory_path() / ("sg_hourglass_analysis_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   Case c;

@@ -3,6 +3,7 @@
 #include "sandglass/scenario/shear_analysis.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -81,7 +82,8 @@ TEST(ShearCurve, StressesAreWallForcesOverTheArea) {
 
 TEST(ShearCurve, ReadFromWallsCsv) {
   // walls.csv as the run writes it: walls 0 lower box, 1 upper box, 2 lip, 3 lid
-  const auto dir = std::filesystem::temp_directory_path() / "sg_shear_walls_csv";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("sg_shear_walls_csv_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "walls.csv").string();
   {
