@@ -5,11 +5,8 @@
 #include <utility>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
-#if __has_include("sandglass/run/load_case.hpp")  // load_case_text's new home (io/ only reads)
-#include "sandglass/run/load_case.hpp"
-#endif
 #include "sandglass/io/checkpoint.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/scenario/scenario.hpp"
 

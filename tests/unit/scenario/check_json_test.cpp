@@ -12,10 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "sandglass/io/case_file.hpp"
-#if __has_include("sandglass/run/load_case.hpp")  // load_case_file's new home (io/ only reads)
 #include "sandglass/run/load_case.hpp"
-#endif
 
 namespace sg {
 namespace {
@@ -25,8 +22,8 @@ namespace fs = std::filesystem;
 // stdout of `sandglass ARGS`, its exit code in code
 std::string cli(const std::string& args, int& code) {
   const fs::path out = fs::temp_directory_path() / ("sg_check_json_" + std::to_string(getpid()));
-  const std::string cmd = std::string("\"") + SANDGLASS_CLI + "\" " + args + " > \"" +
-                          out.string() + "\" 2>/dev/null";
+  const std::string cmd =
+      std::string("\"") + SANDGLASS_CLI + "\" " + args + " > \"" + out.string() + "\" 2>/dev/null";
   const int st = std::system(cmd.c_str());
   code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   std::ifstream in(out);
@@ -59,17 +56,17 @@ TEST(CheckJson, NumbersAreThoseOfTheLoadedCase) {
   }
   // the hourglass pours its beads during the run
   int code = -1;
-  const YAML::Node h = YAML::Load(
-      cli("check --json \"" + std::string(SANDGLASS_SOURCE_DIR) + "/examples/study/hourglass.yaml\"",
-          code));
+  const YAML::Node h = YAML::Load(cli(
+      "check --json \"" + std::string(SANDGLASS_SOURCE_DIR) + "/examples/study/hourglass.yaml\"",
+      code));
   EXPECT_GT(h["poured"].as<size_t>(), 900u);
 }
 
 TEST(CheckJson, AMultiRunCaseNamesItsTypeAndABadCaseFails) {
   int code = -1;
-  const YAML::Node j = YAML::Load(cli(
-      "check --json \"" + std::string(SANDGLASS_SOURCE_DIR) + "/examples/direct_shear/direct_shear.yaml\"",
-      code));
+  const YAML::Node j = YAML::Load(cli("check --json \"" + std::string(SANDGLASS_SOURCE_DIR) +
+                                          "/examples/direct_shear/direct_shear.yaml\"",
+                                      code));
   ASSERT_EQ(code, 0);
   EXPECT_EQ(j["scenario"].as<std::string>(), "direct_shear");
   EXPECT_TRUE(j["particles"].IsNull());

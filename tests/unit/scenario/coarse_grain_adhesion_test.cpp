@@ -8,11 +8,8 @@
 #include <string>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
-#include "sandglass/scenario/direct_shear.hpp"
-#if __has_include("sandglass/run/load_case.hpp")  // expand_case_text's new home
 #include "sandglass/run/load_case.hpp"
-#endif
+#include "sandglass/scenario/direct_shear.hpp"
 
 namespace sg::scenario {
 namespace {
@@ -33,11 +30,15 @@ interactions:
     adhesion: {model: none}
 )";
 
-const std::string kRepose = "scenario: {type: repose, material: alumina, wall_material: glass, "
-                            "coarse_grain: 6, mass: 2 g}\n" + kInteractions;
-const std::string kMould = "scenario: {type: min_bulk_density, material: alumina, wall_material: "
-                           "glass, coarse_grain: 6, mould_diameter: 24 mm, mould_height: 16 mm, "
-                           "nozzle_length: 26 mm}\n" + kInteractions;
+const std::string kRepose =
+    "scenario: {type: repose, material: alumina, wall_material: glass, "
+    "coarse_grain: 6, mass: 2 g}\n" +
+    kInteractions;
+const std::string kMould =
+    "scenario: {type: min_bulk_density, material: alumina, wall_material: "
+    "glass, coarse_grain: 6, mould_diameter: 24 mm, mould_height: 16 mm, "
+    "nozzle_length: 26 mm}\n" +
+    kInteractions;
 
 TEST(CoarseGrainAdhesion, HeapScenariosGiveTheirKToTheAdhesion) {
   for (const std::string& text : {kRepose, kMould}) {
@@ -71,7 +72,8 @@ TEST(CoarseGrainAdhesion, DirectShearSubCasesCarryK) {
   const YAML::Node root = YAML::Load(
       "scenario: {type: direct_shear, packing: [dense], normal_stress: 5 kPa, coarse_grain: 6,\n"
       "  box_length: 15.5 mm, box_width: 9.3 mm, height: 14 mm,\n"
-      "  material: alumina, wall_material: glass}\n" + kInteractions);
+      "  material: alumina, wall_material: glass}\n" +
+      kInteractions);
   const DirectShearSpec s = read_direct_shear(root, "shear.yaml");
   const YAML::Node prep = preparation_case(root, s, Packing::dense);
   EXPECT_EQ(prep["interactions"][0]["adhesion"]["coarse_grain"].as<double>(), 6.0);

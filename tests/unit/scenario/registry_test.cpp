@@ -3,19 +3,16 @@
 // every run) on a final state of known answer, gives that answer, the inputs' mass and the
 // analysis's version in the summary.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-#include <unistd.h>
 #include <string>
 
-#include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
-#include "sandglass/scenario/scenario.hpp"
-#if __has_include("sandglass/run/load_case.hpp")  // load_case_text's new home (io/ only reads)
 #include "sandglass/run/load_case.hpp"
-#endif
+#include "sandglass/scenario/scenario.hpp"
 
 namespace sg::scenario {
 namespace {
@@ -43,8 +40,8 @@ double result(const RunSummary& s, const std::string& k) {
 }
 
 std::string scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sg_registry_" + name + "_" +
-                                                  std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("sg_registry_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d.string();
