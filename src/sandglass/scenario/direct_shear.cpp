@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/output.hpp"
 #include "sandglass/io/yaml_reader.hpp"
@@ -28,8 +29,6 @@ const char* packing_name(Packing p) {
 }
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // numbers for the generated YAML: SI, the shortest text that reads back to the same double
 std::string num(double x) {
@@ -318,8 +317,9 @@ YAML::Node base_case(const YAML::Node& root, int coarse_grain) {
     for (const YAML::Node& e : root["interactions"]) {
       YAML::Node m = caseio::is_map(e) ? shallow_map(e) : e;
       // a real bead's adhesion (checked by read_direct_shear): the beads' coarse grain with it
-      if (caseio::is_map(e) && caseio::is_map(e["adhesion"]) && caseio::is_scalar(e["adhesion"]["model"]) &&
-          e["adhesion"]["model"].Scalar() != "none" && !e["adhesion"]["coarse_grain"].IsDefined()) {
+      if (caseio::is_map(e) && caseio::is_map(e["adhesion"]) &&
+          caseio::is_scalar(e["adhesion"]["model"]) && e["adhesion"]["model"].Scalar() != "none" &&
+          !e["adhesion"]["coarse_grain"].IsDefined()) {
         YAML::Node a = shallow_map(e["adhesion"]);
         a["coarse_grain"] = coarse_grain;
         m["adhesion"] = a;
@@ -565,8 +565,7 @@ std::string expand_direct_shear(const Reader& rd, const YAML::Node& root,
       load_case_tree(rd, shear, rd.file(), base_dir);
       os << "---\n# sub-run " << shear_dir_name(p, sigma) << " (directory " << out << "/"
          << shear_dir_name(p, sigma) << "/): shear of the " << packing_name(p) << " packing at "
-         << sigma << " Pa; the driver starts it from the final state of "
-         << preparation_dir_name(p)
+         << sigma << " Pa; the driver starts it from the final state of " << preparation_dir_name(p)
          << " (particles and contact springs) with the lid (walls[3].point) where the preparation "
             "left it, here the nominal specimen height\n"
          << emit_case_yaml(shear);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sandglass/core/constants.hpp"
+
 namespace sg::scenario::heap {
 
 using caseio::is_map;
@@ -9,9 +11,7 @@ using caseio::is_seq;
 using caseio::Reader;
 using caseio::require;
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace {}
 
 HeapInputs read_heap_inputs(const Reader& rd, const YAML::Node& root, const YAML::Node& scen) {
   HeapInputs in;

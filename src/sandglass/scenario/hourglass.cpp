@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/geometry/hourglass.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
@@ -23,7 +24,6 @@ using sg::Dim;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr const char* kUpper = "upper_mass";
 constexpr const char* kLower = "lower_mass";
 

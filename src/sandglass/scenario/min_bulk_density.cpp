@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/core/error.hpp"
 #include "sandglass/scenario/heap_inputs.hpp"
 
@@ -15,7 +16,6 @@ using namespace heap;  // NOLINT: the shared heap-scenario helpers
 using caseio::require;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 }  // namespace
 

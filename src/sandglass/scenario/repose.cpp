@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/core/error.hpp"
 #include "sandglass/scenario/fit.hpp"
 #include "sandglass/scenario/heap_inputs.hpp"
@@ -18,7 +19,6 @@ using namespace heap;  // NOLINT: the shared heap-scenario helpers
 using caseio::require;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // The interaction entry between materials a and b (either order), or an undefined node.
 YAML::Node find_interaction(const YAML::Node& list, const std::string& a, const std::string& b) {
