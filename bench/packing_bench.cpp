@@ -35,7 +35,7 @@ void setup_model(test::Sim& sim, bool with_adhesion) {
   d.rolling_coefficient = 0.13;
   if (with_adhesion) {
     d.adhesion = contact::AdhesionModel::constant;
-    d.adhesion_fraction = 0.015;
+    d.adhesion_params.f_adh = 0.015;
     d.adhesion_distance = 1e-8;
   }
   sim.model.gravity = {0, 0, -9.81};

@@ -29,7 +29,7 @@ InteractionDef adhesive(int a, int b, double f_adh, double delta_adh, bool earth
                         double mu = 0.0) {
   InteractionDef d = interaction(a, b, kRestitution, mu);
   d.adhesion = contact::AdhesionModel::constant;
-  d.adhesion_fraction = f_adh;
+  d.adhesion_params.f_adh = f_adh;
   d.adhesion_distance = delta_adh;
   d.adhesion_gravity_earth = earth;
   return d;

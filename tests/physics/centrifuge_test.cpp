@@ -290,7 +290,7 @@ struct CeilingScene {
     sim.model.frame = motion::constant_frame({0, 0, 1}, {0, 0, 0}, W);
     InteractionDef d = rotor_contact(mat);
     d.adhesion = contact::AdhesionModel::constant;
-    d.adhesion_fraction = f_adh;
+    d.adhesion_params.f_adh = f_adh;
     d.adhesion_distance = delta_adh;
     d.adhesion_gravity_earth = false;  // gravity: case
     sim.set_interactions({d});

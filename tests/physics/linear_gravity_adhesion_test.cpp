@@ -32,9 +32,9 @@ InteractionDef linear(int mat, double a, double b, double m_ref, double delta_ad
                       double mu = 0.0) {
   InteractionDef d = interaction(mat, mat, e, mu);
   d.adhesion = contact::AdhesionModel::linear_gravity;
-  d.adhesion_a = a;
-  d.adhesion_b = b;
-  d.adhesion_reference_mass = m_ref;
+  d.adhesion_params.a_adh = a;
+  d.adhesion_params.b_adh = b;
+  d.adhesion_params.m_ref_adh = m_ref;
   d.adhesion_distance = delta_adh;
   return d;
 }
@@ -131,8 +131,9 @@ TEST(LinearGravityAdhesion, CentrifugeUsesTheLocalArtificialGravity) {
   d.rolling = contact::RollingModel::type_c;  // holds the sphere on the centrifugal ridge
   d.rolling_coefficient = 0.1;
   const double m = 3827.0 * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR;
-  d.adhesion_a = 1.5 * m * kG0;  // F = 1.5 m g0 G: one and a half times the local weight
-  d.adhesion_b = 0.02 * m * kG0;
+  contact::LinearGravityAdhesion::Params& q = d.adhesion_params;
+  q.a_adh = 1.5 * m * kG0;  // F = 1.5 m g0 G: one and a half times the local weight
+  q.b_adh = 0.02 * m * kG0;
   sim.set_interactions({d});
   ASSERT_EQ(sim.model.pair(mat, mat).g_adh_local, 1);
   Wall w;
@@ -144,7 +145,7 @@ TEST(LinearGravityAdhesion, CentrifugeUsesTheLocalArtificialGravity) {
   sim.init();
   const double E_star = sim.model.pair(mat, mat).E_star;
   auto law = [&](double delta) {
-    return d.adhesion_a * W * W * (x_w - 0.5 * delta) / kG0 + d.adhesion_b;
+    return q.a_adh * W * W * (x_w - 0.5 * delta) / kG0 + q.b_adh;
   };
   double d_eq = 0.0;
   for (int it = 0; it < 50; ++it)
@@ -162,7 +163,7 @@ TEST(LinearGravityAdhesion, CentrifugeUsesTheLocalArtificialGravity) {
   EXPECT_NEAR(sim.state.contacts.delta[k] / d_eq, 1.0, 1e-6);
   // with |gravity| (= 0 here) in place of the local G the law would be b alone, 60 times
   // weaker: the sphere would have left the wall
-  EXPECT_GT(law(0.0), 50.0 * d.adhesion_b);
+  EXPECT_GT(law(0.0), 50.0 * q.b_adh);
 }
 
 TEST(LinearGravityAdhesion, CaseFileKeysAndErrors) {

@@ -425,7 +425,7 @@ TEST(MovingWalls, GluedSphereRidesAFlip) {
   d.rolling = contact::RollingModel::type_c;
   d.rolling_coefficient = mu_r;
   d.adhesion = contact::AdhesionModel::constant;
-  d.adhesion_fraction = f_adh;
+  d.adhesion_params.f_adh = f_adh;
   d.adhesion_distance = 1e-8;
   d.adhesion_gravity_earth = true;
   sim.set_interactions({d});

@@ -51,7 +51,7 @@ struct Pair {
     d.rolling_coefficient = 0.2;
     d.rolling_damping = 0.0;
     d.adhesion = contact::AdhesionModel::constant;
-    d.adhesion_fraction = 5.0;
+    d.adhesion_params.f_adh = 5.0;
     d.adhesion_distance = 1e-6;
     d.adhesion_gravity_earth = true;  // g = 9.80665 m/s^2 (the case has no gravity)
     sim.set_interactions({d});

@@ -26,7 +26,7 @@ void gas_model(Sim& sim, double restitution = 0.5, double adhesion_fraction = 0.
   d.rolling = contact::RollingModel::type_c;
   d.rolling_coefficient = 0.1;
   d.adhesion = contact::AdhesionModel::constant;
-  d.adhesion_fraction = adhesion_fraction;
+  d.adhesion_params.f_adh = adhesion_fraction;
   d.adhesion_distance = 1e-5;
   d.adhesion_gravity_earth = true;
   sim.set_interactions({d});

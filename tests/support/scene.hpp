@@ -82,7 +82,7 @@ inline InteractionDef sticky_rolling(int mat) {
   d.rolling = contact::RollingModel::type_c;
   d.rolling_coefficient = 0.1;
   d.adhesion = contact::AdhesionModel::constant;
-  d.adhesion_fraction = 0.5;
+  d.adhesion_params.f_adh = 0.5;
   d.adhesion_distance = 1e-5;
   return d;
 }

@@ -1,17 +1,20 @@
 #pragma once
 // The one contact law used for every pair: particle-particle and particle-wall alike.
 // Normal (hertz.hpp) + tangential (mindlin.hpp) + rolling (rolling.hpp) + adhesion (adhesion.hpp).
-// Sub-models are picked per material pair by the ids in PairParams; dispatch is a switch, uniform
-// per pair. Everything here is POD and allocation-free so a CUDA kernel can include it unchanged.
-#include "sandglass/contact/adhesion.hpp"
+// Sub-models are picked per material pair by the ids in PairParams, from the table of
+// contact/laws.hpp; dispatch is a switch, uniform per pair. Everything here is POD and
+// allocation-free so a CUDA kernel can include it unchanged.
 #include "sandglass/contact/hertz.hpp"
+#include "sandglass/contact/history.hpp"
+#include "sandglass/contact/laws.hpp"
 #include "sandglass/contact/mindlin.hpp"
 #include "sandglass/contact/rolling.hpp"
 
 namespace sg::contact {
 
-// Parameters of one material pair, resolved at set-up (model/model.cpp).
-struct PairParams {
+// Parameters of one material pair, resolved at set-up (model/model.cpp). The adhesion laws' own
+// parameters (f_adh; a_adh, b_adh, m_ref_adh; ...) come from AdhesionParams (contact/laws.hpp).
+struct PairParams : AdhesionParams {
   double E_star = 0.0;   // effective Young's modulus (Pa)
   double G_star = 0.0;   // effective shear modulus (Pa)
   double gamma_n = 0.0;  // normal damping factor (-), solved from restitution
@@ -22,13 +25,10 @@ struct PairParams {
   double mu_r = 0.0;   // rolling resistance coefficient (-)
   double eta_r = 0.3;  // Type C viscous damping ratio (-)
   AdhesionModel adhesion = AdhesionModel::none;
-  double f_adh = 0.0;      // adhesion force over weight (-)
-  double delta_adh = 0.0;  // largest gap with adhesion (m)
-  double g_adh = 0.0;      // g of Eq. (1) (m/s^2)
-  int g_adh_local = 0;     // 1: g is the local artificial gravity at the contact (centrifuge)
-  double a_adh = 0.0, b_adh = 0.0;  // linear_gravity: F = a G + b (N)
-  double m_ref_adh = 0.0;           // linear_gravity reference mass (kg); 0: none
-  double restitution = 1.0;         // input e, kept for reports
+  double delta_adh = 0.0;    // largest gap with adhesion (m)
+  double g_adh = 0.0;        // g of the adhesion law (m/s^2)
+  int g_adh_local = 0;       // 1: g is the local artificial gravity at the contact (centrifuge)
+  double restitution = 1.0;  // input e, kept for reports
 };
 
 // Geometry and kinematics of one contact, built by the caller.
@@ -46,16 +46,6 @@ struct ContactInput {
   Vec3 w_step;          // relative angular velocity over the step
   Vec3 w;               // relative angular velocity at the evaluation time
   double dt = 0.0;
-};
-
-// Per-contact history, carried across neighbour-list rebuilds.
-struct ContactHistory {
-  Vec3 xi;      // tangential spring elongation (m)
-  Vec3 m_roll;  // Type C rolling spring torque (N m)
-  int is_sliding = 0;
-  // energy held by the tangential and rolling springs after the last update (J):
-  // S_t |xi|^2 / 2 + |m_roll|^2 / (2 k_r)
-  double e_spring = 0.0;
 };
 
 struct ContactResult {
@@ -82,12 +72,14 @@ template <RollingModel kRolling, AdhesionModel kAdhesion>
 SG_FORCE_INLINE SG_HD inline ContactResult evaluate_contact_as(const PairParams& p,
                                                                const ContactInput& c,
                                                                ContactHistory& h) {
+  // adhesion (contact/laws.hpp): the law's own history is its to keep, before the springs'
   double F_adh = 0.0;
-  if constexpr (kAdhesion == AdhesionModel::constant)
-    F_adh = adhesion_constant(p.f_adh, c.g_adh, c.m_min, p.delta_adh, c.delta);
-  if constexpr (kAdhesion == AdhesionModel::linear_gravity)
-    F_adh = adhesion_linear_gravity(p.a_adh, p.b_adh, p.m_ref_adh, c.g_adh, c.m_min, p.delta_adh,
-                                    c.delta);
+  if constexpr (kAdhesion != AdhesionModel::none) {
+    using Law = AdhesionLaw<kAdhesion>;
+    const AdhesionInput in{c.delta, p.delta_adh, c.g_adh, c.m_min, c.R_star, p.E_star};
+    Law::update(p, in, h);
+    F_adh = Law::force(p, in, h);
+  }
   const double e_before = h.e_spring;
 
   // touching (delta > 0): Hertz + Mindlin + rolling, on a copy of the history
@@ -138,26 +130,11 @@ SG_FORCE_INLINE SG_HD inline ContactResult evaluate_contact_as(const PairParams&
 // Calls f.template operator()<R, A>() for the pair's rolling model R and adhesion model A.
 template <class F>
 SG_HD inline decltype(auto) with_models(const PairParams& p, F&& f) {
-  const auto by_adhesion = [&]<RollingModel R>() -> decltype(auto) {
-    switch (p.adhesion) {
-      case AdhesionModel::constant:
-        return f.template operator()<R, AdhesionModel::constant>();
-      case AdhesionModel::linear_gravity:
-        return f.template operator()<R, AdhesionModel::linear_gravity>();
-      case AdhesionModel::none:
-        break;
-    }
-    return f.template operator()<R, AdhesionModel::none>();
-  };
-  switch (p.rolling) {
-    case RollingModel::type_a:
-      return by_adhesion.template operator()<RollingModel::type_a>();
-    case RollingModel::type_c:
-      return by_adhesion.template operator()<RollingModel::type_c>();
-    case RollingModel::none:
-      break;
-  }
-  return by_adhesion.template operator()<RollingModel::none>();
+  return with_rolling(p.rolling, [&]<RollingModel R>() -> decltype(auto) {
+    return with_adhesion(p.adhesion, [&]<AdhesionModel A>() -> decltype(auto) {
+      return f.template operator()<R, A>();
+    });
+  });
 }
 
 SG_HD inline ContactResult evaluate_contact(const PairParams& p, const ContactInput& c,

@@ -22,8 +22,7 @@
 
 namespace sg::contact {
 
-enum class RollingModel : int { none = 0, type_a = 1, type_c = 2 };
-
+// (The models' ids and names: contact/laws.hpp.)
 // (Both laws are written without branches, so that a loop over contacts vectorises: every
 // outcome is computed and one selected; an unused one may divide by zero.)
 SG_FORCE_INLINE SG_HD inline Vec3 rolling_type_a(double mu_r, double R_r, double F_c, double I_s,

@@ -856,21 +856,6 @@ Energies energies_of(const Model& model, const State& state, Of&& of) {
     // an inactive contact (no overlap, no adhesion force) stores nothing; its delta may be stale
     // (a candidate out of reach is not evaluated, and a new one starts at 0)
     if (!cs.is_active[k]) continue;
-    // adhesion potential of one contact with overlap delta and normal n (the law's force is
-    // constant over delta >= -delta_adh, so its potential is linear there)
-    const auto adhesion = [&](double delta, Vec3 n) {
-      if (pp.adhesion == contact::AdhesionModel::none || delta < -pp.delta_adh) return 0.0;
-      const double m_min = j >= 0 ? std::min(p.mass[i], p.mass[j]) : p.mass[i];
-      const double g = pp.g_adh_local ? motion::artificial_gravity_magnitude(
-                                            model.frame, state.time,
-                                            p.x[i] - (p.radius[i] - 0.5 * delta) * n, g_lab)
-                                      : pp.g_adh;
-      const double F = pp.adhesion == contact::AdhesionModel::constant
-                           ? pp.f_adh * g * m_min
-                           : contact::adhesion_linear_gravity(pp.a_adh, pp.b_adh, pp.m_ref_adh, g,
-                                                              m_min, pp.delta_adh, delta);
-      return -F * (delta + pp.delta_adh);
-    };
     double R = j >= 0 ? p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]) : p.radius[i];
     Vec3 n;
     if (j >= 0) {
@@ -889,19 +874,31 @@ Energies energies_of(const Model& model, const State& state, Of&& of) {
                      state.wall_offset.empty() ? 0.0 : state.wall_offset[-(j + 1)])
               .normal;
     }
+    // adhesion potential of one contact with overlap delta and this normal (contact/laws.hpp:
+    // the law's potential)
+    const auto adhesion = [&](double delta, Vec3 normal, const contact::ContactHistory& h) {
+      if (pp.adhesion == contact::AdhesionModel::none) return 0.0;
+      const double m_min = j >= 0 ? std::min(p.mass[i], p.mass[j]) : p.mass[i];
+      const double g = pp.g_adh_local ? motion::artificial_gravity_magnitude(
+                                            model.frame, state.time,
+                                            p.x[i] - (p.radius[i] - 0.5 * delta) * normal, g_lab)
+                                      : pp.g_adh;
+      return contact::adhesion_potential(pp.adhesion, pp,
+                                         {delta, pp.delta_adh, g, m_min, R, pp.E_star}, h);
+    };
     const double E_star = pp.E_star;
     if (cs.mesh_set[k] >= 0) {  // each distinct contact with the mesh
       const MeshSlots& m = state.mesh_slots[cs.mesh_set[k]];
       for (int q = 0; q < m.n; ++q) {
         e.elastic += contact::hertz_energy(E_star, R, m.delta[q]);
         e.spring += m.history[q].e_spring;
-        e.adhesion += adhesion(m.delta[q], m.normal[q]);
+        e.adhesion += adhesion(m.delta[q], m.normal[q], m.history[q]);
       }
       continue;
     }
     e.elastic += contact::hertz_energy(E_star, R, cs.delta[k]);
     e.spring += cs.history[k].e_spring;
-    e.adhesion += adhesion(cs.delta[k], n);
+    e.adhesion += adhesion(cs.delta[k], n, cs.history[k]);
   }
   return e;
 }

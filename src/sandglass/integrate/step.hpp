@@ -62,7 +62,7 @@ struct Energies {
   double potential = 0.0;  // -m g.x with the model's gravity (J)
   double elastic = 0.0;    // Hertz energy of the contacts (J)
   double spring = 0.0;     // tangential and rolling springs, S_t |xi|^2/2 + |M_k|^2/(2 k_r) (J)
-  double adhesion = 0.0;   // potential of constant adhesion, -F_adh (delta + delta_adh) (J, <= 0)
+  double adhesion = 0.0;   // potential of the adhesion laws (contact/laws.hpp) (J, <= 0)
   double stored() const { return elastic + spring + adhesion; }
   double total() const { return kinetic + potential + stored(); }
 };

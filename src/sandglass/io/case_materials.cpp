@@ -72,10 +72,7 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
     if (const YAML::Node r = it["rolling"]; r.IsDefined()) {
       const std::string rp = path + ".rolling";
       rd.check_keys(r, rp, {"model", "coefficient", "damping"});
-      d.rolling = rd.choice<contact::RollingModel>(r, rp, "model", "rolling model",
-                                                   {{"none", contact::RollingModel::none},
-                                                    {"type_a", contact::RollingModel::type_a},
-                                                    {"type_c", contact::RollingModel::type_c}});
+      d.rolling = rd.choice(r, rp, "model", "rolling model", contact::kRollingNames);
       if (d.rolling == contact::RollingModel::none && r.size() > 1)
         rd.fail(r, rp, "model none takes no other keys");
       if (d.rolling != contact::RollingModel::none) {
@@ -92,11 +89,8 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
       rd.check_keys(a, ap,
                     {"model", "fraction", "distance", "gravity", "a", "b", "reference_mass",
                      "coarse_grain", "coarse_grain_rule"});
-      d.adhesion = rd.choice<contact::AdhesionModel>(
-          a, ap, "model", "adhesion model",
-          {{"none", contact::AdhesionModel::none},
-           {"constant", contact::AdhesionModel::constant},
-           {"linear_gravity", contact::AdhesionModel::linear_gravity}});
+      // the laws of the table (contact/laws.hpp); each law's keys below
+      d.adhesion = rd.choice(a, ap, "model", "adhesion model", contact::kAdhesionNames);
       if (d.adhesion == contact::AdhesionModel::none && a.size() > 1)
         rd.fail(a, ap, "model none takes no other keys");
       if (d.adhesion == contact::AdhesionModel::linear_gravity) {
@@ -105,10 +99,11 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
           if (a[key].IsDefined())
             rd.fail(a[key], ap + "." + key,
                     "not a key of model linear_gravity (a, b, distance, reference_mass)");
-        d.adhesion_a = rd.number(a, ap, "a", Dim::force);
-        d.adhesion_b = rd.number_or(a, ap, "b", Dim::force, 0.0);
-        d.adhesion_reference_mass = rd.number_or(a, ap, "reference_mass", Dim::mass, 0.0);
-        require(rd, d.adhesion_reference_mass >= 0.0, a["reference_mass"], ap + ".reference_mass",
+        contact::LinearGravityAdhesion::Params& q = d.adhesion_params;
+        q.a_adh = rd.number(a, ap, "a", Dim::force);
+        q.b_adh = rd.number_or(a, ap, "b", Dim::force, 0.0);
+        q.m_ref_adh = rd.number_or(a, ap, "reference_mass", Dim::mass, 0.0);
+        require(rd, q.m_ref_adh >= 0.0, a["reference_mass"], ap + ".reference_mass",
                 "must be >= 0");
         d.adhesion_distance = rd.number_or(a, ap, "distance", Dim::length, 1.0e-8);
         require(rd, d.adhesion_distance >= 0.0, a["distance"], ap + ".distance", "must be >= 0");
@@ -118,8 +113,9 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
             rd.fail(a[key], ap + "." + key, "only model linear_gravity takes this key");
       }
       if (d.adhesion == contact::AdhesionModel::constant) {
-        d.adhesion_fraction = rd.number(a, ap, "fraction", Dim::none);
-        require(rd, d.adhesion_fraction >= 0.0, a["fraction"], ap + ".fraction", "must be >= 0");
+        contact::ConstantAdhesion::Params& q = d.adhesion_params;
+        q.f_adh = rd.number(a, ap, "fraction", Dim::none);
+        require(rd, q.f_adh >= 0.0, a["fraction"], ap + ".fraction", "must be >= 0");
         d.adhesion_distance = rd.number_or(a, ap, "distance", Dim::length, 1.0e-8);
         require(rd, d.adhesion_distance >= 0.0, a["distance"], ap + ".distance", "must be >= 0");
         const std::string g = a["gravity"].IsDefined() ? rd.text(a, ap, "gravity") : "case";

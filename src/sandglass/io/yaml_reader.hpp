@@ -146,6 +146,19 @@ class Reader {
   template <class E>
   E choice(const YAML::Node& parent, const std::string& path, const char* key, const char* what,
            std::initializer_list<std::pair<const char*, E>> table) const {
+    return choice_in<E>(parent, path, key, what, table);
+  }
+  // The same from a table of rows {name, id} (contact/laws.hpp: kAdhesionNames, kRollingNames).
+  template <class Row, size_t N>
+  auto choice(const YAML::Node& parent, const std::string& path, const char* key,
+              const char* what, const Row (&table)[N]) const {
+    return choice_in<decltype(table[0].id)>(parent, path, key, what, table);
+  }
+
+ private:
+  template <class E, class Table>
+  E choice_in(const YAML::Node& parent, const std::string& path, const char* key,
+              const char* what, const Table& table) const {
     const std::string v = text(parent, path, key);
     std::string list;
     for (const auto& [name, value] : table) {
@@ -156,7 +169,6 @@ class Reader {
          "unknown " + std::string(what) + " '" + v + "' (" + list + ")");
   }
 
- private:
   std::string file_;
   std::vector<OverrideOrigin> origins_;
 };

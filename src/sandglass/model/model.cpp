@@ -11,8 +11,7 @@ namespace sg {
 
 double adhesion_coarse_grain_factor(const InteractionDef& d) {
   const double k = d.adhesion_coarse_grain;
-  const bool by_mass = d.adhesion == contact::AdhesionModel::constant ||
-                       d.adhesion_reference_mass > 0.0;
+  const bool by_mass = contact::adhesion_scales_with_mass(d.adhesion, d.adhesion_params);
   if (by_mass) return d.adhesion_stress_rule ? 1.0 / k : 1.0;
   return d.adhesion_stress_rule ? k * k : k * k * k;
 }
@@ -51,11 +50,8 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
     p.mu_r = d.rolling_coefficient;
     p.eta_r = d.rolling_damping;
     p.adhesion = d.adhesion;
-    const double cg = adhesion_coarse_grain_factor(d);
-    p.f_adh = d.adhesion_fraction * cg;
-    p.a_adh = d.adhesion_a * cg;
-    p.b_adh = d.adhesion_b * cg;
-    p.m_ref_adh = d.adhesion_reference_mass;
+    static_cast<contact::AdhesionParams&>(p) = d.adhesion_params;
+    contact::coarse_grain_adhesion(p, adhesion_coarse_grain_factor(d));
     p.delta_adh = d.adhesion == contact::AdhesionModel::none ? 0.0 : d.adhesion_distance;
     p.g_adh = d.adhesion_gravity_earth ? kEarthGravity : norm(model.gravity);
     // in a centrifuge, `case` means the local centrifugal plus lab gravity at the contact

@@ -1,6 +1,7 @@
 #pragma once
 // Model: everything that stays constant during a run (MuJoCo's mjModel): materials, the pair
-// parameter table, walls, gravity, the time step. Built once by io/case_file.cpp or by tests.
+// parameter table, walls, gravity, the time step. Built once by run/load_case.cpp (the readers
+// of io/) or by tests.
 #include <string>
 #include <vector>
 
@@ -33,11 +34,10 @@ struct InteractionDef {
   double rolling_coefficient = 0.0;
   double rolling_damping = 0.3;
   contact::AdhesionModel adhesion = contact::AdhesionModel::none;
-  double adhesion_fraction = 0.0;
+  // the law's parameters as stated (contact/laws.hpp; the real bead's: see coarse_grain below)
+  contact::AdhesionParams adhesion_params;
   double adhesion_distance = 0.0;
-  bool adhesion_gravity_earth = false;        // false: |gravity| of the case; true: 9.80665 m/s^2
-  double adhesion_a = 0.0, adhesion_b = 0.0;  // linear_gravity (N)
-  double adhesion_reference_mass = 0.0;       // linear_gravity (kg); 0: none
+  bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
   // coarse graining of the adhesion (adhesion.coarse_grain, .coarse_grain_rule): the block
   // states the real bead's adhesion; beads k times larger get it scaled by the rule
   double adhesion_coarse_grain = 1.0;
@@ -46,10 +46,11 @@ struct InteractionDef {
 };
 
 // The factor on the stated adhesion force of a coarse-grained pair (beads k times the real
-// size, k^3 times the mass). A force proportional to the bead mass (constant; linear_gravity
-// with a reference mass) grows as k^3 by itself: the bond rule keeps it (1), the stress rule
-// takes 1/k. A force given in newtons (linear_gravity without a reference mass) is the real
-// pair's: the bond rule multiplies it by k^3, the stress rule by k^2.
+// size, k^3 times the mass). A force proportional to the bead mass (the law's
+// scales_with_mass: constant; linear_gravity with a reference mass) grows as k^3 by itself: the
+// bond rule keeps it (1), the stress rule takes 1/k. A force given in newtons (linear_gravity
+// without a reference mass) is the real pair's: the bond rule multiplies it by k^3, the stress
+// rule by k^2.
 double adhesion_coarse_grain_factor(const InteractionDef& d);
 
 constexpr double kEarthGravity = kG0;  // m/s^2 (core/constants.hpp)

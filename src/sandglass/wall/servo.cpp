@@ -8,11 +8,10 @@ namespace sg {
 
 namespace {
 
-// The adhesion force (N) of touching contact k of particle i with plane wall w (the law's, at
-// the contact's g: integrate/step.cpp adhesion_g).
-double touching_adhesion(const Model& model, const State& state, const Workspace& ws,
-                         const contact::PairParams& pp, int i, int w, double delta) {
-  if (pp.adhesion == contact::AdhesionModel::none) return 0.0;
+// What the adhesion law sees of touching contact k of particle i with plane wall w (at the
+// contact's g: integrate/step.cpp adhesion_g; R* = R, m = m_i against a plane).
+contact::AdhesionInput adhesion_input(const Model& model, const State& state, const Workspace& ws,
+                                      const contact::PairParams& pp, int i, int w, double delta) {
   const Particles& p = state.particles;
   double g = pp.g_adh;
   if (pp.g_adh_local) {
@@ -22,10 +21,7 @@ double touching_adhesion(const Model& model, const State& state, const Workspace
     const Vec3 x_c = p.x[i] - (p.radius[i] - 0.5 * delta) * ws.walls_now[w].normal;
     g = motion::artificial_gravity_magnitude(model.frame, state.time, x_c, g_lab);
   }
-  return pp.adhesion == contact::AdhesionModel::constant
-             ? contact::adhesion_constant(pp.f_adh, g, p.mass[i], pp.delta_adh, delta)
-             : contact::adhesion_linear_gravity(pp.a_adh, pp.b_adh, pp.m_ref_adh, g, p.mass[i],
-                                                pp.delta_adh, delta);
+  return {delta, pp.delta_adh, g, p.mass[i], p.radius[i], pp.E_star};
 }
 
 }  // namespace
@@ -37,7 +33,7 @@ void update_servos(const Model& model, State& state, const Workspace& ws) {
   for (const Wall& w : model.walls) any = any || w.has_servo;
   if (!any) return;
   std::vector<double> push(n_w, 0.0);       // the particles' push on each wall along -normal (N)
-  std::vector<double> stiffness(n_w, 0.0);  // summed S_n of its contacts (N/m)
+  std::vector<double> stiffness(n_w, 0.0);  // summed S_n - dF_adh/d delta of its contacts (N/m)
   std::vector<double> damping(n_w, 0.0);    // summed dashpot force F_c - F_e of its contacts (N)
   const Contacts& cs = state.contacts;
   const Particles& p = state.particles;
@@ -49,9 +45,17 @@ void update_servos(const Model& model, State& state, const Workspace& ws) {
         // (a servo wall is a plane: R* = R, the contact normal is the wall's)
         const contact::PairParams& pp = model.pair(p.material[i], model.walls[w].material);
         const double delta = cs.delta[k], a = std::sqrt(p.radius[i] * delta);
-        stiffness[w] += 2.0 * pp.E_star * a;
+        // the normal force F_e + F_d - F_adh: Hertz stiffness less the adhesion law's, and the
+        // dashpot's part of the force (contact/laws.hpp: the law's force and stiffness)
+        double F_adh = 0.0, S_adh = 0.0;
+        if (pp.adhesion != contact::AdhesionModel::none) {
+          const contact::AdhesionInput in = adhesion_input(model, state, ws, pp, i, w, delta);
+          F_adh = contact::adhesion_force(pp.adhesion, pp, in, cs.history[k]);
+          S_adh = contact::adhesion_stiffness(pp.adhesion, pp, in, cs.history[k]);
+        }
+        stiffness[w] += 2.0 * pp.E_star * a - S_adh;
         const double F_e = (4.0 / 3.0) * pp.E_star * a * delta;
-        damping[w] += cs.F_normal[k] + touching_adhesion(model, state, ws, pp, i, w, delta) - F_e;
+        damping[w] += cs.F_normal[k] + F_adh - F_e;
       }
     }
   for (size_t w = 0; w < n_w; ++w) {

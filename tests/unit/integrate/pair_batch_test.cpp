@@ -202,11 +202,8 @@ Seen check_batches(uint64_t seed) {
     } else {
       ++(h.is_sliding ? seen.sliding : seen.sticking);
       // the cap uses the repulsive force F_c = F_normal + the adhesion force
-      const double F_adh =
-          A == AdhesionModel::constant ? pp.f_adh * pp.g_adh * c.m_min
-          : A == AdhesionModel::linear_gravity
-              ? (pp.a_adh * (pp.g_adh / contact::kAdhesionG0) + pp.b_adh) * (c.m_min / pp.m_ref_adh)
-              : 0.0;
+      const double F_adh = contact::adhesion_force(
+          A, pp, {c.delta, pp.delta_adh, pp.g_adh, c.m_min, c.R_star, pp.E_star}, h);
       const double M_cap = pp.mu_r * c.R_star * (r.F_normal + F_adh);
       if (R == RollingModel::type_c && norm(h.m_roll) >= M_cap * (1.0 - 1e-12))
         ++seen.rolling_capped;
@@ -352,22 +349,22 @@ void check_all_outcomes() {
   }
 }
 
+// every adhesion law of the table (contact/laws.hpp), none first
+template <RollingModel R>
+void check_every_adhesion_law() {
+  contact::for_each_adhesion_model([]<AdhesionModel A>() { check_all_outcomes<R, A>(); });
+}
+
 TEST(PairBatch, MatchesTheLawOneContactAtATimeTypeC) {
-  check_all_outcomes<RollingModel::type_c, AdhesionModel::none>();
-  check_all_outcomes<RollingModel::type_c, AdhesionModel::constant>();
-  check_all_outcomes<RollingModel::type_c, AdhesionModel::linear_gravity>();
+  check_every_adhesion_law<RollingModel::type_c>();
 }
 
 TEST(PairBatch, MatchesTheLawOneContactAtATimeTypeA) {
-  check_all_outcomes<RollingModel::type_a, AdhesionModel::none>();
-  check_all_outcomes<RollingModel::type_a, AdhesionModel::constant>();
-  check_all_outcomes<RollingModel::type_a, AdhesionModel::linear_gravity>();
+  check_every_adhesion_law<RollingModel::type_a>();
 }
 
 TEST(PairBatch, MatchesTheLawOneContactAtATimeNoRolling) {
-  check_all_outcomes<RollingModel::none, AdhesionModel::none>();
-  check_all_outcomes<RollingModel::none, AdhesionModel::constant>();
-  check_all_outcomes<RollingModel::none, AdhesionModel::linear_gravity>();
+  check_every_adhesion_law<RollingModel::none>();
 }
 
 }  // namespace

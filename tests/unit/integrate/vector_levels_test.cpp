@@ -268,15 +268,13 @@ void check_levels(bool walls) {
 
 template <RollingModel R>
 void check_all_adhesion(bool walls, bool periodic) {
-  if (periodic) {
-    check_levels<true, R, AdhesionModel::none>(walls);
-    check_levels<true, R, AdhesionModel::constant>(walls);
-    check_levels<true, R, AdhesionModel::linear_gravity>(walls);
-  } else {
-    check_levels<false, R, AdhesionModel::none>(walls);
-    check_levels<false, R, AdhesionModel::constant>(walls);
-    check_levels<false, R, AdhesionModel::linear_gravity>(walls);
-  }
+  // every adhesion law of the table (contact/laws.hpp), none first
+  contact::for_each_adhesion_model([&]<AdhesionModel A>() {
+    if (periodic)
+      check_levels<true, R, A>(walls);
+    else
+      check_levels<false, R, A>(walls);
+  });
 }
 
 void check_all(bool walls, bool periodic) {

@@ -1,0 +1,18 @@
+#pragma once
+// The per-contact history, carried across steps and neighbour-list rebuilds (state/state.hpp:
+// Contacts::history, MeshSlots::history) and checkpointed as it is. One 64-byte record, one cache
+// line: the AVX-512 gather of the batch kernels loads it whole (integrate/pair_gather_avx512.hpp).
+#include "sandglass/core/vec3.hpp"
+
+namespace sg::contact {
+
+struct ContactHistory {
+  Vec3 xi;      // tangential spring elongation (m)
+  Vec3 m_roll;  // Type C rolling spring torque (N m)
+  int is_sliding = 0;
+  // energy held by the tangential and rolling springs after the last update (J):
+  // S_t |xi|^2 / 2 + |m_roll|^2 / (2 k_r)
+  double e_spring = 0.0;
+};
+
+}  // namespace sg::contact
