@@ -26,28 +26,6 @@ namespace fs = std::filesystem;
 namespace sg::study {
 namespace {
 
-std::string capture(const std::vector<std::string>& args, int& code) {
-  std::string cmd;
-  for (const std::string& a : args) {
-    std::string q = "'";
-    for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    cmd += q + "' ";
-  }
-  cmd += "2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  if (!p) {
-    code = 1;
-    return out;
-  }
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = pclose(p);
-  code = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
-  return out;
-}
-
 struct CaseSize {
   long particles = -1;
   long long steps = -1;
@@ -61,7 +39,7 @@ CaseSize check_size(const std::string& engine, const std::string& case_path,
     a.push_back(o.path + "=" + o.value);
   }
   int code = 0;
-  const std::string out = capture(a, code);
+  const std::string out = run_child(a, code);
   if (code != 0) engine_failed(engine, "check", case_path, sets, code, out);
   // `check --json`: one object (scenario/multi_run.hpp, check_case_json)
   CaseSize s;
@@ -124,15 +102,9 @@ double timed_sample(const std::string& engine, const std::string& case_text, con
   fs::remove_all(dir);
   fs::create_directories(dir);
   { std::ofstream(dir + "/case.yaml") << case_text; }
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string c = dir + "/case.yaml";
-    std::freopen((dir + "/log.txt").c_str(), "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    execl(engine.c_str(), engine.c_str(), "run", c.c_str(), "--out", dir.c_str(), "--threads", "1",
-          "--quiet", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = spawn({engine, "run", dir + "/case.yaml", "--out", dir, "--threads", "1",
+                           "--quiet"},
+                          dir + "/log.txt");
   const auto t0 = std::chrono::steady_clock::now();
   int status = 0;
   bool ended = false;

@@ -102,32 +102,6 @@ std::vector<std::string> cli_args(const std::string& engine, const std::string& 
   return a;
 }
 
-// fork + exec: the child's stdout goes to out_fd (or the log), stderr to the log file; the child
-// is sent SIGTERM when this process dies (kill -9 of the study leaves no orphan running).
-pid_t spawn(const std::vector<std::string>& args, const std::string& log, int out_fd) {
-  std::vector<char*> argv;
-  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw RunError("fork failed");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(143);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(out_fd >= 0 ? out_fd : fd, 1);
-      dup2(fd, 2);
-    }
-    const int devnull = open("/dev/null", O_RDONLY);
-    if (devnull >= 0) dup2(devnull, 0);
-    execv(argv[0], argv.data());
-    std::fprintf(stderr, "cannot start %s\n", argv[0]);
-    _exit(127);
-  }
-  return pid;
-}
-
 int exit_code(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
@@ -194,6 +168,59 @@ void deserialize(const std::string& text, std::vector<RunResult>& into) {
 }
 
 }  // namespace
+
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, int out_fd) {
+  std::vector<char*> argv;
+  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw RunError("fork failed");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(143);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(out_fd >= 0 ? out_fd : fd, 1);
+      dup2(fd, 2);
+    }
+    const int devnull = open("/dev/null", O_RDONLY);
+    if (devnull >= 0) dup2(devnull, 0);
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "cannot start %s\n", argv[0]);
+    _exit(127);
+  }
+  return pid;
+}
+
+
+std::string run_child(const std::vector<std::string>& args, int& code) {
+  int fds[2];
+  if (pipe(fds) != 0) throw RunError("pipe failed");
+  const std::string err = (fs::temp_directory_path() /
+                           fmt::format("sandglass-child-{}.log", static_cast<long>(getpid())))
+                              .string();
+  const pid_t pid = spawn(args, err, fds[1]);
+  close(fds[1]);
+  std::string out;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = read(fds[0], buf, sizeof buf);
+    if (n > 0) {
+      out.append(buf, static_cast<size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  code = exit_code(status);
+  out += read_text(err);
+  fs::remove(err);
+  return out;
+}
 
 std::optional<RunResult> read_finished_run(const std::string& dir) {
   const std::string path = dir + "/summary.json";

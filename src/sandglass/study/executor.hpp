@@ -7,6 +7,8 @@
 // Executor is the study's only way to get results: ProcessExecutor runs child processes
 // (`sandglass run OUT/runs/KEY/case.yaml --out OUT/runs/KEY --threads 1 --quiet`) on a pool of
 // workers, shared between MPI ranks when there are several; tests use a synthetic executor.
+#include <sys/types.h>
+
 #include <csignal>
 #include <map>
 #include <memory>
@@ -82,6 +84,15 @@ struct ProcessOptions {
 
 // The path of the running executable (/proc/self/exe).
 std::string self_executable();
+
+// The study's one way to start a child process. fork + exec of args: the child's stdout goes to
+// out_fd (or, when out_fd < 0, to the log), its stderr to the log file, its stdin is /dev/null;
+// it is sent SIGTERM when this process dies (kill -9 of the study leaves no orphan running).
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, int out_fd = -1);
+
+// Run args to their end: their stdout, then their stderr, as one text; the exit code in code
+// (128 + the signal when a signal ended it).
+std::string run_child(const std::vector<std::string>& args, int& code);
 
 // Run `engine expand CASE --set ...` and return its stdout; throws InputError on exit code 2.
 std::string expand_case(const std::string& engine, const std::string& case_path,
