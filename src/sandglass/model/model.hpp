@@ -1,7 +1,8 @@
 #pragma once
-// Model: everything that stays constant during a run (MuJoCo's mjModel): materials, the pair
-// parameter table, walls, gravity, the time step. Built once by run/load_case.cpp (the readers
-// of io/) or by tests.
+// Model: what a step reads and never writes (MuJoCo's mjModel): materials, the pair parameter
+// table, walls, gravity, the time step. Built by run/load_case.cpp (the readers of io/) or by
+// tests; between steps it changes only at set-up (the vector level) and when a phase starts
+// (its walls' motion schedules), everything else a run changes is State.
 #include <string>
 #include <vector>
 
