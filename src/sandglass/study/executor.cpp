@@ -193,8 +193,11 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, int ou
   return pid;
 }
 
+namespace {
 
-std::string run_child(const std::vector<std::string>& args, int& code) {
+// args run to their end: their stdout returned, their stderr in messages, the exit code in code.
+std::string run_child_apart(const std::vector<std::string>& args, int& code,
+                            std::string& messages) {
   int fds[2];
   if (pipe(fds) != 0) throw RunError("pipe failed");
   const std::string err = (fs::temp_directory_path() /
@@ -217,9 +220,17 @@ std::string run_child(const std::vector<std::string>& args, int& code) {
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   code = exit_code(status);
-  out += read_text(err);
+  messages = read_text(err);
   fs::remove(err);
   return out;
+}
+
+}  // namespace
+
+std::string run_child(const std::vector<std::string>& args, int& code) {
+  std::string messages;
+  const std::string out = run_child_apart(args, code, messages);
+  return out + messages;
 }
 
 std::optional<RunResult> read_finished_run(const std::string& dir) {
@@ -278,30 +289,10 @@ bool refresh_analysis(RunResult& r, bool& stale) {
 
 std::string expand_case(const std::string& engine, const std::string& case_path,
                         const std::vector<Override>& sets) {
-  int fds[2];
-  if (pipe(fds) != 0) throw RunError("pipe failed");
-  const std::string err = (fs::temp_directory_path() /
-                           fmt::format("sandglass-expand-{}.log", static_cast<long>(getpid())))
-                              .string();
-  const pid_t pid = spawn(cli_args(engine, "expand", case_path, sets), err, fds[1]);
-  close(fds[1]);
-  std::string out;
-  char buf[65536];
-  for (;;) {
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      out.append(buf, static_cast<size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
-      break;
-    }
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  const int code = exit_code(status);
-  const std::string messages = read_text(err);
-  fs::remove(err);
+  int code = 0;
+  std::string messages;
+  const std::string out =
+      run_child_apart(cli_args(engine, "expand", case_path, sets), code, messages);
   if (code != 0) engine_failed(engine, "expand", case_path, sets, code, messages);
   return out;
 }
