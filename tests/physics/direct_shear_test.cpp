@@ -15,6 +15,7 @@
 #include <string>
 
 #include "sandglass/core/error.hpp"
+#include "support/shear_box.hpp"
 
 namespace sg::scenario {
 namespace {
@@ -23,30 +24,7 @@ namespace fs = std::filesystem;
 
 // A small box of Table 1 beads at k = 6 (d = 1.548 mm): 10 x 6 diameters, 9 deep (~600 beads).
 std::string small_case(const std::string& extra) {
-  return R"(scenario:
-  type: direct_shear
-  packing: [dense, loose]
-  coarse_grain: 6
-  box_length: 15.5 mm
-  box_width: 9.3 mm
-  height: 14 mm
-)" + extra +
-         R"(materials:
-  alumina: {density: 3827 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
-  steel: {density: 7800 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}
-interactions:
-  - materials: [alumina, alumina]
-    restitution: 0.38
-    static_friction: 0.34
-    dynamic_friction: 0.34
-    rolling: {model: type_c, coefficient: 0.13, damping: 0.3}
-  - materials: [alumina, steel]
-    restitution: 0.3
-    static_friction: 0.33
-    dynamic_friction: 0.33
-    rolling: {model: type_c, coefficient: 0.13, damping: 0.3}
-output: {vtk: false}
-)";
+  return testing::shear_box_case("9.3 mm", extra);
 }
 
 YAML::Node summary(const std::string& dir) {
@@ -59,8 +37,7 @@ TEST(DirectShear, FrictionlessDepositionIsDenser) {
   const std::string dir =
       (fs::temp_directory_path() / ("sg_direct_shear_prep_" + std::to_string(getpid()))).string();
   fs::remove_all(dir);
-  const YAML::Node root = YAML::Load(
-      small_case(
+  const YAML::Node root = YAML::Load(small_case(
       "  normal_stress: 10 kPa\n  shear_displacement: 0.05 mm\n  consolidation_time: 2 ms\n"
       "  samples: 10\n"));
   RunOptions o;
@@ -79,7 +56,6 @@ TEST(DirectShear, FrictionlessDepositionIsDenser) {
   EXPECT_GT(loose, 0.45);
   fs::remove_all(dir);
 }
-
 
 }  // namespace
 }  // namespace sg::scenario
