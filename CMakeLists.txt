@@ -97,6 +97,6 @@ endif()
 if(SANDGLASS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-if(SANDGLASS_BUILD_FUZZ)
-  add_subdirectory(fuzz)
+if(SANDGLASS_BUILD_FUZZ OR SANDGLASS_BUILD_TESTS)
+  add_subdirectory(fuzz)  # libFuzzer targets, or (in a test build) their corpus replayed as tests
 endif()

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/case_file.hpp"
+#include "sandglass/run/load_case.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
