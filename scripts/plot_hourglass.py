@@ -6,36 +6,22 @@ usage: scripts/plot_hourglass.py OUT_DIR [T0 TE RATE AOR]
   reads OUT_DIR/hourglass.csv and OUT_DIR/hourglass_heap.csv, writes OUT_DIR/hourglass.png
   (sandglass calls it after a run with analysis: {type: hourglass}; needs python3-matplotlib)
 """
-import csv
 import math
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def num(s):
-    try:
-        return float(s)
-    except ValueError:
-        return math.nan
+import sandglass_plot as sp
 
 
 def main():
-    out = sys.argv[1]
-    t0, te, rate, aor = (num(a) for a in (sys.argv[2:6] + ["nan"] * 4)[:4])
-    t, up, low, ang = [], [], [], []
-    with open(f"{out}/hourglass.csv") as f:
-        for r in csv.DictReader(f):
-            t.append(num(r["time"]))
-            up.append(num(r["mass_upper_g"]))
-            low.append(num(r["mass_lower_g"]))
-            ang.append(num(r["flip_angle_deg"]))
-    heap = []
-    with open(f"{out}/hourglass_heap.csv") as f:
-        heap = [(num(r["x_m"]), num(r["top_m"]), r["use"], num(r["fit_m"])) for r in csv.DictReader(f)]
+    args = sp.arguments(__doc__, 1, 5)
+    out = args[0]
+    t0, te, rate, aor = (sp.number(a) for a in (args[1:5] + ["nan"] * 4)[:4])
+    plt = sp.pyplot()
+    rows = sp.read_csv(f"{out}/hourglass.csv")
+    t, up, low, ang = (sp.column(rows, k) for k in ("time", "mass_upper_g", "mass_lower_g",
+                                                   "flip_angle_deg"))
+    heap = [(sp.number(r["x_m"]), sp.number(r["top_m"]), r["use"], sp.number(r["fit_m"]))
+            for r in sp.read_csv(f"{out}/hourglass_heap.csv")]
 
     fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(11, 4.5))
     ax0.plot(t, up, label="upper part")
@@ -72,4 +58,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -1,34 +1,25 @@
 #!/usr/bin/env python3
 """Shear stress against shear displacement of a direct shear run (DIR/shear.csv -> DIR/shear.png),
 or of every run of a direct_shear scenario (DIR/*/shear.csv -> DIR/shear.png, one curve each).
-Needs python3-matplotlib; exits non-zero (and the scenario carries on without the plot) without it.
+Needs python3-matplotlib; without it the scenario carries on without the plot.
 Usage: plot_shear.py DIR"""
-import csv
 import glob
 import os
 import sys
 
+import sandglass_plot as sp
+
 
 def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = sp.read_csv(path)
     col = lambda k: [float(r[k]) for r in rows]
     return col("shear_displacement"), col("shear_stress"), col("normal_stress"), col(
         "vertical_displacement")
 
 
 def main():
-    if len(sys.argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    d = sys.argv[1]
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("plot_shear.py: matplotlib is not installed (python3-matplotlib)", file=sys.stderr)
-        return 1
+    d = sp.arguments(__doc__, 1, 1)[0]
+    plt = sp.pyplot()
     one = os.path.join(d, "shear.csv")
     files = [one] if os.path.exists(one) else sorted(glob.glob(os.path.join(d, "*", "shear.csv")))
     if not files:

@@ -4,17 +4,11 @@
 usage: scripts/plot_snapshots.py OUT_DIR PNG TIME [TIME ...]
 Reads OUT_DIR/particles.csv (or particles.csv.part while a run is going); needs python3-matplotlib.
 """
-import csv
 import os
 import re
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
+import sandglass_plot as sp
 
 
 def wall_polygons(out, t):
@@ -38,15 +32,11 @@ def wall_polygons(out, t):
 
 
 def main():
-    out, png = sys.argv[1], sys.argv[2]
-    wanted = [float(t) for t in sys.argv[3:]]
-    path = f"{out}/particles.csv"
-    if not os.path.exists(path):
-        path += ".part"
-    records = {}
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            records.setdefault(float(row["time"]), []).append(row)
+    args = sp.arguments(__doc__, 3)
+    out, png = args[0], args[1]
+    wanted = [float(t) for t in args[2:]]
+    plt = sp.pyplot()
+    records = sp.particle_records(out)
     times = sorted(records)
     picks = [min(times, key=lambda t: abs(t - w)) for w in wanted]
     fig, axes = plt.subplots(1, len(picks), figsize=(2.3 * len(picks) + 1.2, 3.3), squeeze=False)
@@ -54,14 +44,12 @@ def main():
     for ax, t in zip(axes[0], picks):
         for poly in wall_polygons(out, t):
             ax.add_patch(plt.Polygon(poly, closed=True, facecolor="0.85", edgecolor="0.6", lw=0.3))
-        circles, speed = [], []
-        for r in records[t]:
-            circles.append(Circle((1e3 * float(r["x"]), 1e3 * float(r["z"])), 1e3 * float(r["radius"])))
-            speed.append((float(r["vx"]) ** 2 + float(r["vy"]) ** 2 + float(r["vz"]) ** 2) ** 0.5)
-        pc = PatchCollection(circles, cmap="plasma", linewidth=0)
-        pc.set_array(speed)
+        rows = records[t]
+        speed = [(float(r["vx"]) ** 2 + float(r["vy"]) ** 2 + float(r["vz"]) ** 2) ** 0.5
+                 for r in rows]
+        pc = sp.draw_beads(ax, [float(r["x"]) for r in rows], [float(r["z"]) for r in rows],
+                           [float(r["radius"]) for r in rows], speed, cmap="plasma", linewidth=0)
         pc.set_clim(0, 0.3)
-        ax.add_collection(pc)
         ax.set_xlim(-42, 42)
         ax.set_ylim(-42, 42)
         if ax is not axes[0][0]:
@@ -77,4 +65,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

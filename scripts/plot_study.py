@@ -5,31 +5,11 @@ usage: plot_study.py OUT_DIR
 reads OUT_DIR/levels.csv and OUT_DIR/study.json, writes OUT_DIR/fig_aor.png, fig_rate.png,
 fig_force.png and fig_fadh.png.
 """
-import csv
-import json
-import textwrap
 import math
 import sys
+import textwrap
 
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.stderr.write("plot_study.py: python3-matplotlib is missing (apt-get install python3-matplotlib)\n")
-    sys.exit(3)
-
-
-def col(rows, key):
-    out = []
-    for r in rows:
-        try:
-            v = float(r[key])
-        except (KeyError, ValueError):
-            v = float("nan")
-        out.append(v)
-    return out
+import sandglass_plot as sp
 
 
 def finite(xs, ys, es=None):
@@ -41,23 +21,22 @@ def finite(xs, ys, es=None):
 
 
 def main():
-    out = sys.argv[1]
-    with open(f"{out}/levels.csv") as f:
-        rows = list(csv.DictReader(f))
-    with open(f"{out}/study.json") as f:
-        st = json.load(f)
-    G = col(rows, "G")
+    out = sp.arguments(__doc__, 1, 1)[0]
+    plt = sp.pyplot()
+    rows = sp.read_csv(f"{out}/levels.csv")
+    st = sp.read_json(f"{out}/study.json")
+    G = sp.column(rows, "G")
     gmax = max(G) * 1.05 if G else 1.0
     gg = [gmax * k / 200 for k in range(1, 201)]
     dpi = 110
 
     # AoR against G (Fig. 5)
     fig, ax = plt.subplots(figsize=(6, 4))
-    x, y, e = finite(G, col(rows, "sweep_aor_deg"), col(rows, "sweep_aor_sd_deg"))
+    x, y, e = finite(G, sp.column(rows, "sweep_aor_deg"), sp.column(rows, "sweep_aor_sd_deg"))
     ax.errorbar(x, y, yerr=e, fmt="o", capsize=3, label="simulated, case's adhesion (sweep)")
-    x, y = finite(G, col(rows, "calibrated_aor_deg"))
+    x, y = finite(G, sp.column(rows, "calibrated_aor_deg"))
     ax.plot(x, y, "s", mfc="none", label="simulated, calibrated adhesion")
-    x, y = finite(G, col(rows, "validation_aor_deg"))
+    x, y = finite(G, sp.column(rows, "validation_aor_deg"))
     ax.plot(x, y, "^", mfc="none", label="simulated, fitted law F = aG + b")
     pts = st.get("targets", {}).get("angle_of_repose", [])
     if pts:
@@ -79,7 +58,7 @@ def main():
     t = st["targets"]
     if t.get("mode") == "ratio":
         # ratio targets: the 1 G level's (anchor's) rate times the target's v(G) / v(1 G)
-        tg = finite(G, col(rows, "target_g_per_s"))
+        tg = finite(G, sp.column(rows, "target_g_per_s"))
         ax.plot(tg[0], tg[1], "k*", ms=9, label="targets: the 1 G rate x v(G)/v(1 G) of the paper")
         anchor = [v for g, v in zip(tg[0], tg[1]) if abs(g - 1.0) < 1e-9]
         if anchor and not t.get("points"):
@@ -93,11 +72,11 @@ def main():
         a, b, s = t["alpha"], t["beta"], t["scale"]
         lab = f"target {a * s:.4g} G^{b + 0.5:.4g} g/s" + (f" (paper's law x {s:.3g})" if s != 1 else " (paper's law)")
         ax.plot(gg, [a * s * g ** (b + 0.5) for g in gg], "k-", lw=1, label=lab)
-    x, y, e = finite(G, col(rows, "sweep_rate_g_per_s"), col(rows, "sweep_rate_sd_g_per_s"))
+    x, y, e = finite(G, sp.column(rows, "sweep_rate_g_per_s"), sp.column(rows, "sweep_rate_sd_g_per_s"))
     ax.errorbar(x, y, yerr=e, fmt="o", capsize=3, label="uncalibrated (case's adhesion)")
-    x, y, e = finite(G, col(rows, "calibrated_rate_g_per_s"), col(rows, "calibrated_rate_sem_g_per_s"))
+    x, y, e = finite(G, sp.column(rows, "calibrated_rate_g_per_s"), sp.column(rows, "calibrated_rate_sem_g_per_s"))
     ax.errorbar(x, y, yerr=e, fmt="s", mfc="none", capsize=3, label="calibrated f_adh per level")
-    x, y = finite(G, col(rows, "validation_rate_g_per_s"))
+    x, y = finite(G, sp.column(rows, "validation_rate_g_per_s"))
     ax.plot(x, y, "^", ms=8, mfc="none", label="validation: fitted F = aG + b")
     ax.set_xlabel("gravity G (g0)")
     ax.set_ylabel("mass flow rate v_m (g/s)")
@@ -112,7 +91,7 @@ def main():
 
     # F against G with the fit (Fig. 7)
     fig, ax = plt.subplots(figsize=(6, 4))
-    x, y, e = finite(G, [v * 1e6 for v in col(rows, "F_N")], [v * 1e6 for v in col(rows, "F_unc_N")])
+    x, y, e = finite(G, [v * 1e6 for v in sp.column(rows, "F_N")], [v * 1e6 for v in sp.column(rows, "F_unc_N")])
     ax.errorbar(x, y, yerr=e, fmt="o", capsize=3, label="calibrated F = f_adh G g0 m_min")
     ff = st.get("force_fit", {})
     if ff.get("ok"):
@@ -134,7 +113,7 @@ def main():
 
     # f_adh against G
     fig, ax = plt.subplots(figsize=(6, 4))
-    x, y, e = finite(G, col(rows, "f_adh"), col(rows, "f_adh_unc"))
+    x, y, e = finite(G, sp.column(rows, "f_adh"), sp.column(rows, "f_adh_unc"))
     ax.errorbar(x, y, yerr=e, fmt="o", capsize=3, label="calibrated f_adh")
     st0 = st.get("calibration", [{}])
     if st0:
@@ -153,4 +132,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

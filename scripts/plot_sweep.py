@@ -11,14 +11,7 @@ import json
 import math
 import sys
 
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.stderr.write("plot_sweep.py: python3-matplotlib is missing (apt-get install python3-matplotlib)\n")
-    sys.exit(3)
+import sandglass_plot as sp
 
 
 def label(v):
@@ -26,9 +19,9 @@ def label(v):
 
 
 def main():
-    out = sys.argv[1]
-    with open(f"{out}/study.json") as f:
-        s = json.load(f)
+    out = sp.arguments(__doc__, 1, 1)[0]
+    plt = sp.pyplot()
+    s = sp.read_json(f"{out}/study.json")
     grid = s["grid"]
     x_path = grid[0]["path"]
     xs = grid[0]["values"]
@@ -69,4 +62,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

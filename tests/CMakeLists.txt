@@ -139,3 +139,21 @@ if(SANDGLASS_DOCS_PYTHON)
   add_test(NAME docs_links COMMAND ${SANDGLASS_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_doc_links.py)
   set_tests_properties(docs_links PROPERTIES LABELS unit)
 endif()
+# the plotting scripts (scripts/plot_*.py, scripts/sandglass_plot.py) on small synthetic outputs,
+# and their one behaviour without matplotlib (tests/scripts, pytest; the engine's side is
+# plot_tests below)
+if(SANDGLASS_DOCS_PYTHON)
+  execute_process(COMMAND ${SANDGLASS_DOCS_PYTHON} -c "import pytest" RESULT_VARIABLE SANDGLASS_SCRIPTS_NO_PYTEST
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(SANDGLASS_SCRIPTS_NO_PYTEST)
+    message(WARNING "sandglass: pytest not found for ${SANDGLASS_DOCS_PYTHON}: the plotting scripts' "
+                    "tests are not in the suite (scripts/install-deps.sh installs python3-pytest)")
+  else()
+    add_test(NAME scripts.pytest
+             COMMAND ${SANDGLASS_DOCS_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
+    set_tests_properties(scripts.pytest PROPERTIES LABELS python)
+  endif()
+endif()
+# the engine's one way to run a plotting script (run/plot.hpp), for the scenarios and the study
+sandglass_test(plot_tests unit unit/run/plot_test.cpp)

@@ -3,18 +3,28 @@ file(READ ${PROJECT_SOURCE_DIR}/examples/pour/pour.yaml SANDGLASS_DEFAULT_CASE)
 configure_file(io/default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/io/default_case.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/pour/pour.yaml)
 
-# The study's built-in default (examples/study/) and its plotting script, compiled in.
+# The study's built-in default (examples/study/), compiled in.
 file(READ ${PROJECT_SOURCE_DIR}/examples/study/study.yaml SANDGLASS_DEFAULT_STUDY)
 file(READ ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml SANDGLASS_DEFAULT_STUDY_CASE)
-file(READ ${PROJECT_SOURCE_DIR}/scripts/plot_study.py SANDGLASS_PLOT_STUDY)
-file(READ ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py SANDGLASS_PLOT_SWEEP)
 configure_file(study/default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/study/default_study.hpp @ONLY)
-configure_file(study/plot_script.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/study/plot_script.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/examples/study/study.yaml
-             ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml
-             ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
-             ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py)
+             ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml)
+# The plotting scripts and the module they share (scripts/), compiled in as a table of texts:
+# run/plot.cpp writes the one it runs, and the module, to a private folder (run/plot.hpp), so the
+# scenarios and the study draw their figures alike and an installed binary needs no source tree.
+set(SANDGLASS_PLOT_TABLE "")
+foreach(script sandglass_plot.py plot_heap.py plot_hourglass.py plot_run.py plot_shear.py
+               plot_snapshots.py plot_study.py plot_sweep.py)
+  file(READ ${PROJECT_SOURCE_DIR}/scripts/${script} text)
+  string(FIND "${text}" ")sgpy\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "scripts/${script} holds )sgpy\", the end of the C++ raw string it goes in")
+  endif()
+  string(APPEND SANDGLASS_PLOT_TABLE "    {\"${script}\", R\"sgpy(${text})sgpy\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/${script})
+endforeach()
+configure_file(run/plot_scripts.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/run/plot_scripts.hpp @ONLY)
 # git describe, baked in at every build (the header changes only when the version does)
 add_custom_target(sandglass_version
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
@@ -51,6 +61,8 @@ add_library(sandglass
   run/run_file.cpp
   run/start_check.cpp
   run/load_case.cpp
+  run/child.cpp
+  run/plot.cpp
   wall/wall.cpp
   wall/servo.cpp
   phase/phase.cpp
@@ -86,10 +98,6 @@ add_library(sandglass
   study/command.cpp
 )
 add_library(sandglass::sandglass ALIAS sandglass)
-# the plotting scripts the scenarios call after a run (python3, failing soft without matplotlib)
-set_source_files_properties(scenario/scenario.cpp scenario/direct_shear.cpp scenario/repose.cpp
-                            scenario/min_bulk_density.cpp PROPERTIES COMPILE_DEFINITIONS
-                            SANDGLASS_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 # the library's settings, for the engine's library and (below) the Python module's copy
 function(sandglass_library_settings lib)
   add_dependencies(${lib} sandglass_version)

@@ -1,7 +1,6 @@
 #include "sandglass/scenario/scenario.hpp"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,10 +12,7 @@
 
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
-
-#ifndef SANDGLASS_SCRIPTS_DIR
-#define SANDGLASS_SCRIPTS_DIR "scripts"
-#endif
+#include "sandglass/run/plot.hpp"
 
 namespace sg::scenario {
 
@@ -150,46 +146,13 @@ void refuse_key(const caseio::Reader& rd, const YAML::Node& root, const char* ke
     rd.fail(root[key], key, "not allowed with scenario type " + type + ": " + why);
 }
 
-namespace {
-std::string shell_quote(const std::string& s) {
-  std::string o = "'";
-  for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return o + "'";
-}
-}  // namespace
-
 void run_plot_script(const std::string& script, const std::string& dir, RunSummary& s,
                      const std::vector<std::string>& args) {
-  const char* env = std::getenv("SANDGLASS_SCRIPTS_DIR");
-  const std::string path = std::string(env && *env ? env : SANDGLASS_SCRIPTS_DIR) + "/" + script;
-  auto warn = [&](const std::string& why) {
-    const std::string w = "no plot from " + script + ": " + why;
-    s.warnings.push_back(w);
-    std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
-  };
-  if (!std::filesystem::exists(path)) return warn("script not found at " + path);
-  const std::string log = dir + "/plot.log";
-  // Debian's python3-matplotlib belongs to the system python3; a python3 earlier on PATH (a
-  // virtual environment) may lack it
-  std::string cmd = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  for (const std::string& a : {path, dir}) cmd.append(" ").append(shell_quote(a));
-  for (const std::string& a : args) cmd.append(" ").append(shell_quote(a));
-  cmd.append(" > ").append(shell_quote(log)).append(" 2>&1");
-  std::fflush(nullptr);
-  const int rc = std::system(cmd.c_str());
-  if (rc == -1) return warn("cannot start a shell");
-  const int code = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
-  if (code == 127) return warn("python3 not found (install python3-matplotlib)");
-  if (code != 0) {
-    std::ifstream in(log);
-    std::string line, last;
-    while (std::getline(in, line))
-      if (!line.empty()) last = line;
-    return warn("python3 exited with " + std::to_string(code) + (last.empty() ? "" : ": " + last) +
-                " (see plot.log)");
-  }
-  std::error_code ec;
-  std::filesystem::remove(log, ec);
+  const PlotOutcome p = run_plot(script, dir, args);  // run/plot.hpp
+  if (p.drawn) return;
+  const std::string w = "no plot from " + script + ": " + p.message;
+  s.warnings.push_back(w);
+  std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
 }
 
 Series read_probe(const std::string& dir, const std::string& name) {

@@ -105,9 +105,9 @@ YAML::Node flow_map();
 void refuse_key(const caseio::Reader& rd, const YAML::Node& root, const char* key,
                 const std::string& type, const std::string& why);
 
-// Run scripts/<script> with python3 on dir (a plotting script); on failure (python3 or
-// matplotlib missing, a script error) add a warning to s and go on.
-// args: more arguments after dir (numbers, say).
+// Run the plotting script scripts/<script> (compiled in) on dir through run_plot
+// (run/plot.hpp); when it draws nothing (python3 or matplotlib missing, a script error) add a
+// warning to s and go on. args: more arguments after dir (numbers, say).
 void run_plot_script(const std::string& script, const std::string& dir, RunSummary& s,
                      const std::vector<std::string>& args = {});
 

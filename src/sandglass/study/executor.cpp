@@ -1,8 +1,6 @@
 #include "sandglass/study/executor.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -21,6 +19,7 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/core/hash.hpp"
 #include "sandglass/io/output.hpp"
+#include "sandglass/run/child.hpp"
 #include "sandglass/run/reanalyse.hpp"
 #include "sandglass/run/runner.hpp"
 #include "sandglass/scenario/scenario.hpp"
@@ -102,12 +101,6 @@ std::vector<std::string> cli_args(const std::string& engine, const std::string& 
   return a;
 }
 
-int exit_code(int status) {
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return 1;
-}
-
 std::string format_duration(double s) {
   if (!(s >= 0.0) || !std::isfinite(s)) return "?";
   const long t = std::lround(s);
@@ -169,30 +162,6 @@ void deserialize(const std::string& text, std::vector<RunResult>& into) {
 
 }  // namespace
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& log, int out_fd) {
-  std::vector<char*> argv;
-  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw RunError("fork failed");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(143);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(out_fd >= 0 ? out_fd : fd, 1);
-      dup2(fd, 2);
-    }
-    const int devnull = open("/dev/null", O_RDONLY);
-    if (devnull >= 0) dup2(devnull, 0);
-    execv(argv[0], argv.data());
-    std::fprintf(stderr, "cannot start %s\n", argv[0]);
-    _exit(127);
-  }
-  return pid;
-}
-
 namespace {
 
 // args run to their end: their stdout returned, their stderr in messages, the exit code in code.
@@ -216,10 +185,7 @@ std::string run_child_apart(const std::vector<std::string>& args, int& code,
     }
   }
   close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  code = exit_code(status);
+  code = wait_child(pid);
   messages = read_text(err);
   fs::remove(err);
   return out;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sandglass/run/child.hpp"
 #include "sandglass/study/study_file.hpp"
 
 namespace sg::study {
@@ -85,10 +86,7 @@ struct ProcessOptions {
 // The path of the running executable (/proc/self/exe).
 std::string self_executable();
 
-// The study's one way to start a child process. fork + exec of args: the child's stdout goes to
-// out_fd (or, when out_fd < 0, to the log), its stderr to the log file, its stdin is /dev/null;
-// it is sent SIGTERM when this process dies (kill -9 of the study leaves no orphan running).
-pid_t spawn(const std::vector<std::string>& args, const std::string& log, int out_fd = -1);
+// Child processes are started with sg::spawn (run/child.hpp), the engine's one way to start one.
 
 // Run args to their end: their stdout, then their stderr, as one text; the exit code in code
 // (128 + the signal when a signal ended it).

@@ -10,7 +10,6 @@
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/output.hpp"
-#include "sandglass/study/plot_script.hpp"
 #include "sandglass/study/report_kit.hpp"
 
 namespace fs = std::filesystem;
@@ -397,11 +396,6 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
 
 }  // namespace
 
-const char* plot_script_text() {
-  return kPlotStudyPy;
-}
-
-
 ReportFiles write_report(const StudyResults& r, const std::string& out, bool figures) {
   fs::create_directories(out);
   write(out + "/results.csv", results_csv(r));
@@ -409,7 +403,7 @@ ReportFiles write_report(const StudyResults& r, const std::string& out, bool fig
   write(out + "/study.json", study_json(r));
   ReportFiles rf;
   if (figures)
-    rf = draw_figures(out, "plot_study.py", plot_script_text());
+    rf = draw_figures(out, "plot_study.py");
   else
     rf.figure_message = "figures not requested";
   write(out + "/report.html", html(r, out, rf));

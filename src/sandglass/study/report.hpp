@@ -1,8 +1,8 @@
 #pragma once
 // Outputs of a study in OUT: results.csv (every run), levels.csv (per level), study.json (every
 // number; keys include alpha, beta, a, b, r2), fig_*.png (drawn by scripts/plot_study.py, which
-// is compiled in and written to OUT/plot_study.py), and report.html, self-contained (figures as
-// base64 data URIs). io-like: writes, never runs physics.
+// is compiled in: run/plot.hpp), and report.html, self-contained (figures as base64 data URIs).
+// io-like: writes, never runs physics.
 #include <string>
 
 #include "sandglass/study/report_kit.hpp"
@@ -16,8 +16,5 @@ ReportFiles write_report(const StudyResults& r, const std::string& out_dir, bool
 
 // The plain-text summary printed at the end of a study.
 std::string summary_text(const StudyResults& r, const std::string& out_dir);
-
-// The plotting script's text (scripts/plot_study.py, compiled in).
-const char* plot_script_text();
 
 }  // namespace sg::study

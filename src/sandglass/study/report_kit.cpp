@@ -3,13 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <vector>
 
-#include "sandglass/io/output.hpp"
+#include "sandglass/run/plot.hpp"
 
 namespace fs = std::filesystem;
 
@@ -85,40 +83,13 @@ std::string base64(const std::string& s) {
   return o;
 }
 
-ReportFiles draw_figures(const std::string& out, const std::string& script_name,
-                         const char* script_text) {
+ReportFiles draw_figures(const std::string& out, const std::string& script_name) {
+  const PlotOutcome p = run_plot(script_name, out);
   ReportFiles rf;
-  const std::string script = out + "/" + script_name;
-  write_file_atomic(script, script_text);
-  const char* env = std::getenv("SANDGLASS_PYTHON");
-  std::vector<std::string> pythons;
-  if (env && *env) {  // only this one
-    pythons.push_back(env);
-  } else {
-    pythons.push_back("/usr/bin/python3");
-    pythons.push_back("python3");
-  }
-  auto quote = [](const std::string& s) {
-    std::string o = "'";
-    for (char ch : s) o += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-    return o + "'";
-  };
-  for (const std::string& py : pythons) {
-    if (py.find('/') != std::string::npos && !fs::exists(py)) continue;
-    const std::string cmd = quote(py) + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) continue;
-    const std::string run =
-        quote(py) + " " + quote(script) + " " + quote(out) + " 2>" + quote(script + ".log");
-    if (std::system(run.c_str()) == 0) {
-      rf.figures = true;
-      return rf;
-    }
-    rf.figure_message = "the plotting script failed (see " + script + ".log)";
-    return rf;
-  }
-  rf.figure_message =
-      "no python3 with matplotlib found (install python3-matplotlib, or set SANDGLASS_PYTHON); "
-      "the numbers are in the CSV files and study.json";
+  rf.figures = p.drawn;
+  if (!p.drawn)
+    rf.figure_message =
+        script_name + ": " + p.message + "; the numbers are in the CSV files and study.json";
   return rf;
 }
 

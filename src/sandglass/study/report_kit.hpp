@@ -1,6 +1,6 @@
 #pragma once
 // What every study kind's outputs are made with: JSON, CSV and HTML quoting, the figures drawn
-// by a compiled-in python script, a self-contained HTML page (figures as data URIs) whose end
+// by a compiled-in python script (run/plot.hpp), a self-contained HTML page (figures as data URIs) whose end
 // marks the page for the browser test (data-images, data-tables, data-ready). io-like: writes,
 // never runs physics.
 #include <string>
@@ -22,11 +22,10 @@ struct ReportFiles {
   std::string figure_message;  // why not, when not
 };
 
-// Write the script text to OUT/script_name and run it with a python3 that has matplotlib
-// (SANDGLASS_PYTHON if set, else /usr/bin/python3, then python3), argument OUT; its stderr goes
-// to OUT/script_name.log. Fails soft: the reason comes back in figure_message.
-ReportFiles draw_figures(const std::string& out, const std::string& script_name,
-                         const char* script_text);
+// Run the plotting script scripts/<script_name> (compiled in) on OUT through run_plot
+// (run/plot.hpp: SANDGLASS_PYTHON, else /usr/bin/python3, then python3). Fails soft: the reason
+// comes back in figure_message.
+ReportFiles draw_figures(const std::string& out, const std::string& script_name);
 
 // <figure> with OUT/file embedded, or a line saying it was not drawn.
 std::string figure_html(const std::string& out, const std::string& file, const std::string& alt);

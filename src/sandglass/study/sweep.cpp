@@ -10,7 +10,6 @@
 
 #include "sandglass/io/output.hpp"
 #include "sandglass/io/yaml_reader.hpp"
-#include "sandglass/study/plot_script.hpp"
 #include "sandglass/study/report_kit.hpp"
 #include "sandglass/study/study.hpp"
 
@@ -416,7 +415,7 @@ std::string write_sweep_outputs(const SweepResults& r, const std::string& out, b
   write_file_atomic(out + "/study.json", sweep_json(r));
   ReportFiles rf;
   if (figures) {
-    rf = draw_figures(out, "plot_sweep.py", kPlotSweepPy);
+    rf = draw_figures(out, "plot_sweep.py");
     if (!rf.figures)
       std::fprintf(stderr, "sandglass study: figures not drawn: %s\n", rf.figure_message.c_str());
   } else {
