@@ -168,7 +168,7 @@ void InsertRandomPacking(benchmark::State& bs) {
   double solid = 0.0;
   for (double r : radii) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double side = std::cbrt(solid / 0.25);
-  insert::Region box;
+  Region box;
   box.min = {0, 0, 0};
   box.max = {side, side, side};
   spec.regions = {box};

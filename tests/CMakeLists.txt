@@ -31,6 +31,7 @@ sandglass_test(unit_tests unit
   unit/io/export_walls_test.cpp
   unit/io/lammps_data_test.cpp
   unit/io/steps_per_contact_test.cpp
+  unit/io/summary_test.cpp
 )
 sandglass_test(physics_normal_tests physics
   physics/hertz_impact_test.cpp

@@ -72,10 +72,12 @@ add_library(sandglass
   geometry/stl_reader.cpp
   geometry/mesh_query.cpp
   geometry/primitives.cpp
+  geometry/region.cpp
   geometry/hourglass.cpp
   insert/insert.cpp
   insert/pour.cpp
   scenario/scenario.cpp
+  scenario/inputs.cpp
   scenario/registry.cpp
   scenario/multi_run.cpp
   scenario/fit.cpp

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/geometry/frustum.hpp"
 #include "sandglass/neighbor/cell_hash.hpp"
 #include "sandglass/neighbor/mesh_grid.hpp"
@@ -151,25 +152,6 @@ struct WallSet {
 
 }  // namespace
 
-double centre_volume(const Region& g, double r) {
-  if (g.kind == Region::Kind::box) {
-    const double a = g.max.x - g.min.x - 2.0 * r, b = g.max.y - g.min.y - 2.0 * r,
-                 c = g.max.z - g.min.z - 2.0 * r;
-    return a > 0.0 && b > 0.0 && c > 0.0 ? a * b * c : 0.0;
-  }
-  const double rho = g.radius - r, h = g.height - 2.0 * r;
-  return rho > 0.0 && h > 0.0 ? std::numbers::pi * rho * rho * h : 0.0;
-}
-
-bool sphere_inside(const Region& g, Vec3 c, double r) {
-  if (g.kind == Region::Kind::box)
-    return c.x - r >= g.min.x && c.y - r >= g.min.y && c.z - r >= g.min.z && c.x + r <= g.max.x &&
-           c.y + r <= g.max.y && c.z + r <= g.max.z;
-  const Vec3 d = c - g.base;
-  const double z = dot(d, g.axis);
-  return z >= r && z <= g.height - r && norm(d - z * g.axis) <= g.radius - r;
-}
-
 SizeDistribution gaussian_three_sizes(double mean, double std_dev) {
   // density ratio of mean +- std to the mean: exp(-1/2)
   const double side = std::exp(-0.5);
@@ -179,7 +161,7 @@ SizeDistribution gaussian_three_sizes(double mean, double std_dev) {
 
 double InsertSpec::particle_mass(size_t k) const {
   const double d = diameter(k);
-  return density * std::numbers::pi / 6.0 * d * d * d;
+  return sphere_mass(density, 0.5 * d);
 }
 
 std::vector<int64_t> particle_counts(const InsertSpec& s) {
@@ -301,7 +283,7 @@ BatchResult place_batch(const Model& model, const InsertSpec& s, const std::vect
     const double r = radii[q];
     double total = 0.0;
     for (size_t g = 0; g < s.regions.size(); ++g)
-      total += volume[g] = centre_volume(s.regions[g], r);
+      total += volume[g] = s.regions[g].centre_volume(r);
     bool found = false;
     Vec3 c;
     for (int a = 0; a < kMaxAttempts && total > 0.0 && !found; ++a) {
@@ -343,7 +325,7 @@ StartPlacement place_start_blocks(const Model& model, const std::vector<InsertSp
     if (r.placed < static_cast<int64_t>(radii.size())) {
       out.full = static_cast<int>(k);
       out.wanted = static_cast<int64_t>(radii.size());
-      for (const Region& g : s.regions) out.region_volume += centre_volume(g, 0.0);
+      for (const Region& g : s.regions) out.region_volume += g.centre_volume(0.0);
       out.placed.push_back(std::move(placed));
       return out;
     }

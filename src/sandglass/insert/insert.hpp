@@ -22,6 +22,7 @@
 
 #include "sandglass/core/rng.hpp"
 #include "sandglass/core/vec3.hpp"
+#include "sandglass/geometry/region.hpp"
 #include "sandglass/model/model.hpp"
 #include "sandglass/state/state.hpp"
 
@@ -29,20 +30,6 @@ namespace sg::insert {
 
 // Candidates drawn for one particle before the batch gives up.
 inline constexpr int kMaxAttempts = 2000;
-
-struct Region {
-  enum class Kind { box, cylinder };
-  Kind kind = Kind::box;
-  Vec3 min, max;                      // box (m)
-  Vec3 base;                          // cylinder: centre of its base disc (m)
-  Vec3 axis{0, 0, 1};                 // cylinder: unit axis from the base
-  double radius = 0.0, height = 0.0;  // cylinder (m)
-};
-
-// Volume of the region shrunk by r on every side (the room for centres of spheres of radius r).
-double centre_volume(const Region& g, double r);
-// True when the sphere (centre c, radius r) lies wholly inside the region.
-bool sphere_inside(const Region& g, Vec3 c, double r);
 
 struct SizeDistribution {
   std::vector<double> diameters;       // m

@@ -3,6 +3,7 @@
 #include <limits>
 #include <numbers>
 
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/insert/insert.hpp"
 #include "sandglass/integrate/step.hpp"
 
@@ -53,7 +54,7 @@ int64_t pour_due(const Model& model, const Pours& pours, State& state, bool book
       double m = g.mass;
       for (size_t q = static_cast<size_t>(g.next); q < seq.size() && m < target; ++q) {
         radii.push_back(seq[q]);
-        m += s.density * 4.0 / 3.0 * std::numbers::pi * seq[q] * seq[q] * seq[q];
+        m += sphere_mass(s.density, seq[q]);
       }
       Rng rng{g.rng};
       const BatchResult r = place_batch(model, s, radii, state.time, rng, state, false);
@@ -83,7 +84,7 @@ std::vector<std::string> pour_warnings(const Pours& pours, const State& state) {
     const int64_t n = static_cast<int64_t>(pours.radii[k].size());
     if (g.next >= n) continue;
     double total = 0.0;
-    for (double r : pours.radii[k]) total += s.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    for (double r : pours.radii[k]) total += sphere_mass(s.density, r);
     char buf[400];
     if (g.start_time < 0.0)
       std::snprintf(buf, sizeof buf, "%s: phase '%s' never started; nothing was poured",

@@ -8,15 +8,13 @@
 #include "sandglass/io/case_sections.hpp"
 
 namespace sg::caseio {
-namespace {
-
-insert::Region read_region(const Reader& rd, const YAML::Node& e, const std::string& path) {
+Region read_region(const Reader& rd, const YAML::Node& e, const std::string& path) {
   rd.expect_map(e, path);
-  insert::Region g;
-  g.kind = rd.choice<insert::Region::Kind>(
-      e, path, "type", "region type",
-      {{"box", insert::Region::Kind::box}, {"cylinder", insert::Region::Kind::cylinder}});
-  if (g.kind == insert::Region::Kind::box) {
+  Region g;
+  g.kind =
+      rd.choice<Region::Kind>(e, path, "type", "region type",
+                              {{"box", Region::Kind::box}, {"cylinder", Region::Kind::cylinder}});
+  if (g.kind == Region::Kind::box) {
     rd.check_keys(e, path, {"type", "min", "max"});
     if (!e["min"].IsDefined()) rd.fail(e, path + ".min", "missing required key");
     if (!e["max"].IsDefined()) rd.fail(e, path + ".max", "missing required key");
@@ -38,6 +36,8 @@ insert::Region read_region(const Reader& rd, const YAML::Node& e, const std::str
   require(rd, g.height > 0.0, e["height"], path + ".height", "must be > 0");
   return g;
 }
+
+namespace {
 
 // Sizes: diameters (+ mass_fractions, optional for one size) or distribution.
 insert::SizeDistribution read_sizes(const Reader& rd, const YAML::Node& e,

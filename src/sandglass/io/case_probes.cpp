@@ -14,36 +14,6 @@ Vec3 unit_vec(const Reader& rd, const YAML::Node& v, const std::string& key) {
   return a / norm(a);
 }
 
-probe::Region read_region(const Reader& rd, const YAML::Node& r, const std::string& path) {
-  rd.expect_map(r, path);
-  probe::Region g;
-  const std::string type = rd.text(r, path, "type");
-  const auto need = [&](const char* key) {
-    if (!r[key].IsDefined()) rd.fail(r, path + "." + key, "missing required key");
-    return r[key];
-  };
-  if (type == "box") {
-    rd.check_keys(r, path, {"type", "min", "max"});
-    g.type = probe::Region::Type::box;
-    g.min = rd.vec3(need("min"), path + ".min", Dim::length);
-    g.max = rd.vec3(need("max"), path + ".max", Dim::length);
-    require(rd, g.max.x > g.min.x && g.max.y > g.min.y && g.max.z > g.min.z, r["max"],
-            path + ".max", "must exceed min in x, y and z");
-  } else if (type == "cylinder") {
-    rd.check_keys(r, path, {"type", "base", "axis", "radius", "height"});
-    g.type = probe::Region::Type::cylinder;
-    g.base = rd.vec3(need("base"), path + ".base", Dim::length);
-    g.axis = unit_vec(rd, need("axis"), path + ".axis");
-    g.radius = rd.number(r, path, "radius", Dim::length);
-    require(rd, g.radius > 0.0, r["radius"], path + ".radius", "must be > 0");
-    g.height = rd.number(r, path, "height", Dim::length);
-    require(rd, g.height > 0.0, r["height"], path + ".height", "must be > 0");
-  } else {
-    rd.fail(r["type"], path + ".type", "unknown region type '" + type + "' (box, cylinder)");
-  }
-  return g;
-}
-
 int wall_index(const Reader& rd, const YAML::Node& e, const std::string& path, const char* key,
                const Model& model) {
   const int64_t w = rd.integer_or(e, path, key, -1);

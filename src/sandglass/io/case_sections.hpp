@@ -26,6 +26,9 @@ void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
 void read_phases(const Reader& rd, const YAML::Node& root, Case& c);
 // probes (after walls and time; intervals default to output.interval, set in read_output)
 void read_probes(const Reader& rd, const YAML::Node& root, Case& c);
+// A region block ({type: box, min, max} or {type: cylinder, base, axis (default +z), radius,
+// height}) of an insert block or a probe.
+Region read_region(const Reader& rd, const YAML::Node& e, const std::string& path);
 // after probes: the probes that phases wait for, and the values of their conditions
 void link_phase_probes(const Reader& rd, const YAML::Node& root, Case& c);
 // The latest time the run can reach: time.end, or with phases and no time.end the sum of the

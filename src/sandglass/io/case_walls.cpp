@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/geometry/hourglass.hpp"
 #include "sandglass/geometry/primitives.hpp"
 #include "sandglass/geometry/stl_reader.hpp"
@@ -156,8 +157,8 @@ geometry::TriangleMesh read_wall_mesh(const Reader& rd, const YAML::Node& e,
     d.thickness = len_or("thickness", d.thickness);
     d.total_length = len_or("total_length", d.total_length);
     d.hopper_half_angle_deg = rd.number_or(e, path, "hopper_half_angle", Dim::angle,
-                                           d.hopper_half_angle_deg * M_PI / 180.0) *
-                              180.0 / M_PI;
+                                           d.hopper_half_angle_deg * kPi / 180.0) *
+                              180.0 / kPi;
     d.throat_width = len_or("throat_width", d.throat_width);
     d.throat_length = len_or("throat_length", d.throat_length);
     d.axisymmetric = rd.flag_or(e, path, "axisymmetric", d.axisymmetric);

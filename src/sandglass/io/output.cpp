@@ -6,13 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <set>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <set>
 #include <utility>
 #include <vector>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/json.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
@@ -69,8 +70,9 @@ OutputWriter::OutputWriter(std::string directory, const OutputDef& def,
   fs::create_directories(dir_, ec);
   if (ec) throw RunError("cannot create output directory " + dir_ + ": " + ec.message());
   if (def_.particles_csv)
-    particles_ = open_csv(dir_ + "/particles.csv.part", "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n",
-                          resume ? &resume->particles_csv_bytes : nullptr);
+    particles_ =
+        open_csv(dir_ + "/particles.csv.part", "time,id,x,y,z,vx,vy,vz,wx,wy,wz,radius,material\n",
+                 resume ? &resume->particles_csv_bytes : nullptr);
   if (def_.contacts_csv)
     contacts_ =
         open_csv(dir_ + "/contacts.csv.part", "time,i,j,overlap,normal_force,tangential_force\n",
@@ -317,7 +319,7 @@ WallPolygons wall_polygons(const Model& model, const State& state) {
       const Vec3 v = cross(ax, u);
       constexpr int kSeg = 96;
       auto at = [&](int k, double r, double z) {
-        const double phi = 2.0 * M_PI * k / kSeg;
+        const double phi = 2.0 * kPi * k / kSeg;
         return f.point + z * ax + r * (std::cos(phi) * u + std::sin(phi) * v);
       };
       for (int k = 0; k < kSeg; ++k) {
@@ -437,6 +439,17 @@ void write_summary(const std::string& dir, const RunSummary& s) {
     json += fmt::format(",\n  \"{}\": {}", esc(key), num(value));
   for (const auto& [key, text] : s.result_texts)
     json += fmt::format(",\n  \"{}\": \"{}\"", esc(key), esc(text));
+  for (const auto& [name, rows] : s.tables) {
+    json += fmt::format(",\n  \"{}\": [", esc(name));
+    for (size_t r = 0; r < rows.size(); ++r) {
+      json += r ? ",\n    {" : "\n    {";
+      for (size_t f = 0; f < rows[r].size(); ++f)
+        json +=
+            fmt::format("{}\"{}\": {}", f ? ", " : "", esc(rows[r][f].first), rows[r][f].second);
+      json += "}";
+    }
+    json += rows.empty() ? "]" : "\n  ]";
+  }
   json += "\n}\n";
   write_file_atomic(dir + "/summary.json", json);
 }
@@ -487,17 +500,36 @@ RunSummary read_summary(const std::string& dir) {
     s.phases.push_back(r);
   }
   // the results: every other top-level key, in file order
+  // clang-format off
   static const std::set<std::string> fields = {
       "status", "message", "n_particles", "steps", "time_step", "impact_speed",
       "steps_per_contact", "simulated_time", "wall_seconds", "particle_steps_per_second",
       "threads", "simd", "neighbor_rebuilds", "records", "kinetic_energy",
       "max_overlap_fraction", "active_contacts", "removed", "warnings", "phases"};
+  // clang-format on
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     if (fields.count(k)) continue;
     if (kv.second.IsNull() || (kv.second.IsScalar() && kv.second.Tag() != "!" &&
                                kv.second.Scalar() == "null")) {  // a number written as null
       s.results.emplace_back(k, std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    if (kv.second.IsSequence()) {  // a table: rows of fields
+      std::vector<RunSummary::JsonFields> rows;
+      for (const YAML::Node& row : kv.second) {
+        if (!row.IsMap()) break;
+        RunSummary::JsonFields f;
+        for (const auto& cell : row) {
+          const YAML::Node& v = cell.second;
+          const bool text = v.IsScalar() && v.Tag() == "!";
+          f.emplace_back(cell.first.as<std::string>(), !v.IsScalar() ? "null"
+                                                       : text        ? json_string(v.Scalar())
+                                                                     : v.Scalar());
+        }
+        rows.push_back(std::move(f));
+      }
+      if (rows.size() == kv.second.size()) s.tables.emplace_back(k, std::move(rows));
       continue;
     }
     if (!kv.second.IsScalar()) continue;

@@ -1,6 +1,6 @@
 #pragma once
-// Run outputs: particles.csv, contacts.csv, walls.csv, energy.csv, a .vtu per record with a particles.pvd series,
-// walls.vtp, and summary.json. Written into one directory.
+// Run outputs: particles.csv, contacts.csv, walls.csv, energy.csv, a .vtu per record with a
+// particles.pvd series, walls.vtp, and summary.json. Written into one directory.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -46,6 +46,11 @@ struct RunSummary {
   // go in the names (mass_flow_rate_g_per_s). A non-finite number is written as null.
   std::vector<std::pair<std::string, double>> results;
   std::vector<std::pair<std::string, std::string>> result_texts;
+  // named tables of an analysis over several sub-runs (direct_shear's "runs"), written after the
+  // results as "name": [{...}, ...]: each row's fields in order, their values JSON text
+  // (io/json.hpp's json_number, json_string)
+  using JsonFields = std::vector<std::pair<std::string, std::string>>;
+  std::vector<std::pair<std::string, std::vector<JsonFields>>> tables;
 };
 
 // summary.json (and phases.csv when the run has phases) in dir, written atomically: also for a

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "sandglass/core/sphere.hpp"
+
 namespace sg {
 
 TimeScales time_scales(const Model& model, const Particles& p, double impact_speed) {
@@ -20,8 +22,8 @@ TimeScales time_scales(const Model& model, const Particles& p, double impact_spe
       if (r_min[a] == 0.0 || r_min[b] == 0.0) continue;
       const Material& ma = model.materials[a];
       const Material& mb = model.materials[b];
-      const double m_a = ma.density * 4.0 / 3.0 * M_PI * std::pow(r_min[a], 3);
-      const double m_b = mb.density * 4.0 / 3.0 * M_PI * std::pow(r_min[b], 3);
+      const double m_a = sphere_mass(ma.density, r_min[a]);
+      const double m_b = sphere_mass(mb.density, r_min[b]);
       s.contact = std::min(
           s.contact,
           contact::hertz_contact_time(model.pair(static_cast<int>(a), static_cast<int>(b)).E_star,

@@ -5,85 +5,10 @@
 #include <limits>
 #include <numbers>
 
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/wall/wall.hpp"
 
 namespace sg::probe {
-
-namespace {
-
-double ball_volume(double r) {
-  return 4.0 / 3.0 * std::numbers::pi * r * r * r;
-}
-
-// fraction of a sphere's volume on the inner side of a plane at signed distance d of its centre
-double inside_fraction(double d, double r) {
-  return cap_volume_inside(d, r) / ball_volume(r);
-}
-
-// distance of x from the cylinder's axis line, and its height along the axis from the base
-void cylinder_coords(const Region& g, Vec3 x, double& h, double& rho) {
-  const Vec3 rel = x - g.base;
-  h = dot(rel, g.axis);
-  rho = norm(rel - h * g.axis);
-}
-
-}  // namespace
-
-double cap_volume_inside(double d, double r) {
-  if (d <= -r) return 0.0;
-  if (d >= r) return ball_volume(r);
-  const double h = r - d;  // height of the cap outside
-  return ball_volume(r) - std::numbers::pi * h * h * (3.0 * r - h) / 3.0;
-}
-
-bool Region::contains(Vec3 x) const {
-  if (type == Type::box)
-    return x.x >= min.x && x.x <= max.x && x.y >= min.y && x.y <= max.y && x.z >= min.z &&
-           x.z <= max.z;
-  double h, rho;
-  cylinder_coords(*this, x, h, rho);
-  return h >= 0.0 && h <= height && rho <= radius;
-}
-
-double Region::volume() const {
-  if (type == Type::box) return (max.x - min.x) * (max.y - min.y) * (max.z - min.z);
-  return std::numbers::pi * radius * radius * height;
-}
-
-double Region::sphere_volume_inside(Vec3 c, double r) const {
-  double f = 1.0;
-  if (type == Type::box) {
-    const double d[6] = {c.x - min.x, max.x - c.x, c.y - min.y,
-                         max.y - c.y, c.z - min.z, max.z - c.z};
-    for (double di : d) {
-      if (di <= -r) return 0.0;
-      if (di < r) f *= inside_fraction(di, r);
-    }
-  } else {
-    double h, rho;
-    cylinder_coords(*this, c, h, rho);
-    for (double di : {h, height - h, radius - rho}) {
-      if (di <= -r) return 0.0;
-      if (di < r) f *= inside_fraction(di, r);
-    }
-  }
-  return f * ball_volume(r);
-}
-
-void Region::extent(Vec3 a, double& lo, double& hi) const {
-  if (type == Type::box) {
-    lo = std::min(a.x * min.x, a.x * max.x) + std::min(a.y * min.y, a.y * max.y) +
-         std::min(a.z * min.z, a.z * max.z);
-    hi = std::max(a.x * min.x, a.x * max.x) + std::max(a.y * min.y, a.y * max.y) +
-         std::max(a.z * min.z, a.z * max.z);
-    return;
-  }
-  const double p0 = dot(base, a), p1 = dot(base + height * axis, a);
-  const double c = dot(axis, a);
-  const double spread = radius * std::sqrt(std::max(0.0, 1.0 - c * c));
-  lo = std::min(p0, p1) - spread;
-  hi = std::max(p0, p1) + spread;
-}
 
 Dim unit_of(Kind k) {
   switch (k) {
@@ -131,7 +56,7 @@ BulkDensity bulk_density(const Model& model, const State& state, const Region& r
         region.sphere_volume_inside(to_probe_frame(model, state, attached_to, p.x[q]), p.radius[q]);
     if (v <= 0.0) continue;
     solid += v;
-    mass += v * p.mass[q] / ball_volume(p.radius[q]);  // the particle's own density
+    mass += v * p.mass[q] / sphere_volume(p.radius[q]);  // the particle's own density
   }
   const double V = region.volume();
   return {mass / V, solid / V};

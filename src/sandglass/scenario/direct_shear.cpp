@@ -12,10 +12,13 @@
 
 #include "sandglass/core/constants.hpp"
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/sphere.hpp"
+#include "sandglass/io/json.hpp"
 #include "sandglass/io/output.hpp"
 #include "sandglass/io/yaml_reader.hpp"
 #include "sandglass/model/model.hpp"
 #include "sandglass/run/load_case.hpp"
+#include "sandglass/scenario/inputs.hpp"
 #include "sandglass/scenario/scenario.hpp"
 #include "sandglass/scenario/shear_analysis.hpp"
 
@@ -29,24 +32,6 @@ const char* packing_name(Packing p) {
 }
 
 namespace {
-
-// numbers for the generated YAML: SI, the shortest text that reads back to the same double
-std::string num(double x) {
-  char b[40];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(b, sizeof b, "%.*g", digits, x);
-    if (std::strtod(b, nullptr) == x) break;
-  }
-  return b;
-}
-YAML::Node vec(double x, double y, double z) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  n.push_back(num(x));
-  n.push_back(num(y));
-  n.push_back(num(z));
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
 
 // a scalar or a list of them, each read by f(node, key)
 template <class F>
@@ -101,14 +86,18 @@ DirectShearSpec read_direct_shear(const Reader& rd, const YAML::Node& root) {
                  "wall_material"});
   if (rd.text(sc, P, "type") != "direct_shear")
     rd.fail(sc["type"], "scenario.type", "expected direct_shear");
-  // the scenario builds these itself
-  for (const char* k : {"particles", "fill", "walls", "insert", "phases", "probes", "analysis"})
-    if (root[k].IsDefined())
-      rd.fail(root[k], k, "the direct_shear scenario makes its own; remove this key");
-  if (root["frame"].IsDefined())
-    rd.fail(root["frame"], "frame", "the direct_shear scenario runs in the laboratory frame");
-  if (root["domain"].IsDefined())
-    rd.fail(root["domain"], "domain", "the direct_shear scenario sets its own domain");
+  refuse_keys(rd, root, "direct_shear",
+              {{"particles", "the scenario fills the box (scenario.height, packing_estimate)"},
+               {"fill", "the scenario fills the box (scenario.height, packing_estimate)"},
+               {"insert", "the scenario fills the box (scenario.height, packing_estimate)"},
+               {"walls",
+                "the scenario makes its own split box and lid (scenario.box_length, "
+                "box_width, height, lower_depth, gap)"},
+               {"phases", "the scenario runs a preparation and shear runs of its own"},
+               {"probes", "the scenario records the walls' forces itself"},
+               {"analysis", "the scenario writes its own analysis"},
+               {"frame", "the direct_shear scenario runs in the laboratory frame"},
+               {"domain", "the direct_shear scenario sets its own domain"}});
   if (caseio::is_map(root["time"]) && root["time"]["end"].IsDefined())
     rd.fail(root["time"]["end"], "time.end",
             "set by the direct_shear scenario (scenario.settle_time, consolidation_time, "
@@ -137,19 +126,9 @@ DirectShearSpec read_direct_shear(const Reader& rd, const YAML::Node& root) {
                 });
   }
 
-  // gravity: scenario.g_level or the case's own vertical gravity, not both
-  if (root["gravity"].IsDefined()) {
-    if (sc["g_level"].IsDefined())
-      rd.fail(sc["g_level"], "scenario.g_level",
-              "the case also sets gravity; give one of the two (gravity would be overridden)");
-    const Vec3 g = rd.vec3(root["gravity"], "gravity", Dim::acceleration);
-    require(rd, g.x == 0.0 && g.y == 0.0 && g.z < 0.0, root["gravity"], "gravity",
-            "the direct_shear scenario needs gravity along -z ([0, 0, -g], g > 0)");
-    s.g_level = -g.z / kEarthGravity;
-    s.user_gravity = true;
-  }
-  s.g_level = rd.number_or(sc, P, "g_level", Dim::none, s.g_level);
-  require(rd, s.g_level > 0.0, sc["g_level"], "scenario.g_level", "must be > 0");
+  const GravityLevel gl = read_g_level(rd, root, sc, "direct_shear");
+  s.g_level = gl.g_level;
+  s.user_gravity = gl.from_gravity;
   s.preparation_g_level = rd.number_or(sc, P, "preparation_g_level", Dim::none, s.g_level);
   require(rd, s.preparation_g_level > 0.0, sc["preparation_g_level"],
           "scenario.preparation_g_level", "must be > 0 (the packing is made by deposition)");
@@ -161,36 +140,9 @@ DirectShearSpec read_direct_shear(const Reader& rd, const YAML::Node& root) {
   check_adhesion_coarse_grain(rd, root, static_cast<double>(k));
   s.seed = rd.integer_or(sc, P, "seed", 1);
 
-  if (sc["diameters"].IsDefined()) {
-    rd.expect_seq(sc["diameters"], "scenario.diameters");
-    s.diameters.clear();
-    for (size_t q = 0; q < sc["diameters"].size(); ++q) {
-      const std::string key = "scenario.diameters[" + std::to_string(q) + "]";
-      const double d = rd.scalar(sc["diameters"][q], key, Dim::length);
-      require(rd, d > 0.0, sc["diameters"][q], key, "must be > 0");
-      s.diameters.push_back(d);
-    }
-    require(rd, !s.diameters.empty(), sc["diameters"], "scenario.diameters",
-            "expected at least one diameter");
-    if (!sc["mass_fractions"].IsDefined())
-      rd.fail(sc, "scenario.mass_fractions", "missing required key (with diameters)");
-  }
-  if (sc["mass_fractions"].IsDefined()) {
-    rd.expect_seq(sc["mass_fractions"], "scenario.mass_fractions");
-    s.mass_fractions.clear();
-    double sum = 0.0;
-    for (size_t q = 0; q < sc["mass_fractions"].size(); ++q) {
-      const std::string key = "scenario.mass_fractions[" + std::to_string(q) + "]";
-      const double w = rd.scalar(sc["mass_fractions"][q], key, Dim::none);
-      require(rd, w >= 0.0, sc["mass_fractions"][q], key, "must be >= 0");
-      s.mass_fractions.push_back(w);
-      sum += w;
-    }
-    require(rd, s.mass_fractions.size() == s.diameters.size(), sc["mass_fractions"],
-            "scenario.mass_fractions", "expected one fraction per diameter");
-    require(rd, std::fabs(sum - 1.0) <= 1e-6, sc["mass_fractions"], "scenario.mass_fractions",
-            "must sum to 1 (they sum to " + caseio::fmt_num(sum) + ")");
-  }
+  const insert::SizeDistribution sizes = read_sizes(rd, sc);
+  s.diameters = sizes.diameters;
+  s.mass_fractions = sizes.mass_fractions;
   s.d_mean = 0.0;
   for (size_t q = 0; q < s.diameters.size(); ++q)
     s.d_mean += s.mass_fractions[q] * s.diameters[q] * s.coarse_grain;
@@ -227,22 +179,9 @@ DirectShearSpec read_direct_shear(const Reader& rd, const YAML::Node& root) {
           "scenario.packing_estimate", "must be in (0.3, 0.75)");
 
   // materials: the particles' and the walls' (contract: first and second material)
-  const YAML::Node mats = root["materials"];
-  if (!caseio::is_map(mats) || mats.size() == 0)
-    rd.fail(root, "materials", "missing required key (the particle material)");
-  std::vector<std::string> names;
-  for (const auto& kv : mats) names.push_back(kv.first.Scalar());
-  s.material = sc["material"].IsDefined() ? rd.text(sc, P, "material") : names[0];
-  s.wall_material = sc["wall_material"].IsDefined() ? rd.text(sc, P, "wall_material")
-                    : names.size() > 1              ? names[1]
-                                                    : names[0];
-  for (const char* key : {"material", "wall_material"}) {
-    const std::string& v = key[0] == 'm' ? s.material : s.wall_material;
-    if (std::find(names.begin(), names.end(), v) == names.end())
-      rd.fail(sc[key], P + "." + key, "unknown material '" + v + "'");
-  }
-  const double rho =
-      rd.number(mats[s.material], "materials." + s.material, "density", Dim::density);
+  s.material = read_material(rd, root, sc, "material", 0, "direct_shear");
+  s.wall_material = read_material(rd, root, sc, "wall_material", 1, "direct_shear");
+  const double rho = material_density(rd, root, s.material);
 
   const double sigma_min = *std::min_element(s.normal_stresses.begin(), s.normal_stresses.end());
   s.band_thickness = length("band_thickness", 10.0 * d, false);
@@ -341,8 +280,8 @@ YAML::Node box_walls(const DirectShearSpec& s, double upper_top, double shear_st
   YAML::Node lower;
   lower["type"] = "box";
   lower["material"] = s.wall_material;
-  lower["min"] = vec(0, 0, 0);
-  lower["max"] = vec(L, W, H);
+  lower["min"] = vec3_node({0, 0, 0});
+  lower["max"] = vec3_node({L, W, H});
   lower["open_top"] = true;
   walls.push_back(lower);
   YAML::Node upper;
@@ -350,20 +289,20 @@ YAML::Node box_walls(const DirectShearSpec& s, double upper_top, double shear_st
   upper["material"] = s.wall_material;
   // built as [0, L] x [-W, 0] x [-h, 0] open at z = 0, turned over about x
   const double z0 = H + s.gap;
-  upper["min"] = vec(0, -W, -(upper_top - z0));
-  upper["max"] = vec(L, 0, 0);
+  upper["min"] = vec3_node({0, -W, -(upper_top - z0)});
+  upper["max"] = vec3_node({L, 0, 0});
   upper["open_top"] = true;
   YAML::Node tr;
-  tr["rotate"]["axis"] = vec(1, 0, 0);
+  tr["rotate"]["axis"] = vec3_node({1, 0, 0});
   tr["rotate"]["angle"] = "180 deg";
-  tr["translate"] = vec(0, 0, z0);
+  tr["translate"] = vec3_node({0, 0, z0});
   upper["transform"] = tr;
   if (shear_end > shear_start) {
     YAML::Node seg;
     seg["type"] = "translate";
-    seg["start"] = num(shear_start);
-    seg["end"] = num(shear_end);
-    seg["velocity"] = vec(s.shear_speed, 0, 0);
+    seg["start"] = number_node(shear_start);
+    seg["end"] = number_node(shear_end);
+    seg["velocity"] = vec3_node({s.shear_speed, 0, 0});
     seg["frame"] = "world";
     upper["motion"].push_back(seg);
   }
@@ -371,8 +310,8 @@ YAML::Node box_walls(const DirectShearSpec& s, double upper_top, double shear_st
   YAML::Node lip;
   lip["type"] = "box";
   lip["material"] = s.wall_material;
-  lip["min"] = vec(L + 0.05 * d, 0, H - 0.5 * d);
-  lip["max"] = vec(L + s.shear_displacement + 2.0 * d, W, H);
+  lip["min"] = vec3_node({L + 0.05 * d, 0, H - 0.5 * d});
+  lip["max"] = vec3_node({L + s.shear_displacement + 2.0 * d, W, H});
   walls.push_back(lip);
   return walls;
 }
@@ -382,11 +321,11 @@ YAML::Node lid_wall(const DirectShearSpec& s, double z, double stress, double ma
   YAML::Node lid;
   lid["type"] = "plane";
   lid["material"] = s.wall_material;
-  lid["point"] = vec(0.5 * s.length, 0.5 * s.width, z);
-  lid["normal"] = vec(0, 0, -1);
-  lid["servo"]["stress"] = num(stress);
-  lid["servo"]["area"] = num(s.length * s.width);
-  lid["servo"]["max_speed"] = num(max_speed);
+  lid["point"] = vec3_node({0.5 * s.length, 0.5 * s.width, z});
+  lid["normal"] = vec3_node({0, 0, -1});
+  lid["servo"]["stress"] = number_node(stress);
+  lid["servo"]["area"] = number_node(s.length * s.width);
+  lid["servo"]["max_speed"] = number_node(max_speed);
   return lid;
 }
 
@@ -395,7 +334,7 @@ double mean_volume(const DirectShearSpec& s) {
   double inv = 0.0;
   for (size_t q = 0; q < s.diameters.size(); ++q) {
     const double dk = s.diameters[q] * s.coarse_grain;
-    inv += s.mass_fractions[q] / (kPi / 6.0 * dk * dk * dk);
+    inv += s.mass_fractions[q] / sphere_volume(0.5 * dk);
   }
   return 1.0 / inv;
 }
@@ -443,7 +382,7 @@ namespace {
 void output_block(YAML::Node& c, double interval, bool vtk) {
   YAML::Node o = c["output"].IsDefined() ? c["output"] : YAML::Node(YAML::NodeType::Map);
   o.remove("directory");  // the driver gives every sub-run its own directory
-  put(o, "interval", num(interval));
+  put(o, "interval", number_node(interval));
   if (!o["particles_csv"].IsDefined()) o["particles_csv"] = false;
   if (!o["contacts_csv"].IsDefined()) o["contacts_csv"] = false;
   put(o, "walls_csv", true);
@@ -455,8 +394,9 @@ void output_block(YAML::Node& c, double interval, bool vtk) {
 void domain_block(YAML::Node& c, const DirectShearSpec& s) {
   // particles that leave the box (they should not) are taken out and counted in `removed`
   const double m = 4.0 * s.d_mean;
-  c["domain"]["min"] = vec(-m, -m, -m);
-  c["domain"]["max"] = vec(s.length + s.shear_displacement + m, s.width + m, upper_top(s) + m);
+  c["domain"]["min"] = vec3_node({-m, -m, -m});
+  c["domain"]["max"] =
+      vec3_node({s.length + s.shear_displacement + m, s.width + m, upper_top(s) + m});
   c["domain"]["outside"] = "remove";
 }
 
@@ -464,8 +404,8 @@ void domain_block(YAML::Node& c, const DirectShearSpec& s) {
 
 YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p) {
   YAML::Node c = base_case(root, s.coarse_grain);
-  put(c["time"], "end", num(s.settle_time));
-  c["gravity"] = vec(0, 0, -s.preparation_g_level * kEarthGravity);
+  put(c["time"], "end", number_node(s.settle_time));
+  c["gravity"] = vec3_node({0, 0, -s.preparation_g_level * kEarthGravity});
   if (p == Packing::dense) {
     // dense: deposited without friction and rolling resistance (the particles slide into the
     // voids), then sheared with the case's own interactions
@@ -483,14 +423,14 @@ YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Pa
   const double e = 0.02 * r_max;
   YAML::Node f;
   f["material"] = s.material;
-  for (double dk : s.diameters) f["radii"].push_back(num(0.5 * dk * s.coarse_grain));
-  for (double w : s.mass_fractions) f["mass_fractions"].push_back(num(w));
+  for (double dk : s.diameters) f["radii"].push_back(number_node(0.5 * dk * s.coarse_grain));
+  for (double w : s.mass_fractions) f["mass_fractions"].push_back(number_node(w));
   f["radii"].SetStyle(YAML::EmitterStyle::Flow);
   f["mass_fractions"].SetStyle(YAML::EmitterStyle::Flow);
-  f["min"] = vec(e, e, e);
-  f["max"] = vec(s.length - e, s.width - e, l.top);
-  f["spacing"] = num(l.spacing);
-  f["jitter"] = num(0.05 * r_max);
+  f["min"] = vec3_node({e, e, e});
+  f["max"] = vec3_node({s.length - e, s.width - e, l.top});
+  f["spacing"] = number_node(l.spacing);
+  f["jitter"] = number_node(0.05 * r_max);
   f["seed"] = s.seed;
   f["count"] = l.count;
   c["fill"].push_back(f);
@@ -510,10 +450,10 @@ YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double s
   YAML::Node c = base_case(root, s.coarse_grain);
   const double t_shear = s.shear_displacement / s.shear_speed;
   const double t0 = s.consolidation_time, t1 = t0 + t_shear;
-  put(c["time"], "end", num(t1));
-  put(c["time"], "step", num(dt));
+  put(c["time"], "end", number_node(t1));
+  put(c["time"], "step", number_node(dt));
   c["time"].remove("rayleigh_fraction");
-  c["gravity"] = vec(0, 0, -s.g_level * kEarthGravity);
+  c["gravity"] = vec3_node({0, 0, -s.g_level * kEarthGravity});
   // the motion runs a little past the end, so that the last step still moves
   YAML::Node walls = box_walls(s, upper_top(s), t0, t1 + 10.0 * dt);
   YAML::Node lid = lid_wall(s, lid_z, sigma, s.lid_max_speed);
@@ -522,8 +462,8 @@ YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double s
   c["walls"] = walls;
   domain_block(c, s);
   if (!(caseio::is_map(c["neighbor"]) && c["neighbor"]["skin"].IsDefined()))
-    c["neighbor"]["skin"] =
-        num(0.4 * 0.5 * s.coarse_grain * *std::max_element(s.diameters.begin(), s.diameters.end()));
+    c["neighbor"]["skin"] = number_node(0.4 * 0.5 * s.coarse_grain *
+                                        *std::max_element(s.diameters.begin(), s.diameters.end()));
   // the soft Table 1 beads (E = 20 MPa) under kPa stresses: at the peak of a dense packing the
   // strongest chains overlap by 10-12 % of the smaller radius, above the default guard (10 %)
   if (!(caseio::is_map(c["guards"]) && c["guards"]["max_overlap_fraction"].IsDefined()))
@@ -635,31 +575,256 @@ struct RunResult {
   size_t n_removed = 0;
 };
 
-std::string json_num(double x) {
-  if (!std::isfinite(x)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", x);
-  return b;
-}
-std::string json_str(const std::string& t) {
-  std::string o = "\"";
-  for (char ch : t) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    if (ch == '\n') {
-      o += "\\n";
-      continue;
-    }
-    o += ch;
+// What the sub-runs add up to, for the scenario's summary.json.
+struct Totals {
+  int64_t steps = 0;
+  double simulated_time = 0.0, time_step = 0.0;
+  int threads = 1;
+  std::string simd;
+  int64_t removed = 0;
+  size_t n_particles = 0;
+  double mass = 0.0;
+  void add(const RunSummary& r) {
+    steps += r.steps;
+    simulated_time += r.simulated_time;
+    threads = r.threads;
+    simd = r.simd;
+    removed += r.n_removed;
   }
-  return o + "\"";
-}
+};
 
-// soft: a missing python3 or matplotlib gives a warning, not an error (run_plot_script: the
-// system python3 first, where Debian's python3-matplotlib lives)
+// soft: a missing python3 or matplotlib gives a warning, not an error
 void plot(const std::string& dir, std::vector<std::string>& warnings) {
   RunSummary s;
   run_plot_script("plot_shear.py", dir, s);
   for (std::string& w : s.warnings) warnings.push_back(std::move(w));
+}
+
+// The preparation of one packing: its sub-case run in out_dir/prep_<packing>/, its final state
+// (particles and contact springs) left in a.state. Returns the lid's height where the
+// preparation left it, and books the packing's fraction and warnings.
+double prepare(const Reader& rd, const YAML::Node& root, const DirectShearSpec& s, Packing p,
+               const std::string& base_dir, const std::string& out_dir, const RunOptions& options,
+               Case& a, double& packing_fraction, Totals& totals,
+               std::vector<std::string>& warnings) {
+  const std::string prep_dir = out_dir + "/" + preparation_dir_name(p);
+  std::filesystem::create_directories(prep_dir);
+  a = load_case_tree(rd, preparation_case(root, s, p), prep_dir + "/case.yaml", base_dir);
+  write_file_atomic(prep_dir + "/case.yaml", a.text);
+  RunOptions o = options;
+  o.out_dir = prep_dir;
+  std::fprintf(stderr, "sandglass: direct shear: preparing the %s packing (%zu particles)\n",
+               packing_name(p), a.state.particles.size());
+  const RunSummary ps = run_case(a, o);
+  totals.add(ps);
+  const Particles& pp = a.state.particles;
+  // the lid where the preparation left it (its servo offset is along its normal, -z)
+  const double lid_z = preparation_lid_z(s) - a.state.wall_offset[3];
+  const std::string tag = std::string(packing_name(p)) + " preparation";
+  for (const std::string& w : ps.warnings) warnings.push_back(tag + ": " + w);
+  double ke = 0.0, mass = 0.0, z_top = 0.0, vol = 0.0;
+  for (size_t q = 0; q < pp.size(); ++q) {
+    ke += 0.5 * pp.mass[q] * norm2(pp.v[q]);
+    mass += pp.mass[q];
+    vol += sphere_volume(pp.radius[q]);
+    z_top = std::max(z_top, pp.x[q].z + pp.radius[q]);
+  }
+  totals.n_particles = pp.size();
+  totals.mass = mass;
+  packing_fraction = vol / (s.length * s.width * lid_z);
+  if (ps.n_removed > 0)
+    warnings.push_back(tag + ": " + std::to_string(ps.n_removed) + " particles left the box");
+  const double ke_per = pp.size() ? ke / static_cast<double>(pp.size()) : 0.0;
+  // at rest: kinetic energy per particle below 1e-3 of m g d (the energy of a fall by 1e-3 d)
+  const double scale = mass / static_cast<double>(std::max<size_t>(pp.size(), 1)) *
+                       s.preparation_g_level * kEarthGravity * s.d_mean;
+  if (ke_per > 1e-3 * scale)
+    warnings.push_back(tag + " ends with a kinetic energy of " + json_number(ke_per) +
+                       " J per particle (" + json_number(ke_per / scale) +
+                       " m g d): raise scenario.settle_time");
+  if (lid_z > z_top + 0.05 * s.d_mean || lid_z < s.lower_depth + 2.0 * s.d_mean)
+    warnings.push_back(tag + ": the lid at " + json_number(lid_z) +
+                       " m did not seat on the bed (highest bead top " + json_number(z_top) +
+                       " m); raise scenario.settle_time");
+  return lid_z;
+}
+
+// One shear run of the prepared packing a at normal stress sigma, in out_dir/<packing>_<sigma>/:
+// its curve (shear.csv), strength and results (in its summary.json), its plot.
+RunResult shear(const Reader& rd, const YAML::Node& root, const DirectShearSpec& s, Packing p,
+                double sigma, const Case& a, double lid_z, double rho, const std::string& base_dir,
+                const std::string& out_dir, const RunOptions& options, Totals& totals,
+                std::vector<std::string>& warnings) {
+  RunResult r;
+  r.packing = p;
+  r.sigma_target = sigma;
+  r.dir = out_dir + "/" + shear_dir_name(p, sigma);
+  std::filesystem::create_directories(r.dir);
+  Case b = load_case_tree(rd, shear_case(root, s, sigma, lid_z, a.model.dt), r.dir + "/case.yaml",
+                          base_dir);
+  write_file_atomic(r.dir + "/case.yaml", "# shear run: starts from the final state of ../" +
+                                              preparation_dir_name(p) +
+                                              " (particles and contact springs)\n" + b.text);
+  b.state = a.state;  // the prepared packing, springs included; walls 0-3 are the same
+  b.state.time = 0.0;
+  b.state.step = 0;
+  b.state.wall_offset.clear();
+  b.state.wall_offset_rate.clear();
+  b.state.energy = {};  // the run's own balance, from its start
+  // weight above the shear plane and particle volume, at the start of the run
+  double w_up = 0.0, v_all = 0.0;
+  for (size_t q = 0; q < b.state.particles.size(); ++q) {
+    v_all += sphere_volume(b.state.particles.radius[q]);
+    if (b.state.particles.x[q].z > s.lower_depth + 0.5 * s.gap)
+      w_up += b.state.particles.mass[q] * s.g_level * kEarthGravity;
+  }
+  RunOptions o = options;
+  o.out_dir = r.dir;
+  std::fprintf(stderr, "sandglass: direct shear: %s packing at %g Pa\n", packing_name(p), sigma);
+  RunSummary bs;
+  try {
+    bs = run_case(b, o);
+  } catch (const RunError& err) {
+    r.status = "failed";
+    warnings.push_back(r.dir + ": " + err.what());
+    return r;
+  }
+  totals.add(bs);
+  totals.time_step = b.model.dt;
+  {  // VTK of particles and walls at the end of the shear (the preparation has its series)
+    OutputDef def;
+    def.particles_csv = def.contacts_csv = def.walls_csv = false;
+    def.vtk = true;
+    OutputWriter snap(r.dir + "/vtk_end", def, nullptr);
+    snap.record(b.model, b.state, {});
+    snap.finish();
+  }
+  r.status = bs.status;
+  r.wall_seconds = bs.wall_seconds;
+  r.n_removed = static_cast<size_t>(bs.n_removed);
+  for (const std::string& w : bs.warnings) warnings.push_back(r.dir + ": " + w);
+  if (bs.status != "completed") return r;
+  ShearBoxConstants k;
+  k.area = s.length * s.width;
+  k.upper_weight = w_up;
+  k.particle_volume = v_all;
+  k.floor_z = 0.0;  // the lid is at lid_z with offset 0 at the start of the run
+  k.shear_start_time = s.consolidation_time;
+  const std::vector<ShearSample> curve = shear_curve(read_shear_box_walls(r.dir + "/walls.csv"), k);
+  write_file_atomic(r.dir + "/shear.csv", shear_csv(curve));
+  r.strength = shear_strength(curve, s.smoothing, s.residual_fraction);
+  r.inertial = inertial_number(s.shear_speed, s.band_thickness, s.d_mean, rho,
+                               r.strength.residual_normal_stress);
+  r.packing_fraction_start = curve.front().packing_fraction;
+  r.packing_fraction_end = curve.back().packing_fraction;
+  r.dilation = curve.back().vertical_displacement;
+  // this run's results in its summary.json (flat keys, units in the names)
+  bs.result_texts = {{"scenario", "direct_shear"}, {"packing", packing_name(p)}};
+  bs.results = {{"normal_stress_target_pa", sigma},
+                {"peak_shear_strength_pa", r.strength.peak},
+                {"peak_normal_stress_pa", r.strength.peak_normal_stress},
+                {"peak_displacement_m", r.strength.peak_displacement},
+                {"residual_shear_strength_pa", r.strength.residual},
+                {"residual_normal_stress_pa", r.strength.residual_normal_stress},
+                {"residual_std_pa", r.strength.residual_std},
+                {"inertial_number", r.inertial},
+                {"packing_fraction_start", r.packing_fraction_start},
+                {"packing_fraction_end", r.packing_fraction_end},
+                {"dilation_m", r.dilation},
+                {"shear_speed_m_per_s", s.shear_speed},
+                {"g_level", s.g_level},
+                {"coarse_grain", static_cast<double>(s.coarse_grain)},
+                {"seed", static_cast<double>(s.seed)},
+                {"total_mass_g", totals.mass * 1e3}};
+  write_summary(r.dir, bs);
+  plot(r.dir, warnings);
+  return r;
+}
+
+// One row of the summary's "runs" table.
+RunSummary::JsonFields run_row(const RunResult& r) {
+  RunSummary::JsonFields f = {
+      {"packing", json_string(packing_name(r.packing))},
+      {"normal_stress_target_pa", json_number(r.sigma_target)},
+      {"directory", json_string(std::filesystem::path(r.dir).filename().string())},
+      {"status", json_string(r.status)}};
+  if (r.status != "completed") return f;
+  for (const auto& [key, v] : std::initializer_list<std::pair<const char*, double>>{
+           {"peak_shear_strength_pa", r.strength.peak},
+           {"peak_normal_stress_pa", r.strength.peak_normal_stress},
+           {"peak_displacement_m", r.strength.peak_displacement},
+           {"residual_shear_strength_pa", r.strength.residual},
+           {"residual_normal_stress_pa", r.strength.residual_normal_stress},
+           {"residual_std_pa", r.strength.residual_std},
+           {"inertial_number", r.inertial},
+           {"packing_fraction_start", r.packing_fraction_start},
+           {"packing_fraction_end", r.packing_fraction_end},
+           {"dilation_m", r.dilation},
+           {"wall_seconds", r.wall_seconds}})
+    f.emplace_back(key, json_number(v));
+  f.emplace_back("removed", std::to_string(r.n_removed));
+  return f;
+}
+
+// The scenario's summary.json (the common writer): the sub-runs' totals, the scenario's settings
+// and results as flat keys, the Mohr-Coulomb lines per packing, and the table of runs.
+RunSummary scenario_summary(const DirectShearSpec& s, const std::vector<RunResult>& runs,
+                            const std::map<Packing, double>& prep_fraction, const Totals& t,
+                            const std::string& status, double wall_seconds,
+                            std::vector<std::string> warnings) {
+  RunSummary out;
+  out.status = status;
+  out.wall_seconds = wall_seconds;
+  out.n_particles = t.n_particles;
+  out.steps = t.steps;
+  out.simulated_time = t.simulated_time;
+  out.time_step = t.time_step;
+  out.threads = t.threads;
+  out.simd = t.simd;
+  out.n_removed = t.removed;
+  out.particle_steps_per_second =
+      wall_seconds > 0.0
+          ? static_cast<double>(t.steps) * static_cast<double>(t.n_particles) / wall_seconds
+          : 0.0;
+  out.result_texts = {{"scenario", "direct_shear"}};
+  out.results = {{"g_level", s.g_level},
+                 {"preparation_g_level", s.preparation_g_level},
+                 {"coarse_grain", static_cast<double>(s.coarse_grain)},
+                 {"seed", static_cast<double>(s.seed)},
+                 {"total_mass_g", t.mass * 1e3},
+                 {"mean_diameter_m", s.d_mean},
+                 {"box_length_m", s.length},
+                 {"box_width_m", s.width},
+                 {"lower_depth_m", s.lower_depth},
+                 {"shear_speed_m_per_s", s.shear_speed},
+                 {"shear_displacement_m", s.shear_displacement},
+                 {"band_thickness_m", s.band_thickness},
+                 {"residual_fraction", s.residual_fraction}};
+  if (!runs.empty() && runs[0].status == "completed") {
+    out.results.emplace_back("peak_shear_strength_pa", runs[0].strength.peak);
+    out.results.emplace_back("residual_shear_strength_pa", runs[0].strength.residual);
+    double i_max = 0.0;
+    for (const RunResult& r : runs) i_max = std::max(i_max, r.inertial);
+    out.results.emplace_back("inertial_number", i_max);
+  }
+  for (const auto& [p, phi] : prep_fraction)
+    out.results.emplace_back(std::string(packing_name(p)) + "_prepared_packing_fraction", phi);
+  // the Mohr-Coulomb lines, per packing
+  std::vector<PackingStrengths> strengths;
+  for (Packing p : s.packings) {
+    PackingStrengths ps{packing_name(p), {}};
+    for (const RunResult& r : runs)
+      if (r.packing == p && r.status == "completed") ps.runs.push_back(r.strength);
+    strengths.push_back(std::move(ps));
+  }
+  const auto mc = mohr_coulomb_results(strengths);
+  for (const auto& [key, v] : mc) out.results.emplace_back(key, v);
+  if (mc.empty()) warnings.push_back("no Mohr-Coulomb fit: it needs two normal stresses or more");
+  std::vector<RunSummary::JsonFields> rows;
+  for (const RunResult& r : runs) rows.push_back(run_row(r));
+  out.tables.emplace_back("runs", std::move(rows));
+  out.warnings = std::move(warnings);
+  return out;
 }
 
 }  // namespace
@@ -678,222 +843,39 @@ DirectShearOutcome run_direct_shear(const Reader& rd, const YAML::Node& root,
   check_direct_shear(rd, root, base_dir);  // every sub-case, before anything runs or is written
   const DirectShearSpec s = read_direct_shear(rd, root);
   std::filesystem::create_directories(out_dir);
-  const double area = s.length * s.width;
-  const double rho =
-      rd.number(root["materials"][s.material], "materials." + s.material, "density", Dim::density);
+  const double rho = material_density(rd, root, s.material);
   std::vector<RunResult> runs;
   std::vector<std::string> warnings;
-  size_t n_particles = 0;
-  double total_mass = 0.0;
+  Totals totals;
   DirectShearOutcome outcome;
   std::map<Packing, double> prep_fraction;
 
   for (Packing p : s.packings) {
-    const std::string prep_dir = out_dir + "/" + preparation_dir_name(p);
-    std::filesystem::create_directories(prep_dir);
-    Case a = load_case_tree(rd, preparation_case(root, s, p), prep_dir + "/case.yaml", base_dir);
-    write_file_atomic(prep_dir + "/case.yaml", a.text);
-    RunOptions o = options;
-    o.out_dir = prep_dir;
-    std::fprintf(stderr, "sandglass: direct shear: preparing the %s packing (%zu particles)\n",
-                 packing_name(p), a.state.particles.size());
-    const RunSummary ps = run_case(a, o);
-    const Particles& pp = a.state.particles;
-    // the lid where the preparation left it (its servo offset is along its normal, -z)
-    const double lid_z = preparation_lid_z(s) - a.state.wall_offset[3];
-    for (const std::string& w : ps.warnings)
-      warnings.push_back(std::string(packing_name(p)) + " preparation: " + w);
-    double ke = 0.0, mass = 0.0, z_top = 0.0, vol = 0.0;
-    for (size_t q = 0; q < pp.size(); ++q) {
-      ke += 0.5 * pp.mass[q] * norm2(pp.v[q]);
-      mass += pp.mass[q];
-      vol += 4.0 / 3.0 * kPi * pp.radius[q] * pp.radius[q] * pp.radius[q];
-      z_top = std::max(z_top, pp.x[q].z + pp.radius[q]);
-    }
-    n_particles = pp.size();
-    total_mass = mass;
-    prep_fraction[p] = vol / (area * lid_z);
-    if (ps.n_removed > 0)
-      warnings.push_back(std::string(packing_name(p)) + " preparation: " +
-                         std::to_string(ps.n_removed) + " particles left the box");
-    const double ke_per = pp.size() ? ke / static_cast<double>(pp.size()) : 0.0;
-    // at rest: kinetic energy per particle below 1e-3 of m g d (the energy of a fall by 1e-3 d)
-    const double scale = mass / static_cast<double>(std::max<size_t>(pp.size(), 1)) *
-                         s.preparation_g_level * kEarthGravity * s.d_mean;
-    if (ke_per > 1e-3 * scale)
-      warnings.push_back(std::string(packing_name(p)) +
-                         " preparation ends with a kinetic energy of " + json_num(ke_per) +
-                         " J per particle (" + json_num(ke_per / scale) +
-                         " m g d): raise scenario.settle_time");
-    if (lid_z > z_top + 0.05 * s.d_mean || lid_z < s.lower_depth + 2.0 * s.d_mean)
-      warnings.push_back(std::string(packing_name(p)) + " preparation: the lid at " +
-                         json_num(lid_z) + " m did not seat on the bed (highest bead top " +
-                         json_num(z_top) + " m); raise scenario.settle_time");
-
+    Case a;
+    const double lid_z =
+        prepare(rd, root, s, p, base_dir, out_dir, options, a, prep_fraction[p], totals, warnings);
     for (double sigma : s.normal_stresses) {
-      RunResult r;
-      r.packing = p;
-      r.sigma_target = sigma;
-      r.dir = out_dir + "/" + shear_dir_name(p, sigma);
-      std::filesystem::create_directories(r.dir);
-      Case b = load_case_tree(rd, shear_case(root, s, sigma, lid_z, a.model.dt),
-                              r.dir + "/case.yaml", base_dir);
-      write_file_atomic(r.dir + "/case.yaml", "# shear run: starts from the final state of ../" +
-                                                  preparation_dir_name(p) +
-                                                  " (particles and contact springs)\n" + b.text);
-      b.state = a.state;  // the prepared packing, springs included; walls 0-3 are the same
-      b.state.time = 0.0;
-      b.state.step = 0;
-      b.state.wall_offset.clear();
-      b.state.wall_offset_rate.clear();
-      b.state.energy = {};  // the run's own balance, from its start
-      // weight above the shear plane and particle volume, at the start of the run
-      double w_up = 0.0, v_all = 0.0;
-      for (size_t q = 0; q < b.state.particles.size(); ++q) {
-        const double rq = b.state.particles.radius[q];
-        v_all += 4.0 / 3.0 * kPi * rq * rq * rq;
-        if (b.state.particles.x[q].z > s.lower_depth + 0.5 * s.gap)
-          w_up += b.state.particles.mass[q] * s.g_level * kEarthGravity;
-      }
-      o.out_dir = r.dir;
-      std::fprintf(stderr, "sandglass: direct shear: %s packing at %g Pa\n", packing_name(p),
-                   sigma);
-      RunSummary bs;
-      try {
-        bs = run_case(b, o);
-      } catch (const RunError& err) {
-        r.status = "failed";
-        warnings.push_back(r.dir + ": " + err.what());
-        runs.push_back(r);
+      runs.push_back(shear(rd, root, s, p, sigma, a, lid_z, rho, base_dir, out_dir, options, totals,
+                           warnings));
+      if (runs.back().status == "failed") {
         outcome.status = "failed";
         continue;
       }
-      {  // VTK of particles and walls at the end of the shear (the preparation has its series)
-        OutputDef def;
-        def.particles_csv = def.contacts_csv = def.walls_csv = false;
-        def.vtk = true;
-        OutputWriter snap(r.dir + "/vtk_end", def, nullptr);
-        snap.record(b.model, b.state, {});
-        snap.finish();
-      }
-      r.status = bs.status;
-      r.wall_seconds = bs.wall_seconds;
-      r.n_removed = static_cast<size_t>(bs.n_removed);
-      for (const std::string& w : bs.warnings) warnings.push_back(r.dir + ": " + w);
-      if (bs.status != "completed") {
-        outcome.status = bs.status;
-        runs.push_back(r);
+      if (runs.back().status != "completed") {
+        outcome.status = runs.back().status;
         break;
       }
-      ShearBoxConstants k;
-      k.area = area;
-      k.upper_weight = w_up;
-      k.particle_volume = v_all;
-      k.floor_z = 0.0;  // the lid is at lid_z with offset 0 at the start of the run
-      k.shear_start_time = s.consolidation_time;
-      const std::vector<ShearSample> curve =
-          shear_curve(read_shear_box_walls(r.dir + "/walls.csv"), k);
-      write_file_atomic(r.dir + "/shear.csv", shear_csv(curve));
-      r.strength = shear_strength(curve, s.smoothing, s.residual_fraction);
-      r.inertial = inertial_number(s.shear_speed, s.band_thickness, s.d_mean, rho,
-                                   r.strength.residual_normal_stress);
-      r.packing_fraction_start = curve.front().packing_fraction;
-      r.packing_fraction_end = curve.back().packing_fraction;
-      r.dilation = curve.back().vertical_displacement;
-      {  // this run's results beside its curve (flat keys, units in the names)
-        std::ostringstream rj;
-        rj << "{\n  \"scenario\": \"direct_shear\",\n  \"packing\": " << json_str(packing_name(p))
-           << ",\n  \"normal_stress_target_pa\": " << json_num(sigma)
-           << ",\n  \"peak_shear_strength_pa\": " << json_num(r.strength.peak)
-           << ",\n  \"peak_normal_stress_pa\": " << json_num(r.strength.peak_normal_stress)
-           << ",\n  \"peak_displacement_m\": " << json_num(r.strength.peak_displacement)
-           << ",\n  \"residual_shear_strength_pa\": " << json_num(r.strength.residual)
-           << ",\n  \"residual_normal_stress_pa\": " << json_num(r.strength.residual_normal_stress)
-           << ",\n  \"residual_std_pa\": " << json_num(r.strength.residual_std)
-           << ",\n  \"inertial_number\": " << json_num(r.inertial)
-           << ",\n  \"shear_speed_m_per_s\": " << json_num(s.shear_speed)
-           << ",\n  \"g_level\": " << json_num(s.g_level)
-           << ",\n  \"coarse_grain\": " << s.coarse_grain << ",\n  \"seed\": " << s.seed
-           << ",\n  \"n_particles\": " << b.state.particles.size()
-           << ",\n  \"total_mass_g\": " << json_num(mass * 1e3)
-           << ",\n  \"max_overlap_fraction_end\": " << json_num(bs.max_overlap_fraction) << "\n}\n";
-        write_file_atomic(r.dir + "/results.json", rj.str());
-      }
-      plot(r.dir, warnings);
-      runs.push_back(r);
     }
     if (outcome.status == "interrupted") break;
   }
-
   if (runs.size() > 1) plot(out_dir, warnings);
-  // the Mohr-Coulomb lines, per packing
-  std::string flat;
-  std::vector<PackingStrengths> strengths;
-  for (Packing p : s.packings) {
-    PackingStrengths ps{packing_name(p), {}};
-    for (const RunResult& r : runs)
-      if (r.packing == p && r.status == "completed") ps.runs.push_back(r.strength);
-    strengths.push_back(std::move(ps));
-  }
-  const auto mc = mohr_coulomb_results(strengths);
-  for (const auto& [key, v] : mc) flat += ",\n  " + json_str(key) + ": " + json_num(v);
-  const bool first_fit = mc.empty();
-  if (first_fit) warnings.push_back("no Mohr-Coulomb fit: it needs two normal stresses or more");
-
   outcome.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  std::ostringstream js;
-  js << "{\n  \"scenario\": \"direct_shear\",\n  \"status\": " << json_str(outcome.status)
-     << ",\n  \"wall_seconds\": " << json_num(outcome.wall_seconds)
-     << ",\n  \"g_level\": " << json_num(s.g_level)
-     << ",\n  \"preparation_g_level\": " << json_num(s.preparation_g_level)
-     << ",\n  \"coarse_grain\": " << s.coarse_grain << ",\n  \"seed\": " << s.seed
-     << ",\n  \"n_particles\": " << n_particles
-     << ",\n  \"total_mass_g\": " << json_num(total_mass * 1e3)
-     << ",\n  \"mean_diameter_m\": " << json_num(s.d_mean)
-     << ",\n  \"box_length_m\": " << json_num(s.length)
-     << ",\n  \"box_width_m\": " << json_num(s.width)
-     << ",\n  \"lower_depth_m\": " << json_num(s.lower_depth)
-     << ",\n  \"shear_speed_m_per_s\": " << json_num(s.shear_speed)
-     << ",\n  \"shear_displacement_m\": " << json_num(s.shear_displacement)
-     << ",\n  \"band_thickness_m\": " << json_num(s.band_thickness)
-     << ",\n  \"residual_fraction\": " << json_num(s.residual_fraction);
-  if (runs.size() >= 1 && runs[0].status == "completed") {
-    js << ",\n  \"peak_shear_strength_pa\": " << json_num(runs[0].strength.peak)
-       << ",\n  \"residual_shear_strength_pa\": " << json_num(runs[0].strength.residual);
-    double i_max = 0.0;
-    for (const RunResult& r : runs) i_max = std::max(i_max, r.inertial);
-    js << ",\n  \"inertial_number\": " << json_num(i_max);
-  }
-  for (const auto& [p, phi] : prep_fraction)
-    js << ",\n  " << json_str(std::string(packing_name(p)) + "_prepared_packing_fraction") << ": "
-       << json_num(phi);
-  js << flat << ",\n  \"runs\": [";
-  for (size_t q = 0; q < runs.size(); ++q) {
-    const RunResult& r = runs[q];
-    js << (q ? "," : "") << "\n    {\"packing\": " << json_str(packing_name(r.packing))
-       << ", \"normal_stress_target_pa\": " << json_num(r.sigma_target)
-       << ", \"directory\": " << json_str(std::filesystem::path(r.dir).filename().string())
-       << ", \"status\": " << json_str(r.status);
-    if (r.status == "completed")
-      js << ", \"peak_shear_strength_pa\": " << json_num(r.strength.peak)
-         << ", \"peak_normal_stress_pa\": " << json_num(r.strength.peak_normal_stress)
-         << ", \"peak_displacement_m\": " << json_num(r.strength.peak_displacement)
-         << ", \"residual_shear_strength_pa\": " << json_num(r.strength.residual)
-         << ", \"residual_normal_stress_pa\": " << json_num(r.strength.residual_normal_stress)
-         << ", \"residual_std_pa\": " << json_num(r.strength.residual_std)
-         << ", \"inertial_number\": " << json_num(r.inertial)
-         << ", \"packing_fraction_start\": " << json_num(r.packing_fraction_start)
-         << ", \"packing_fraction_end\": " << json_num(r.packing_fraction_end)
-         << ", \"dilation_m\": " << json_num(r.dilation)
-         << ", \"wall_seconds\": " << json_num(r.wall_seconds) << ", \"removed\": " << r.n_removed;
-    js << "}";
-  }
-  js << "\n  ],\n  \"warnings\": [";
-  for (size_t q = 0; q < warnings.size(); ++q) js << (q ? ", " : "") << json_str(warnings[q]);
-  js << "]\n}\n";
-  write_file_atomic(out_dir + "/summary.json", js.str());
-  for (const std::string& w : warnings) std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
+  const RunSummary sum = scenario_summary(s, runs, prep_fraction, totals, outcome.status,
+                                          outcome.wall_seconds, std::move(warnings));
+  write_summary(out_dir, sum);
+  for (const std::string& w : sum.warnings)
+    std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
   return outcome;
 }
 

@@ -31,8 +31,8 @@ struct DirectShearSpec {
   double preparation_g_level = 1.0;           // deposition gravity, in G along -z
   int coarse_grain = 1;
   int64_t seed = 1;
-  std::vector<double> diameters{222e-6, 258e-6, 294e-6};  // before coarse graining
-  std::vector<double> mass_fractions{0.274, 0.452, 0.274};
+  std::vector<double> diameters;  // before coarse graining (default: Table 1, inputs.hpp)
+  std::vector<double> mass_fractions;
   double d_mean = 0.0;  // mass-weighted mean diameter x coarse_grain (m)
   // box (m); defaults scaled to d_mean
   double length = 0.0, width = 0.0, lower_depth = 0.0, height = 0.0, gap = 0.0;

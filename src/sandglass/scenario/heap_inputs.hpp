@@ -1,7 +1,7 @@
 #pragma once
 // Keys shared by the heap-forming scenarios (min_bulk_density, repose): the particle and wall
 // materials, gravity by g_level, the size distribution with its coarse-grain factor, the seed;
-// and the small YAML writers their expansions use. Internal to scenario/.
+// the fill block and the time and output blocks of their expansions. Internal to scenario/.
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -30,20 +30,12 @@ struct HeapInputs {
 // Reads scenario.{material, wall_material, g_level, diameters, mass_fractions, coarse_grain,
 // seed} against the case's materials and gravity (gravity given together with g_level is
 // refused; gravity alone sets g_level = |gravity| / g_E; neither: 1 G along -z).
+// `type` names the scenario in messages. The common readers are scenario/inputs.hpp's.
 HeapInputs read_heap_inputs(const caseio::Reader& rd, const YAML::Node& root,
-                            const YAML::Node& scen);
-
-// The keys of the case the scenario builds itself: given by the user they are refused, naming
-// the key and the scenario.
-void refuse_owned_keys(const caseio::Reader& rd, const YAML::Node& root, const std::string& type,
-                       std::initializer_list<const char*> keys);
+                            const YAML::Node& scen, const std::string& type);
 
 // A copy of the case without `scenario`, for the expansion to complete.
 YAML::Node copy_without_scenario(const YAML::Node& root);
-
-// YAML builders (plain SI numbers).
-YAML::Node vec_node(Vec3 v);
-YAML::Node list_node(const std::vector<double>& v);
 
 // A `fill:` block with the distribution in the box [lo, hi] of at most `count` particles.
 YAML::Node fill_node(const HeapInputs& in, Vec3 lo, Vec3 hi, int64_t count);

@@ -8,10 +8,12 @@
 #include <numbers>
 
 #include "sandglass/core/constants.hpp"
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/geometry/hourglass.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/output.hpp"
 #include "sandglass/motion/rotating_frame.hpp"
+#include "sandglass/scenario/inputs.hpp"
 
 namespace sg::scenario::hourglass {
 
@@ -70,15 +72,6 @@ YAML::Node box_node(Vec3 lo, Vec3 hi) {
   return b;
 }
 
-// The name of material k (0-based) of the case's materials mapping, or "" if there is none.
-std::string material_name(const YAML::Node& mats, size_t k) {
-  size_t i = 0;
-  for (const auto& kv : mats) {
-    if (i++ == k && kv.first.IsScalar()) return kv.first.Scalar();
-  }
-  return "";
-}
-
 }  // namespace
 
 // ------------------------------------------------------------------------------ expansion
@@ -92,21 +85,19 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
                        "material",       "wall_material", "fill_time",     "settle_speed",
                        "settle_for",     "settle_max",    "discharge_max", "stop_window",
                        "probe_interval", "plot"});
-  const std::string T = "hourglass";
-  refuse_key(rd, root, "walls", T,
-             "the scenario builds the hourglass wall (set its sizes in scenario:)");
-  refuse_key(rd, root, "particles", T, "the scenario pours the beads (scenario.mass)");
-  refuse_key(rd, root, "fill", T, "the scenario pours the beads (scenario.mass)");
-  refuse_key(rd, root, "insert", T, "the scenario pours the beads (scenario.mass)");
-  refuse_key(rd, root, "phases", T,
-             "the scenario writes the fill, settle, flip and discharge phases");
-  refuse_key(rd, root, "probes", T, "the scenario writes its own mass probes");
-  refuse_key(rd, root, "analysis", T, "the scenario writes its own analysis");
-  refuse_key(rd, root, "gravity", T,
-             "gravity is set by scenario.g_level (and scenario.gravity_mode); remove gravity");
-  refuse_key(rd, root, "frame", T,
-             "the frame is set by scenario.gravity_mode: centrifuge (with g_level and radius); "
-             "remove frame");
+  refuse_keys(rd, root, "hourglass",
+              {{"walls", "the scenario builds the hourglass wall (set its sizes in scenario:)"},
+               {"particles", "the scenario pours the beads (scenario.mass)"},
+               {"fill", "the scenario pours the beads (scenario.mass)"},
+               {"insert", "the scenario pours the beads (scenario.mass)"},
+               {"phases", "the scenario writes the fill, settle, flip and discharge phases"},
+               {"probes", "the scenario writes its own mass probes"},
+               {"analysis", "the scenario writes its own analysis"},
+               {"gravity",
+                "gravity is set by scenario.g_level (and scenario.gravity_mode); remove gravity"},
+               {"frame",
+                "the frame is set by scenario.gravity_mode: centrifuge (with g_level and radius); "
+                "remove frame"}});
 
   // gravity
   const double G = rd.number_or(s, P, "g_level", Dim::none, 1.0);
@@ -136,56 +127,14 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
           "must be in [1, 100] (diameters x k, same total mass)");
   const int64_t seed = rd.integer_or(s, P, "seed", 1);
   require(rd, seed >= 0, s["seed"], P + ".seed", "must be >= 0");
-  std::vector<double> diam = {222e-6, 258e-6, 294e-6}, frac = {0.274, 0.452, 0.274};
-  if (s["diameters"].IsDefined() != s["mass_fractions"].IsDefined())
-    rd.fail(s, P + (s["diameters"].IsDefined() ? ".mass_fractions" : ".diameters"),
-            "give diameters and mass_fractions together");
-  if (s["diameters"].IsDefined()) {
-    const YAML::Node dn = s["diameters"], fn = s["mass_fractions"];
-    rd.expect_seq(dn, P + ".diameters");
-    rd.expect_seq(fn, P + ".mass_fractions");
-    require(rd, dn.size() >= 1 && dn.size() == fn.size(), fn, P + ".mass_fractions",
-            "needs one fraction per diameter");
-    diam.clear();
-    frac.clear();
-    double sum = 0.0;
-    for (size_t i = 0; i < dn.size(); ++i) {
-      diam.push_back(rd.scalar(dn[i], P + ".diameters", Dim::length));
-      require(rd, std::isfinite(diam.back()) && diam.back() > 0.0, dn[i], P + ".diameters",
-              "must be > 0");
-      frac.push_back(rd.scalar(fn[i], P + ".mass_fractions", Dim::none));
-      require(rd, std::isfinite(frac.back()) && frac.back() >= 0.0, fn[i], P + ".mass_fractions",
-              "must be >= 0");
-      sum += frac.back();
-    }
-    require(rd, std::fabs(sum - 1.0) <= 1e-6, fn, P + ".mass_fractions",
-            "must sum to 1 (they sum to " + fmt_num(sum) + ")");
-  }
+  const insert::SizeDistribution sizes = read_sizes(rd, s);
+  const std::vector<double>& diam = sizes.diameters;
+  const std::vector<double>& frac = sizes.mass_fractions;
 
-  // materials: the user's; the scenario only names them
-  const YAML::Node mats = root["materials"];
-  if (!is_map(mats) || mats.size() == 0)
-    rd.fail(mats.IsDefined() ? mats : root, "materials",
-            "the hourglass scenario needs the case's materials (beads first, then the wall)");
-  auto pick = [&](const char* key, size_t fallback) {
-    std::string name =
-        material_name(mats, std::min(fallback, static_cast<size_t>(mats.size() - 1)));
-    if (s[key].IsDefined()) {
-      name = rd.text(s, P, key);
-      if (!mats[name].IsDefined())
-        rd.fail(s[key], P + "." + key, "no material '" + name + "' in materials");
-    }
-    return name;
-  };
-  const std::string bead_material = pick("material", 0);
-  const std::string wall_material = pick("wall_material", 1);
-  const YAML::Node bead_node = mats[bead_material];
-  if (!is_map(bead_node))
-    rd.fail(bead_node, "materials." + bead_material, "expected a mapping of keys");
-  const double density =
-      rd.number(bead_node, "materials." + bead_material, "density", Dim::density);
-  require(rd, std::isfinite(density) && density > 0.0, bead_node["density"],
-          "materials." + bead_material + ".density", "must be > 0");
+  // materials: the user's; the scenario only names them (beads first, then the wall)
+  const std::string bead_material = read_material(rd, root, s, "material", 0, "hourglass");
+  const std::string wall_material = read_material(rd, root, s, "wall_material", 1, "hourglass");
+  const double density = material_density(rd, root, bead_material);
 
   // the vessel
   const geometry::HourglassDef d = read_geometry(rd, s, P);
@@ -212,7 +161,7 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
   double m_min = 0.0, inv_mean = 0.0;
   for (size_t i = 0; i < diam.size(); ++i) {
     const double dk = diam[i] * k;
-    const double m = density * kPi / 6.0 * dk * dk * dk;
+    const double m = sphere_mass(density, 0.5 * dk);
     if (frac[i] > 0.0) m_min = m_min == 0.0 ? m : std::min(m_min, m);
     inv_mean += frac[i] / m;
   }

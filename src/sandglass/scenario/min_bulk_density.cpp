@@ -7,7 +7,9 @@
 
 #include "sandglass/core/constants.hpp"
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/scenario/heap_inputs.hpp"
+#include "sandglass/scenario/inputs.hpp"
 
 namespace sg::scenario {
 
@@ -27,9 +29,16 @@ YAML::Node expand_min_bulk_density(const Reader& rd, const YAML::Node& root) {
                  "coarse_grain", "seed", "mass", "mould_diameter", "mould_height",
                  "nozzle_diameter", "nozzle_length", "funnel_diameter", "funnel_half_angle",
                  "lift_speed", "overfill", "fill_time", "settle_time"});
-  refuse_owned_keys(rd, root, "min_bulk_density",
-                    {"walls", "fill", "particles", "insert", "domain", "analysis"});
-  const HeapInputs in = read_heap_inputs(rd, root, s);
+  refuse_keys(rd, root, "min_bulk_density",
+              {{"walls",
+                "the scenario builds its own walls (the mould and the funnel; set their sizes in "
+                "scenario:)"},
+               {"fill", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"particles", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"insert", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"domain", "the scenario sets its own domain"},
+               {"analysis", "the scenario writes its own analysis"}});
+  const HeapInputs in = read_heap_inputs(rd, root, s, "min_bulk_density");
   auto len = [&](const char* k, double fallback) {
     const double v = rd.number_or(s, P, k, Dim::length, fallback);
     require(rd, v > 0.0, s[k], P + "." + k, "must be > 0");
@@ -97,7 +106,7 @@ YAML::Node expand_min_bulk_density(const Reader& rd, const YAML::Node& root) {
   const double t_end = t_lift1 + t_settle;
 
   YAML::Node out = copy_without_scenario(root);
-  out["gravity"] = vec_node({0.0, 0.0, -in.g});
+  out["gravity"] = vec3_node({0.0, 0.0, -in.g});
   YAML::Node fills(YAML::NodeType::Sequence);
   fills.push_back(fill_node(in, lo, hi, count));
   out["fill"] = fills;
@@ -108,7 +117,7 @@ YAML::Node expand_min_bulk_density(const Reader& rd, const YAML::Node& root) {
     seg["type"] = "translate";
     seg["start"] = t_fill;
     seg["end"] = t_lift1;
-    seg["velocity"] = vec_node({0.0, 0.0, v});
+    seg["velocity"] = vec3_node({0.0, 0.0, v});
     motion.push_back(seg);
   }
   auto frustum = [&](double r0, double r1, double z0, double z1, bool moving) {
@@ -137,8 +146,8 @@ YAML::Node expand_min_bulk_density(const Reader& rd, const YAML::Node& root) {
 
   const double side = std::max(R, rt) + 2.0 * dmax;
   YAML::Node dom(YAML::NodeType::Map);
-  dom["min"] = vec_node({-side, -side, -2.0 * dmax});
-  dom["max"] = vec_node({side, side, z_res1 + lift + 4.0 * dmax});
+  dom["min"] = vec3_node({-side, -side, -2.0 * dmax});
+  dom["max"] = vec3_node({side, side, z_res1 + lift + 4.0 * dmax});
   dom["outside"] = "remove";
   out["domain"] = dom;
   merge_time_output(out, root, t_end, t_end / 50.0);
@@ -146,7 +155,7 @@ YAML::Node expand_min_bulk_density(const Reader& rd, const YAML::Node& root) {
   YAML::Node a(YAML::NodeType::Map);
   a["type"] = "min_bulk_density";
   YAML::Node m(YAML::NodeType::Map);
-  m["base"] = vec_node({0.0, 0.0, 0.0});
+  m["base"] = vec3_node({0.0, 0.0, 0.0});
   m["radius"] = R;
   m["height"] = H;
   a["mould"] = m;
@@ -179,7 +188,7 @@ MouldContent mould_content(const Particles& p, const Mould& mould, double radius
     const double f = sphere_fraction_below(z1 - d.z, r) - sphere_fraction_below(z0 - d.z, r);
     if (f <= 0.0) continue;
     c.mass += f * p.mass[q];
-    c.solid_volume += f * 4.0 / 3.0 * kPi * r * r * r;
+    c.solid_volume += f * sphere_volume(r);
     ++c.particles;
   }
   return c;

@@ -9,6 +9,7 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/scenario/fit.hpp"
 #include "sandglass/scenario/heap_inputs.hpp"
+#include "sandglass/scenario/inputs.hpp"
 
 namespace sg::scenario {
 
@@ -40,9 +41,16 @@ YAML::Node expand_repose(const Reader& rd, const YAML::Node& root) {
                 {"type", "material", "wall_material", "g_level", "diameters", "mass_fractions",
                  "coarse_grain", "seed", "mass", "cylinder_diameter", "base_diameter",
                  "base_friction", "base_material", "lift_speed", "fill_time", "settle_time"});
-  refuse_owned_keys(rd, root, "repose",
-                    {"walls", "fill", "particles", "insert", "domain", "analysis"});
-  const HeapInputs in = read_heap_inputs(rd, root, s);
+  refuse_keys(rd, root, "repose",
+              {{"walls",
+                "the scenario builds its own walls (the cylinder and the base; set their sizes in "
+                "scenario:)"},
+               {"fill", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"particles", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"insert", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"domain", "the scenario sets its own domain"},
+               {"analysis", "the scenario writes its own analysis"}});
+  const HeapInputs in = read_heap_inputs(rd, root, s, "repose");
   const double dmax = 2.0 * in.max_radius;
   auto len = [&](const char* k, double fallback) {
     const double v = rd.number_or(s, P, k, Dim::length, fallback);
@@ -64,16 +72,14 @@ YAML::Node expand_repose(const Reader& rd, const YAML::Node& root) {
   require(rd, v > 0.0, s["lift_speed"], P + ".lift_speed", "must be > 0");
 
   YAML::Node out = copy_without_scenario(root);
-  out["gravity"] = vec_node({0.0, 0.0, -in.g});
+  out["gravity"] = vec3_node({0.0, 0.0, -in.g});
   // the rough base
   std::string base = "repose_base";
   if (s["base_material"].IsDefined()) {
     if (s["base_friction"].IsDefined())
       rd.fail(s["base_friction"], P + ".base_friction",
               "given together with base_material: the base material's interaction sets it");
-    base = rd.text(s, P, "base_material");
-    if (!root["materials"][base].IsDefined())
-      rd.fail(s["base_material"], P + ".base_material", "no material named '" + base + "'");
+    base = read_material(rd, root, s, "base_material", 0, "repose");
   } else {
     const double mu = rd.number_or(s, P, "base_friction", Dim::none, 1.0);
     require(rd, mu >= 0.0, s["base_friction"], P + ".base_friction", "must be >= 0");
@@ -142,22 +148,22 @@ YAML::Node expand_repose(const Reader& rd, const YAML::Node& root) {
     seg["type"] = "translate";
     seg["start"] = t_fill;
     seg["end"] = t_lift1;
-    seg["velocity"] = vec_node({0.0, 0.0, v});
+    seg["velocity"] = vec3_node({0.0, 0.0, v});
     w["motion"].push_back(seg);
     walls.push_back(w);
   }
   out["walls"] = walls;
   YAML::Node dom(YAML::NodeType::Map);
   const double side = Rb + 2.0 * dmax;
-  dom["min"] = vec_node({-side, -side, -2.0 * dmax});
-  dom["max"] = vec_node({side, side, z_top + lift + 4.0 * dmax});
+  dom["min"] = vec3_node({-side, -side, -2.0 * dmax});
+  dom["max"] = vec3_node({side, side, z_top + lift + 4.0 * dmax});
   dom["outside"] = "remove";
   out["domain"] = dom;
   merge_time_output(out, root, t_end, t_end / 50.0);
 
   YAML::Node a(YAML::NodeType::Map);
   a["type"] = "repose";
-  a["base"] = vec_node({0.0, 0.0, 0.0});
+  a["base"] = vec3_node({0.0, 0.0, 0.0});
   a["extent"] = Rb;
   a["bin_width"] = in.mean_diameter;
   a["apex_margin"] = 2.0 * in.mean_diameter;

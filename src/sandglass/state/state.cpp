@@ -5,11 +5,12 @@
 #include <numbers>
 
 #include "sandglass/core/hash.hpp"
+#include "sandglass/core/sphere.hpp"
 
 namespace sg {
 
 void Particles::add(int mat, double r, double density, Vec3 pos, Vec3 vel, Vec3 omega) {
-  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double m = sphere_mass(density, r);
   x.push_back(pos);
   v.push_back(vel);
   w.push_back(omega);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/io/output.hpp"
 #include "sandglass/study/report_kit.hpp"
 
@@ -53,7 +54,7 @@ std::string pair_text(const StudyResults& r) {
       "two of the smallest beads at the simulated size, d = {:.4g} um ({:.4g} um x "
       "coarse grain {:.3g}), m_min = {:.4g} kg, density {:.5g} kg/m^3",
       r.def.diameter * cg * 1e6, r.def.diameter * 1e6, cg,
-      sphere_mass(r.def.density, r.def.diameter * cg), r.def.density);
+      sg::sphere_mass(r.def.density, 0.5 * r.def.diameter * cg), r.def.density);
 }
 
 double cg_of(const StudyResults& r) {

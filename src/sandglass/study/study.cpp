@@ -1,14 +1,14 @@
 #include "sandglass/study/study.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 
-#include <yaml-cpp/yaml.h>
-
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/io/overrides.hpp"
 #include "sandglass/version.hpp"
 
@@ -347,7 +347,7 @@ class Study {
     std::vector<double> G, F, W;
     for (LevelResult& L : r_.levels) {
       const FinderResult& f = L.stages[r_.force_stage].finder;
-      L.m_min = sphere_mass(d_.density, d_.diameter * L.coarse_grain);
+      L.m_min = sg::sphere_mass(d_.density, 0.5 * d_.diameter * L.coarse_grain);
       L.calibrated = f.status == FinderStatus::converged || f.status == FinderStatus::max_runs;
       if (!L.calibrated) {
         L.f_adh = L.f_unc = L.F = L.F_unc = L.F_real = nan();
@@ -357,7 +357,7 @@ class Study {
       L.f_unc = f.x_unc;
       L.F = f.x * L.adhesion_factor * L.G * kG0 * L.m_min;
       L.F_unc = f.x_unc * L.adhesion_factor * L.G * kG0 * L.m_min;
-      L.F_real = f.x * L.G * kG0 * sphere_mass(d_.density, d_.diameter);
+      L.F_real = f.x * L.G * kG0 * sg::sphere_mass(d_.density, 0.5 * d_.diameter);
       G.push_back(L.G);
       F.push_back(L.F);
       W.push_back(std::isfinite(L.F_unc) && L.F_unc > 0.0 ? 1.0 / (L.F_unc * L.F_unc) : 0.0);
@@ -400,7 +400,8 @@ class Study {
     // reference mass: the pair F refers to, so the constant model's f G g0 min(m1, m2) and the
     // law give the same force for every pair (the law scales with min(m1, m2) / m_ref)
     const double m_ref = r_.levels.empty() ? 0.0 : r_.levels.front().m_min;
-    std::vector<Override> sets{{block, linear_gravity_value(r_.force_fit.a, r_.force_fit.b, m_ref)}};
+    std::vector<Override> sets{
+        {block, linear_gravity_value(r_.force_fit.a, r_.force_fit.b, m_ref)}};
     // the mapping replaces the whole block: keep the case's adhesion range
     if (const std::string dist = case_value(block + ".distance"); !dist.empty())
       sets.push_back({block + ".distance", dist});
@@ -472,10 +473,10 @@ class Study {
     recs.push_back({"uniform", d_.centrifuge_level, 0, -1, nan(), {}});
     recs.push_back({"centrifuge", d_.centrifuge_level, 0, -1, nan(), {}});
     reqs.push_back({base, fmt::format("uniform G={}", num(d_.centrifuge_level)), cost});
-    reqs.push_back({cf,
-                    fmt::format("centrifuge G={} r={}", num(d_.centrifuge_level),
-                                num(d_.centrifuge_radius)),
-                    cost});
+    reqs.push_back(
+        {cf,
+         fmt::format("centrifuge G={} r={}", num(d_.centrifuge_level), num(d_.centrifuge_radius)),
+         cost});
   }
 
   // res[at], res[at + 1]: the uniform and the centrifuge run
@@ -501,10 +502,6 @@ class Study {
 
 std::string software_version() {
   return kVersion;
-}
-
-double sphere_mass(double density, double diameter) {
-  return density * std::numbers::pi / 6.0 * diameter * diameter * diameter;
 }
 
 std::string adhesion_block_of(const std::string& parameter) {

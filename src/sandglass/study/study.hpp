@@ -68,7 +68,7 @@ struct StudyResults {
   std::vector<LevelResult> levels;
   std::vector<RunRecord> runs;
   int force_stage = -1;
-  LineFit force_fit;  // F = a G + b (N), simulated pair
+  LineFit force_fit;                // F = a G + b (N), simulated pair
   bool force_fit_weighted = false;  // by 1 / sigma_F^2 (every level had an uncertainty)
   PowerFit sweep_law, cal_law, val_law;
   bool has_centrifuge = false;
@@ -82,9 +82,6 @@ struct StudyResults {
   std::string version;
   int workers = 1, ranks = 1;
 };
-
-// Mass of a sphere (kg).
-double sphere_mass(double density, double diameter);
 
 // The --set path of the adhesion block that holds a stage's parameter
 // ("interactions[0].adhesion.fraction" -> "interactions[0].adhesion"), or "" if none.

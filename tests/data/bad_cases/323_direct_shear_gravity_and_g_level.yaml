@@ -1,4 +1,4 @@
-# expect: 5: key 'scenario.g_level': the case also sets gravity
+# expect: 5: key 'scenario.g_level': given together with gravity (line 2)
 gravity: [0, 0, -1.62]
 scenario:
   type: direct_shear

@@ -1,4 +1,4 @@
-# expect: 5: key 'walls': the direct_shear scenario makes its own
+# expect: 5: key 'walls': not allowed with scenario type direct_shear: the scenario makes its own
 scenario:
   type: direct_shear
 walls:

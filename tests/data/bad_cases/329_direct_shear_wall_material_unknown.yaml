@@ -1,4 +1,4 @@
-# expect: 4: key 'scenario.wall_material': unknown material 'glass'
+# expect: 4: key 'scenario.wall_material': no material named 'glass'
 scenario:
   type: direct_shear
   wall_material: glass

@@ -1,4 +1,4 @@
-# expect: 2: key 'frame': the direct_shear scenario runs in the laboratory frame
+# expect: 2: key 'frame': not allowed with scenario type direct_shear: the direct_shear scenario runs in the laboratory frame
 frame: {type: centrifuge, axis: [0, 0, 1], omega: 10 rad/s}
 scenario:
   type: direct_shear

@@ -1,4 +1,4 @@
-# expect: 10: key 'walls': the min_bulk_density scenario builds its own walls
+# expect: 10: key 'walls': not allowed with scenario type min_bulk_density: the scenario builds its own walls
 materials:
   alumina: {density: 3827, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
   glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}

@@ -335,7 +335,7 @@ struct SmallPour {
     s.rate = 1.0;  // kg/s: everything in the first batch
     s.interval = 1e-3;
     s.phase = phase;
-    insert::Region box;
+    Region box;
     box.min = {0, 0, 0};
     box.max = {side, side, side};
     s.regions = {box};

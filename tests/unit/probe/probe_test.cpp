@@ -42,9 +42,9 @@ State lattice(int n, double r, double d, double rho, Vec3 origin = {}) {
   return s;
 }
 
-probe::Region box(Vec3 lo, Vec3 hi) {
-  probe::Region g;
-  g.type = probe::Region::Type::box;
+Region box(Vec3 lo, Vec3 hi) {
+  Region g;
+  g.kind = Region::Kind::box;
   g.min = lo;
   g.max = hi;
   return g;
@@ -60,8 +60,8 @@ TEST(Probe, MassOfALatticeInABox) {
   EXPECT_NEAR(got, 12.0 * one, 1e-14 * 12.0 * one);
   // a cylinder about z through (5, 5) mm of radius 2.1 mm holds the centre column and its 4
   // neighbours at 2 mm (not the diagonals at 2.83 mm), over the full height: 5 x 5 spheres
-  probe::Region cyl;
-  cyl.type = probe::Region::Type::cylinder;
+  Region cyl;
+  cyl.kind = Region::Kind::cylinder;
   cyl.base = {5e-3, 5e-3, 0};
   cyl.axis = {0, 0, 1};
   cyl.radius = 2.1e-3;
@@ -82,7 +82,7 @@ TEST(Probe, AttachedRegionFollowsARotatingWall) {
   s.particles.add(0, 1e-4, 1000.0, {2e-3, 0, 0}, {}, {});  // on +x
   s.particles.add(0, 1e-4, 2000.0, {0, 2e-3, 0}, {}, {});  // on +y
   s.wall_offset.assign(1, 0.0);
-  const probe::Region g = box({1e-3, -0.5e-3, -0.5e-3}, {3e-3, 0.5e-3, 0.5e-3});  // around +x
+  const Region g = box({1e-3, -0.5e-3, -0.5e-3}, {3e-3, 0.5e-3, 0.5e-3});  // around +x
   const double m0 = s.particles.mass[0], m1 = s.particles.mass[1];
   s.time = 0.0;
   EXPECT_EQ(probe::mass_in(m, s, g, 0), m0);
@@ -114,7 +114,7 @@ TEST(Probe, SphericalCapVolume) {
   // a sphere cut by one face: the part inside is the cap of height h = r + d,
   // V = pi h^2 (3 r - h) / 3
   const double r = 1.0;
-  const probe::Region g = box({0, -10, -10}, {10, 10, 10});
+  const Region g = box({0, -10, -10}, {10, 10, 10});
   for (double dd : {-0.9, -0.3, 0.0, 0.4, 0.95}) {
     const double h = r + dd;
     EXPECT_NEAR(g.sphere_volume_inside({dd, 0, 0}, r), kPi * h * h * (3.0 * r - h) / 3.0, 1e-14)

@@ -61,10 +61,9 @@ TEST(DirectShearCli, ExampleSubCasesParse) {
 }
 
 TEST(DirectShearCli, SetReachesScenarioAndUserKeys) {
-  const auto m = open_multi_run(example(), sets({"scenario.normal_stress=[4 kPa]",
-                                                 "scenario.packing=[dense]",
-                                                 "interactions[0].restitution=0.5",
-                                                 "output.directory=elsewhere"}));
+  const auto m = open_multi_run(
+      example(), sets({"scenario.normal_stress=[4 kPa]", "scenario.packing=[dense]",
+                       "interactions[0].restitution=0.5", "output.directory=elsewhere"}));
   ASSERT_TRUE(m.has_value());
   const DirectShearSpec s = read_direct_shear(m->rd, m->root);
   ASSERT_EQ(s.normal_stresses.size(), 1u);
@@ -132,8 +131,8 @@ TEST(DirectShearCli, ExpandedPreparationIsTheDriversSubRun) {
   ASSERT_EQ(docs.size(), 8u);  // 2 packings x (1 preparation + 3 normal stresses)
   const DirectShearSpec s = read_direct_shear(m->rd, m->root);
   const Case printed = load_case_text(docs[4], "prep_loose.yaml", m->base_dir);
-  const Case driver = load_case_tree(m->rd, preparation_case(m->root, s, Packing::loose),
-                                     "driver", m->base_dir);
+  const Case driver =
+      load_case_tree(m->rd, preparation_case(m->root, s, Packing::loose), "driver", m->base_dir);
   EXPECT_NE(docs[4].find("# sub-run prep_loose "), std::string::npos) << docs[4];
   ASSERT_EQ(printed.state.particles.size(), driver.state.particles.size());
   ASSERT_GT(printed.state.particles.size(), 1000u);
@@ -171,15 +170,15 @@ TEST(DirectShearCli, CommandLine) {
   EXPECT_EQ(run("expand " + f + " --set \"scenario.normal_stress=[4 kPa]\" --set scenario.seed=2"),
             0)
       << slurp("err.txt");
-  const auto m = open_multi_run(example(), sets({"scenario.normal_stress=[4 kPa]",
-                                                 "scenario.seed=2"}));
+  const auto m =
+      open_multi_run(example(), sets({"scenario.normal_stress=[4 kPa]", "scenario.seed=2"}));
   EXPECT_EQ(slurp("out.txt"), kDirectShearRuns.expand(m->rd, m->root, m->base_dir));
   EXPECT_EQ(documents(slurp("out.txt")).size(), 4u);
   EXPECT_EQ(run("check " + f + " --set scenario.seed=3"), 0) << slurp("err.txt");
   EXPECT_EQ(slurp("out.txt"), example() + ": ok (direct_shear scenario)\n");
   EXPECT_EQ(run("check " + f + " --set scenario.g_level=-1"), 2);
   EXPECT_EQ(slurp("err.txt"),
-            "error: --set scenario.g_level: key 'scenario.g_level': must be > 0\n");
+            "error: --set scenario.g_level: key 'scenario.g_level': must be > 0 (in G)\n");
   EXPECT_EQ(run("run " + f + " --set scenario.g_level=-1 --out \"" + (dir / "o").string() + "\""),
             2);
   EXPECT_FALSE(fs::exists(dir / "o"));

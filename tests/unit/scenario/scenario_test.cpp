@@ -289,7 +289,7 @@ TEST(HourglassScenario, ConflictingAndBadKeysAreRefused) {
        {"scenario.mass_fractions=[0.5, 0.6, 0.1]", "scenario.diameters=[1 mm, 2 mm, 3 mm]"},
        "scenario.mass_fractions",
        "must sum to 1"},
-      {kHourglass, {"scenario.material=steel"}, "scenario.material", "no material 'steel'"},
+      {kHourglass, {"scenario.material=steel"}, "scenario.material", "no material named 'steel'"},
       {kHourglass, {"scenario.flip_time=1"}, "scenario.flip_time", "unknown key"},
   };
   for (const Row& r : rows) {

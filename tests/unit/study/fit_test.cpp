@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/study/study.hpp"
 #include "support/synthetic_hourglass.hpp"
 
@@ -50,7 +51,7 @@ TEST(StudyFit, PaperForcesGiveThePapersAandB) {
   // the calibrated fractions the paper's Eq. 4 implies at coarse grain 6, back to forces
   test::SyntheticHourglass s;
   std::vector<double> F;
-  const double m = sphere_mass(3827.0, 6 * 222e-6);
+  const double m = sg::sphere_mass(3827.0, 0.5 * 6 * 222e-6);
   EXPECT_NEAR(m, s.m_min(), 1e-20);
   for (double G : kLevels) F.push_back(s.f_star(G) * G * kG0 * m);
   const LineFit f = fit_line(kLevels, F);

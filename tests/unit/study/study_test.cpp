@@ -4,8 +4,8 @@
 #include "sandglass/study/study.hpp"
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/sphere.hpp"
 #include "sandglass/study/executor.hpp"
 #include "sandglass/study/report.hpp"
 #include "support/synthetic_hourglass.hpp"
@@ -78,9 +79,9 @@ class SyntheticExecutor : public Executor {
   }
   int runs_made() const override { return runs_; }
   double fail_at = 0.0;
-  double jam_factor = 0.0;  // > 0: runs jam above jam_factor f*(G)
+  double jam_factor = 0.0;       // > 0: runs jam above jam_factor f*(G)
   double adhesion_factor = 0.0;  // > 0: the summaries state this coarse-graining factor
-  std::vector<Override> seen;                     // every set of every request
+  std::vector<Override> seen;    // every set of every request
   std::vector<std::vector<RunRequest>> batches;  // every batch, in order
 
  private:
@@ -384,11 +385,11 @@ TEST(Study, TheCoarseGrainingRulesFactorEntersTheForces) {
   SyntheticExecutor ex(s);
   ex.adhesion_factor = 1.0 / 6.0;
   const StudyResults r = run_study(tight_study(), ex);
-  const double m_real = sphere_mass(3827.0, 222e-6);
+  const double m_real = sg::sphere_mass(3827.0, 0.5 * 222e-6);
   for (const LevelResult& L : r.levels) {
     ASSERT_TRUE(L.calibrated) << L.G;
     EXPECT_DOUBLE_EQ(L.adhesion_factor, 1.0 / 6.0);
-    const double m_cg = sphere_mass(3827.0, 222e-6 * L.coarse_grain);
+    const double m_cg = sg::sphere_mass(3827.0, 0.5 * 222e-6 * L.coarse_grain);
     EXPECT_NEAR(L.F, L.f_adh / 6.0 * L.G * kG0 * m_cg, 1e-12 * L.F);
     EXPECT_NEAR(L.F_real, L.f_adh * L.G * kG0 * m_real, 1e-12 * L.F_real);
   }
@@ -459,9 +460,11 @@ TEST(StudyFile, ShippedPresetsLoad) {
     EXPECT_EQ(d.case_path, "hourglass.yaml") << f;
   }
   // the paper preset runs the assumed flight geometry, not the default study's widened throat
-  const StudyDef p = load_study_file(std::string(SANDGLASS_SOURCE_DIR) + "/examples/study/paper.yaml");
+  const StudyDef p =
+      load_study_file(std::string(SANDGLASS_SOURCE_DIR) + "/examples/study/paper.yaml");
   bool throat = false;
-  for (const Override& o : p.set) throat = throat || (o.path == "scenario.throat_width" && o.value == "6 mm");
+  for (const Override& o : p.set)
+    throat = throat || (o.path == "scenario.throat_width" && o.value == "6 mm");
   EXPECT_TRUE(throat);
 }
 
