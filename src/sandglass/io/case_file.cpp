@@ -165,6 +165,11 @@ std::string case_folder(const std::string& path) {
   return parent.empty() ? "." : parent.string();
 }
 
+std::string results_directory(const std::string& directory, const std::string& base_dir) {
+  const std::filesystem::path d(directory);
+  return d.is_absolute() ? d.string() : (std::filesystem::path(base_dir) / d).string();
+}
+
 const std::string& default_case_text() {
   static const std::string text = kDefaultCaseYaml;
   return text;

@@ -64,6 +64,9 @@ YAML::Node load_yaml(const std::string& text, const std::string& name);
 // The text of a case file (InputError when it cannot be opened) and the folder it lies in.
 std::string read_case_text(const std::string& path);
 std::string case_folder(const std::string& path);
+// Where a case's results go: output.directory (default "out", OutputDef) taken relative to the
+// case file's folder unless absolute. The one rule for plain cases and multi-run scenarios.
+std::string results_directory(const std::string& directory, const std::string& base_dir);
 
 // A case's tree with the `--set PATH=VALUE` overrides applied, and the reader that names their
 // origins (a `scenario:` block is left as it is).

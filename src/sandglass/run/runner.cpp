@@ -9,8 +9,7 @@ namespace sg {
 
 std::string output_directory(const Case& c, const RunOptions& options) {
   if (!options.out_dir.empty()) return options.out_dir;
-  const std::filesystem::path d(c.output.directory);
-  return d.is_absolute() ? d.string() : (std::filesystem::path(c.base_dir) / d).string();
+  return results_directory(c.output.directory, c.base_dir);
 }
 
 namespace {

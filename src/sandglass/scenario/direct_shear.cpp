@@ -519,11 +519,10 @@ void check_direct_shear(const Reader& rd, const YAML::Node& root, const std::str
 }
 
 std::string direct_shear_out_dir(const YAML::Node& root, const std::string& base_dir) {
-  std::string d = "out";
+  std::string d = OutputDef{}.directory;
   if (caseio::is_map(root["output"]) && caseio::is_scalar(root["output"]["directory"]))
     d = root["output"]["directory"].Scalar();
-  const std::filesystem::path p(d);
-  return p.is_absolute() ? d : (std::filesystem::path(base_dir) / p).string();
+  return results_directory(d, base_dir);
 }
 
 // ------------------------------------------------------------------ outputs -> results

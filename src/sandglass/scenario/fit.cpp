@@ -5,36 +5,6 @@
 
 namespace sg::scenario {
 
-LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
-  LineFit f;
-  const size_t n = std::min(x.size(), y.size());
-  f.n = n;
-  if (n < 2) return f;
-  double mx = 0.0, my = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    mx += x[i];
-    my += y[i];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxx = 0.0, sxy = 0.0, syy = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    sxx += (x[i] - mx) * (x[i] - mx);
-    sxy += (x[i] - mx) * (y[i] - my);
-    syy += (y[i] - my) * (y[i] - my);
-  }
-  if (!(sxx > 0.0)) return f;
-  f.slope = sxy / sxx;
-  f.intercept = my - f.slope * mx;
-  double ss_res = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    const double r = y[i] - (f.intercept + f.slope * x[i]);
-    ss_res += r * r;
-  }
-  f.r2 = syy > 0.0 ? 1.0 - ss_res / syy : 1.0;
-  return f;
-}
-
 double distance_to_outline(const std::vector<geometry::Point2>& outline, double x, double z) {
   double best = std::numeric_limits<double>::infinity();
   const size_t n = outline.size();

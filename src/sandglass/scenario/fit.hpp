@@ -29,6 +29,7 @@
 #include <limits>
 #include <vector>
 
+#include "sandglass/core/line_fit.hpp"
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/geometry/primitives.hpp"
 
@@ -36,16 +37,6 @@ namespace sg::scenario {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct LineFit {
-  double slope = kNaN;
-  double intercept = kNaN;
-  double r2 = kNaN;  // coefficient of determination, 1 - SS_res / SS_tot (1 for a flat exact line)
-  size_t n = 0;
-};
-
-// Least-squares line y = intercept + slope x (NaN members with fewer than 2 points or all x
-// equal).
-LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
 
 struct HeapProfileDef {
   double x_min = 0.0, x_max = 0.0;  // range binned (m)

@@ -4,19 +4,9 @@
 // fitted as a line in log-log coordinates.
 #include <vector>
 
+#include "sandglass/core/line_fit.hpp"
+
 namespace sg::study {
-
-struct LineFit {
-  double a = 0.0, b = 0.0;        // slope, intercept
-  double r2 = 0.0;                // 1 - SS_res / SS_tot (1 when every point lies on the line)
-  double a_se = 0.0, b_se = 0.0;  // standard errors (0 with two points)
-  int n = 0;
-  bool ok = false;  // false with fewer than two points or all x equal
-};
-
-// Ordinary least squares through (x[k], y[k]); w (optional, same size) are weights 1/sigma^2.
-LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
-                 const std::vector<double>& w = {});
 
 struct PowerFit {
   double alpha = 0.0;  // v at G = 1 (units of v)

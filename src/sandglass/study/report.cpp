@@ -27,8 +27,6 @@ std::string n(double v, int digits = 6) {
   return fmt::format("{:.{}g}", v, digits);
 }
 
-
-
 std::string j(double v) {  // JSON number or null
   return json_number(v);
 }
@@ -131,17 +129,18 @@ std::string study_json(const StudyResults& r) {
                    j(r.cal_law.ok && r.cal_law.alpha_se > 0 ? r.cal_law.alpha_se : NAN),
                    j(r.cal_law.ok && r.cal_law.beta_se > 0 ? r.cal_law.beta_se : NAN));
   o += fmt::format("  \"a\": {},\n  \"b\": {},\n  \"r2\": {},\n  \"a_uN\": {},\n  \"b_uN\": {},\n",
-                   j(f.ok ? f.a : NAN), j(f.ok ? f.b : NAN), j(f.ok ? f.r2 : NAN),
-                   j(f.ok ? f.a * 1e6 : NAN), j(f.ok ? f.b * 1e6 : NAN));
+                   j(f.ok ? f.slope : NAN), j(f.ok ? f.intercept : NAN), j(f.ok ? f.r2 : NAN),
+                   j(f.ok ? f.slope * 1e6 : NAN), j(f.ok ? f.intercept * 1e6 : NAN));
   o += fmt::format("  \"a_stderr\": {},\n  \"b_stderr\": {},\n",
-                   j(f.ok && f.a_se > 0 ? f.a_se : NAN), j(f.ok && f.b_se > 0 ? f.b_se : NAN));
-  o += fmt::format("  \"a_real_bead\": {},\n  \"b_real_bead\": {},\n", j(f.ok ? f.a / cg3 : NAN),
-                   j(f.ok ? f.b / cg3 : NAN));
+                   j(f.ok && f.slope_se > 0 ? f.slope_se : NAN),
+                   j(f.ok && f.intercept_se > 0 ? f.intercept_se : NAN));
+  o += fmt::format("  \"a_real_bead\": {},\n  \"b_real_bead\": {},\n",
+                   j(f.ok ? f.slope / cg3 : NAN), j(f.ok ? f.intercept / cg3 : NAN));
   o += fmt::format(
       "  \"force_fit\": {{\"ok\": {}, \"a_N\": {}, \"b_N\": {}, \"r2\": {}, \"a_se_N\": {}, "
       "\"b_se_N\": {}, \"n\": {}, \"weighted\": {}}},\n",
-      f.ok ? "true" : "false", j(f.a), j(f.b), j(f.r2), j(f.a_se), j(f.b_se), f.n,
-      r.force_fit_weighted ? "true" : "false");
+      f.ok ? "true" : "false", j(f.slope), j(f.intercept), j(f.r2), j(f.slope_se),
+      j(f.intercept_se), f.n, r.force_fit_weighted ? "true" : "false");
   o += fmt::format("  \"pair\": {},\n", q(pair_text(r)));
   o += fmt::format(
       "  \"paper\": {{\"alpha\": {}, \"beta\": {}, \"a\": {}, \"b\": {}, \"r2\": {}}},\n",
@@ -150,8 +149,7 @@ std::string study_json(const StudyResults& r) {
       "  \"targets\": {{\"mode\": {}, \"alpha\": {}, \"beta\": {}, \"scale\": {}, "
       "\"scale_reason\": {}, \"points\": {}, \"angle_of_repose\": {}}},\n",
       q(d.ratio_targets ? "ratio" : "absolute"), j(d.alpha), j(d.beta), j(d.target_scale),
-      q(d.target_scale_reason),
-      points_json(d.rate_points), points_json(d.aor_points));
+      q(d.target_scale_reason), points_json(d.rate_points), points_json(d.aor_points));
   o += "  \"calibration\": [";
   for (size_t s = 0; s < d.stages.size(); ++s) {
     const CalibrationStage& st = d.stages[s];
@@ -209,8 +207,6 @@ std::string study_json(const StudyResults& r) {
   return o;
 }
 
-
-
 // A run whose summary has the angle of repose but only one of its flanks (the hourglass writes
 // KEY_left / KEY_right beside KEY, e.g. angle_of_repose_left_deg): the heap's apex sat near a
 // wall and the other flank was too short to fit.
@@ -256,14 +252,14 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
   o += row({"alpha, fitted-law validation (g/s)", fmtv(r.val_law.ok ? r.val_law.alpha : NAN), "",
             "Eq. 3 fitted to the validation runs"});
   o += row({"beta, fitted-law validation", fmtv(r.val_law.ok ? r.val_law.beta : NAN), "", ""});
-  o += row({"a (uN)", fmtv(f.ok ? f.a * 1e6 : NAN), "7.31", "Eq. 4 slope, simulated pair"});
-  o += row({"b (uN)", fmtv(f.ok ? f.b * 1e6 : NAN), "0.09", "Eq. 4 intercept"});
+  o += row({"a (uN)", fmtv(f.ok ? f.slope * 1e6 : NAN), "7.31", "Eq. 4 slope, simulated pair"});
+  o += row({"b (uN)", fmtv(f.ok ? f.intercept * 1e6 : NAN), "0.09", "Eq. 4 intercept"});
   o += row({"R^2", fmtv(f.ok ? f.r2 : NAN), "0.980",
-             r.force_fit_weighted ? "of the Eq. 4 fit (weighted by 1 / sigma_F^2)"
-                                  : "of the Eq. 4 fit (unweighted)"});
-  o += row({"a, real 222 um bead (uN)", fmtv(f.ok ? f.a / cg3 * 1e6 : NAN), "",
+            r.force_fit_weighted ? "of the Eq. 4 fit (weighted by 1 / sigma_F^2)"
+                                 : "of the Eq. 4 fit (unweighted)"});
+  o += row({"a, real 222 um bead (uN)", fmtv(f.ok ? f.slope / cg3 * 1e6 : NAN), "",
             "same f_adh (same adhesion/weight ratio), F / k^3"});
-  o += row({"b, real 222 um bead (uN)", fmtv(f.ok ? f.b / cg3 * 1e6 : NAN), "", ""});
+  o += row({"b, real 222 um bead (uN)", fmtv(f.ok ? f.intercept / cg3 * 1e6 : NAN), "", ""});
   o += "</table>\n";
   o += "<p>Pair that F refers to: " + h(pair_text(r)) +
        ". F = f_adh G g0 min(m1, m2) (Eq. 1 with the local gravity G g0).</p>\n";
@@ -306,9 +302,9 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
     o += row(
         {fmtv(L.G), fmtv(L.target),
          fmtv(L.sweep_rate) + (L.sweep_rate_sd > 0 ? " &plusmn; " + fmtv(L.sweep_rate_sd, 2) : "") +
-             (L.sweep_jammed > 0 ? fmt::format(" <span class=failed>({} jammed)</span>",
-                                               L.sweep_jammed)
-                                 : ""),
+             (L.sweep_jammed > 0
+                  ? fmt::format(" <span class=failed>({} jammed)</span>", L.sweep_jammed)
+                  : ""),
          fmtv(L.sweep_aor), stc,
          fmtv(L.f_adh) +
              (std::isfinite(L.f_unc) && L.f_unc > 0 ? " &plusmn; " + fmtv(L.f_unc, 2) : ""),
@@ -339,9 +335,10 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
                      fmtv(r.cf_level), fmtv(r.cf_radius), h(r.cf_message));
     for (const RunRecord& rr : r.runs)
       if ((rr.phase == "uniform" || rr.phase == "centrifuge") && one_flank(rr.result, d.aor_key))
-        o += fmt::format("<p>The {} run's angle of repose comes from one flank of the heap only "
-                         "(the other was too short to fit): it is less certain.</p>\n",
-                         rr.phase);
+        o += fmt::format(
+            "<p>The {} run's angle of repose comes from one flank of the heap only "
+            "(the other was too short to fit): it is less certain.</p>\n",
+            rr.phase);
   }
   o += "<h2>Inputs, assumptions and reductions</h2>\n<ul>\n";
   o += "<li>Study file: <code>" + h(d.file) + "</code>; scenario case: <code>" +
@@ -422,9 +419,9 @@ std::string summary_text(const StudyResults& r, const std::string& out) {
   for (const LevelResult& L : r.levels) {
     const std::string st =
         r.force_stage >= 0 ? finder_status_name(L.stages[r.force_stage].finder.status) : "-";
-    o += fmt::format("  {:>6} {:>9} {:>9} {:>8} {:>12} {:>10} {:>9} {:>9}{}\n", v(L.G),
-                     v(L.target), v(L.sweep_rate), v(L.sweep_aor, 3), st, v(L.f_adh, 3),
-                     v(L.F * 1e6, 3), v(L.val_rate),
+    o += fmt::format("  {:>6} {:>9} {:>9} {:>8} {:>12} {:>10} {:>9} {:>9}{}\n", v(L.G), v(L.target),
+                     v(L.sweep_rate), v(L.sweep_aor, 3), st, v(L.f_adh, 3), v(L.F * 1e6, 3),
+                     v(L.val_rate),
                      std::isfinite(L.val_rate) ? (L.val_within ? " within" : " off") : "");
   }
   o += fmt::format("  rates in g/s; AoR in deg. F for {}\n", pair_text(r));
@@ -436,7 +433,8 @@ std::string summary_text(const StudyResults& r, const std::string& out) {
       v(r.sweep_law.ok ? r.sweep_law.alpha : NAN), v(r.sweep_law.ok ? r.sweep_law.beta : NAN),
       v(r.val_law.ok ? r.val_law.alpha : NAN), v(r.val_law.ok ? r.val_law.beta : NAN));
   o += fmt::format("  Eq. 4: a = {} uN, b = {} uN, R^2 = {}   (paper 7.31 uN, 0.09 uN, 0.980)\n",
-                   v(f.ok ? f.a * 1e6 : NAN), v(f.ok ? f.b * 1e6 : NAN), v(f.ok ? f.r2 : NAN));
+                   v(f.ok ? f.slope * 1e6 : NAN), v(f.ok ? f.intercept * 1e6 : NAN),
+                   v(f.ok ? f.r2 : NAN));
   if (r.has_centrifuge)
     o += fmt::format("  centrifuge at {} G, r = {} m: v_m {} g/s against {} g/s uniform ({} %)\n",
                      v(r.cf_level), v(r.cf_radius), v(r.cf_centrifuge_rate), v(r.cf_uniform_rate),

@@ -376,7 +376,7 @@ class Study {
     for (LevelResult& L : r_.levels) {
       const double v = L.stages[r_.force_stage].rate;
       L.eq5_F = L.calibrated && r_.force_fit.ok && std::isfinite(v)
-                    ? eq5_force(r_.force_fit.a, d_.alpha * d_.target_scale, d_.beta, v, L.G)
+                    ? eq5_force(r_.force_fit.slope, d_.alpha * d_.target_scale, d_.beta, v, L.G)
                     : nan();
     }
   }
@@ -401,7 +401,7 @@ class Study {
     // law give the same force for every pair (the law scales with min(m1, m2) / m_ref)
     const double m_ref = r_.levels.empty() ? 0.0 : r_.levels.front().m_min;
     std::vector<Override> sets{
-        {block, linear_gravity_value(r_.force_fit.a, r_.force_fit.b, m_ref)}};
+        {block, linear_gravity_value(r_.force_fit.slope, r_.force_fit.intercept, m_ref)}};
     // the mapping replaces the whole block: keep the case's adhesion range
     if (const std::string dist = case_value(block + ".distance"); !dist.empty())
       sets.push_back({block + ".distance", dist});

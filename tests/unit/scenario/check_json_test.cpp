@@ -50,9 +50,10 @@ TEST(CheckJson, NumbersAreThoseOfTheLoadedCase) {
     EXPECT_EQ(j["walls"].as<size_t>(), c.model.walls.size()) << rel;
     EXPECT_NEAR(j["time_step"].as<double>(), c.model.dt, 1e-13 * c.model.dt) << rel;
     EXPECT_EQ(j["phases"].as<size_t>(), c.phases.size()) << rel;
-    if (std::isfinite(c.model.t_end))
+    if (std::isfinite(c.model.t_end)) {
       EXPECT_EQ(j["steps"].as<long long>(),
                 static_cast<long long>(std::ceil(c.model.t_end / c.model.dt - 1e-9)));
+    }
   }
   // the hourglass pours its beads during the run
   int code = -1;

@@ -54,7 +54,9 @@ TEST(ScenarioRegistry, EveryTypeIsInTheTableOnce) {
     // a one-case type has the three, a multi-run type none of them
     EXPECT_EQ(t->expand != nullptr, t->multi_run == nullptr) << name;
     EXPECT_EQ(t->analyze != nullptr, t->multi_run == nullptr) << name;
-    if (t->analyze) EXPECT_GE(t->analysis_version, 1) << name;
+    if (t->analyze) {
+      EXPECT_GE(t->analysis_version, 1) << name;
+    }
   }
   EXPECT_EQ(find_type("no_such"), nullptr);
 }

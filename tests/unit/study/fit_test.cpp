@@ -22,10 +22,10 @@ TEST(StudyFit, LineThroughExactPoints) {
   for (double v : x) y.push_back(3.0 * v - 2.0);
   const LineFit f = fit_line(x, y);
   ASSERT_TRUE(f.ok);
-  EXPECT_NEAR(f.a, 3.0, 1e-12);  // exact data: rounding only
-  EXPECT_NEAR(f.b, -2.0, 1e-12);
+  EXPECT_NEAR(f.slope, 3.0, 1e-12);  // exact data: rounding only
+  EXPECT_NEAR(f.intercept, -2.0, 1e-12);
   EXPECT_NEAR(f.r2, 1.0, 1e-12);
-  EXPECT_NEAR(f.a_se, 0.0, 1e-7);
+  EXPECT_NEAR(f.slope_se, 0.0, 1e-7);
 }
 
 TEST(StudyFit, LineR2AndStandardErrorsOfKnownScatter) {
@@ -34,12 +34,12 @@ TEST(StudyFit, LineR2AndStandardErrorsOfKnownScatter) {
   const std::vector<double> x{0, 1, 2, 3}, y{1, 0, 1, 4};
   const LineFit f = fit_line(x, y);
   ASSERT_TRUE(f.ok);
-  EXPECT_NEAR(f.a, 1.0, 1e-12);
-  EXPECT_NEAR(f.b, 0.0, 1e-12);
+  EXPECT_NEAR(f.slope, 1.0, 1e-12);
+  EXPECT_NEAR(f.intercept, 0.0, 1e-12);
   EXPECT_NEAR(f.r2, 1.0 - 4.0 / 9.0, 1e-12);
   // s^2 = 4 / 2 = 2; Sxx = 5: se(a) = sqrt(2/5); se(b) = sqrt(2 (1/4 + 2.25/5))
-  EXPECT_NEAR(f.a_se, std::sqrt(0.4), 1e-12);
-  EXPECT_NEAR(f.b_se, std::sqrt(2.0 * (0.25 + 0.45)), 1e-12);
+  EXPECT_NEAR(f.slope_se, std::sqrt(0.4), 1e-12);
+  EXPECT_NEAR(f.intercept_se, std::sqrt(2.0 * (0.25 + 0.45)), 1e-12);
 }
 
 TEST(StudyFit, TooFewPointsIsNotOk) {
@@ -56,8 +56,8 @@ TEST(StudyFit, PaperForcesGiveThePapersAandB) {
   for (double G : kLevels) F.push_back(s.f_star(G) * G * kG0 * m);
   const LineFit f = fit_line(kLevels, F);
   ASSERT_TRUE(f.ok);
-  EXPECT_NEAR(f.a, 7.31e-6, 1e-16);
-  EXPECT_NEAR(f.b, 0.09e-6, 1e-16);
+  EXPECT_NEAR(f.slope, 7.31e-6, 1e-16);
+  EXPECT_NEAR(f.intercept, 0.09e-6, 1e-16);
   EXPECT_NEAR(f.r2, 1.0, 1e-12);
   // the fractions are those the issue quotes: 0.16 to 0.19 at coarse grain 6
   EXPECT_NEAR(s.f_star(1.0), 0.16, 0.01);

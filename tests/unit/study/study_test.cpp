@@ -109,8 +109,8 @@ TEST(Study, RecoversThePapersLawsFromTheSyntheticHourglass) {
   }
   ASSERT_TRUE(r.force_fit.ok);
   // forces within 0.67 % each: a within that of 7.31 uN, b within 0.67 % of the largest force
-  EXPECT_NEAR(r.force_fit.a, 7.31e-6, 0.0067 * 7.4e-6);
-  EXPECT_NEAR(r.force_fit.b, 0.09e-6, 0.0067 * 7.4e-6);
+  EXPECT_NEAR(r.force_fit.slope, 7.31e-6, 0.0067 * 7.4e-6);
+  EXPECT_NEAR(r.force_fit.intercept, 0.09e-6, 0.0067 * 7.4e-6);
   EXPECT_GT(r.force_fit.r2, 0.999);
   ASSERT_TRUE(r.cal_law.ok);
   EXPECT_NEAR(r.cal_law.alpha, 15.41, 15.41 * 0.004);
@@ -277,11 +277,11 @@ TEST(Study, ReportFilesHoldTheNumbers) {
     ASSERT_TRUE(j[k].IsScalar()) << k;
     EXPECT_TRUE(std::isfinite(j[k].as<double>())) << k;
   }
-  EXPECT_NEAR(j["a"].as<double>(), r.force_fit.a, 1e-9 * std::fabs(r.force_fit.a));
-  EXPECT_NEAR(j["b"].as<double>(), r.force_fit.b, 1e-9 * std::fabs(r.force_fit.b));
+  EXPECT_NEAR(j["a"].as<double>(), r.force_fit.slope, 1e-9 * std::fabs(r.force_fit.slope));
+  EXPECT_NEAR(j["b"].as<double>(), r.force_fit.intercept, 1e-9 * std::fabs(r.force_fit.intercept));
   EXPECT_NEAR(j["r2"].as<double>(), r.force_fit.r2, 1e-9);
-  EXPECT_NEAR(j["a_uN"].as<double>(), r.force_fit.a * 1e6, 1e-9 * std::fabs(r.force_fit.a * 1e6));
-  EXPECT_NEAR(j["force_fit"]["a_N"].as<double>(), r.force_fit.a, 1e-9 * std::fabs(r.force_fit.a));
+  EXPECT_NEAR(j["a_uN"].as<double>(), r.force_fit.slope * 1e6, 1e-9 * std::fabs(r.force_fit.slope * 1e6));
+  EXPECT_NEAR(j["force_fit"]["a_N"].as<double>(), r.force_fit.slope, 1e-9 * std::fabs(r.force_fit.slope));
   EXPECT_EQ(j["force_fit"]["ok"].as<bool>(), true);
   EXPECT_EQ(j["force_fit"]["n"].as<int>(), r.force_fit.n);
   // the synthetic centrifuge run's heap has one flank: the report says so, once in the runs'
@@ -398,8 +398,8 @@ TEST(Study, TheCoarseGrainingRulesFactorEntersTheForces) {
   write_report(r, out, false);
   const YAML::Node j = YAML::LoadFile(out + "/study.json");
   const double k3 = std::pow(r.levels.front().coarse_grain, 3.0);
-  EXPECT_NEAR(j["a_real_bead"].as<double>(), r.force_fit.a / (k3 / 6.0),
-              1e-9 * std::fabs(r.force_fit.a / (k3 / 6.0)));
+  EXPECT_NEAR(j["a_real_bead"].as<double>(), r.force_fit.slope / (k3 / 6.0),
+              1e-9 * std::fabs(r.force_fit.slope / (k3 / 6.0)));
 }
 
 // study.json read as JSON (YAML parses it): the fitted numbers' standard errors, per level the
@@ -416,8 +416,8 @@ TEST(Study, JsonCarriesStandardErrorsAndTheValidationVerdict) {
   write_report(r, out, false);
   const YAML::Node j = YAML::LoadFile(out + "/study.json");
   ASSERT_TRUE(r.force_fit.ok);
-  EXPECT_NEAR(j["a_stderr"].as<double>(), r.force_fit.a_se, 1e-9 * r.force_fit.a_se);
-  EXPECT_NEAR(j["b_stderr"].as<double>(), r.force_fit.b_se, 1e-9 * r.force_fit.b_se);
+  EXPECT_NEAR(j["a_stderr"].as<double>(), r.force_fit.slope_se, 1e-9 * r.force_fit.slope_se);
+  EXPECT_NEAR(j["b_stderr"].as<double>(), r.force_fit.intercept_se, 1e-9 * r.force_fit.intercept_se);
   EXPECT_GT(j["a_stderr"].as<double>(), 0.0);
   ASSERT_TRUE(r.cal_law.ok);
   EXPECT_NEAR(j["beta_stderr"].as<double>(), r.cal_law.beta_se, 1e-9);
