@@ -76,7 +76,28 @@ YAML::Node box_node(Vec3 lo, Vec3 hi) {
 
 // ------------------------------------------------------------------------------ expansion
 
-void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
+namespace {
+
+// The scenario block read and checked: everything the expansion writes comes from here.
+struct Spec {
+  double G = 1.0;  // g_level
+  bool centrifuge = false;
+  double radius = 0.0;  // centrifuge arm (m)
+  double mass = 0.0, k = 1.0;
+  int64_t seed = 1;
+  insert::SizeDistribution sizes;  // before coarse graining
+  std::string bead_material, wall_material;
+  geometry::HourglassDef d;
+  double sg = 1.0;  // sqrt(G): time scales go as 1 / sqrt(g)
+  double flip = 0.0, fill_time = 0.0, settle_for = 0.0, settle_max = 0.0, discharge_max = 0.0;
+  double stop_window = 0.0, probe_interval = 0.0, settle_speed = 0.0;
+  double m_min = 0.0, m_mean = 0.0;  // bead masses after coarse graining: smallest, number mean
+  double d_max = 0.0;                // largest diameter after coarse graining
+  bool plot = true;
+};
+
+Spec read_spec(const Reader& rd, const YAML::Node& root, const YAML::Node& s) {
+  Spec x;
   const std::string P = "scenario";
   rd.check_keys(s, P, {"type",           "g_level",       "gravity_mode",  "radius",
                        "mass",           "coarse_grain",  "seed",          "flip_duration",
@@ -100,98 +121,108 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
                 "remove frame"}});
 
   // gravity
-  const double G = rd.number_or(s, P, "g_level", Dim::none, 1.0);
-  require(rd, std::isfinite(G) && G > 0.0 && G <= 1000.0, s["g_level"], P + ".g_level",
+  x.G = rd.number_or(s, P, "g_level", Dim::none, 1.0);
+  require(rd, std::isfinite(x.G) && x.G > 0.0 && x.G <= 1000.0, s["g_level"], P + ".g_level",
           "must be in (0, 1000] (G, multiples of 9.80665 m/s^2)");
-  bool centrifuge = false;
+
   if (s["gravity_mode"].IsDefined())
-    centrifuge = rd.choice<bool>(s, P, "gravity_mode", "gravity mode",
-                                 {{"uniform", false}, {"centrifuge", true}});
-  double radius = 0.0;
-  if (centrifuge) {
+    x.centrifuge = rd.choice<bool>(s, P, "gravity_mode", "gravity mode",
+                                   {{"uniform", false}, {"centrifuge", true}});
+  if (x.centrifuge) {
     if (!s["radius"].IsDefined())
       rd.fail(s, P + ".radius",
               "missing required key for gravity_mode: centrifuge (distance of the hourglass "
               "from the rotor axis, m)");
-    radius = rd.number(s, P, "radius", Dim::length);
-    require(rd, std::isfinite(radius) && radius > 0.0, s["radius"], P + ".radius", "must be > 0");
+    x.radius = rd.number(s, P, "radius", Dim::length);
+    require(rd, std::isfinite(x.radius) && x.radius > 0.0, s["radius"], P + ".radius",
+            "must be > 0");
   } else if (s["radius"].IsDefined()) {
     rd.fail(s["radius"], P + ".radius", "only used with gravity_mode: centrifuge");
   }
 
   // beads
-  const double mass = rd.number_or(s, P, "mass", Dim::mass, 6.72e-3);
-  require(rd, std::isfinite(mass) && mass > 0.0, s["mass"], P + ".mass", "must be > 0");
-  const double k = rd.number_or(s, P, "coarse_grain", Dim::none, 1.0);
-  require(rd, std::isfinite(k) && k >= 1.0 && k <= 100.0, s["coarse_grain"], P + ".coarse_grain",
-          "must be in [1, 100] (diameters x k, same total mass)");
-  const int64_t seed = rd.integer_or(s, P, "seed", 1);
-  require(rd, seed >= 0, s["seed"], P + ".seed", "must be >= 0");
-  const insert::SizeDistribution sizes = read_sizes(rd, s);
-  const std::vector<double>& diam = sizes.diameters;
-  const std::vector<double>& frac = sizes.mass_fractions;
+  x.mass = rd.number_or(s, P, "mass", Dim::mass, 6.72e-3);
+  require(rd, std::isfinite(x.mass) && x.mass > 0.0, s["mass"], P + ".mass", "must be > 0");
+  x.k = rd.number_or(s, P, "coarse_grain", Dim::none, 1.0);
+  require(rd, std::isfinite(x.k) && x.k >= 1.0 && x.k <= 100.0, s["coarse_grain"],
+          P + ".coarse_grain", "must be in [1, 100] (diameters x k, same total mass)");
+  x.seed = rd.integer_or(s, P, "seed", 1);
+  require(rd, x.seed >= 0, s["seed"], P + ".seed", "must be >= 0");
+  x.sizes = read_sizes(rd, s);
+  const std::vector<double>& diam = x.sizes.diameters;
+  const std::vector<double>& frac = x.sizes.mass_fractions;
 
   // materials: the user's; the scenario only names them (beads first, then the wall)
-  const std::string bead_material = read_material(rd, root, s, "material", 0, "hourglass");
-  const std::string wall_material = read_material(rd, root, s, "wall_material", 1, "hourglass");
-  const double density = material_density(rd, root, bead_material);
+  x.bead_material = read_material(rd, root, s, "material", 0, "hourglass");
+  x.wall_material = read_material(rd, root, s, "wall_material", 1, "hourglass");
+  const double density = material_density(rd, root, x.bead_material);
 
   // the vessel
-  const geometry::HourglassDef d = read_geometry(rd, s, P);
-  const double sg = std::sqrt(G);  // time scales ~ 1/sqrt(g)
+  x.d = read_geometry(rd, s, P);
+  const geometry::HourglassDef& d = x.d;
+  x.sg = std::sqrt(x.G);
+  const double sg = x.sg;  // time scales ~ 1/sqrt(g)
   auto time_key = [&](const char* key, double fallback) {
     const double v = rd.number_or(s, P, key, Dim::time, fallback);
     require(rd, std::isfinite(v) && v > 0.0, s[key], P + "." + key, "must be > 0");
     return v;
   };
-  const double flip = time_key("flip_duration", 0.1);
+  x.flip = time_key("flip_duration", 0.1);
   // the beads fall at most a chamber length (~0.08 s at 1 G in the default vessel); the settle
   // phase that follows waits until they are at rest, so a short fill loses nothing
-  const double fill_time = time_key("fill_time", 0.12 / sg);
-  const double settle_for = time_key("settle_for", 0.02 / sg);
-  const double settle_max = time_key("settle_max", 1.0 / sg);
-  const double discharge_max = time_key("discharge_max", 4.0 / sg);
-  const double stop_window = time_key("stop_window", 0.1 / sg);
-  const double probe_interval = time_key("probe_interval", 0.002 / sg);
-  const double settle_speed = rd.number_or(s, P, "settle_speed", Dim::velocity, 0.01 * sg);
-  require(rd, std::isfinite(settle_speed) && settle_speed > 0.0, s["settle_speed"],
+  x.fill_time = time_key("fill_time", 0.12 / sg);
+  x.settle_for = time_key("settle_for", 0.02 / sg);
+  x.settle_max = time_key("settle_max", 1.0 / sg);
+  x.discharge_max = time_key("discharge_max", 4.0 / sg);
+  x.stop_window = time_key("stop_window", 0.1 / sg);
+  x.probe_interval = time_key("probe_interval", 0.002 / sg);
+  x.settle_speed = rd.number_or(s, P, "settle_speed", Dim::velocity, 0.01 * sg);
+  require(rd, std::isfinite(x.settle_speed) && x.settle_speed > 0.0, s["settle_speed"],
           P + ".settle_speed", "must be > 0");
 
   // bead masses after coarse graining: the smallest, and the number mean
-  double m_min = 0.0, inv_mean = 0.0;
+  double inv_mean = 0.0;
   for (size_t i = 0; i < diam.size(); ++i) {
-    const double dk = diam[i] * k;
+    const double dk = diam[i] * x.k;
     const double m = sphere_mass(density, 0.5 * dk);
-    if (frac[i] > 0.0) m_min = m_min == 0.0 ? m : std::min(m_min, m);
+    if (frac[i] > 0.0) x.m_min = x.m_min == 0.0 ? m : std::min(x.m_min, m);
     inv_mean += frac[i] / m;
   }
-  const double m_mean = 1.0 / inv_mean;
-  const double d_max = *std::max_element(diam.begin(), diam.end()) * k;
+  x.m_mean = 1.0 / inv_mean;
+  x.d_max = *std::max_element(diam.begin(), diam.end()) * x.k;
+  const double d_max = x.d_max;
   require(rd, d_max < 0.8 * d.thickness && d_max < 0.8 * d.throat_width,
           s["coarse_grain"].IsDefined() ? s["coarse_grain"] : s, P + ".coarse_grain",
           "the largest bead (" + fmt_num(d_max * 1e3) +
               " mm after coarse graining) must be "
               "below 0.8 of the thickness and of the throat width");
 
-  // ---- gravity / frame
-  if (centrifuge) {
+  x.plot = rd.flag_or(s, P, "plot", true);
+  return x;
+}
+
+// gravity, or the centrifuge frame
+void write_gravity(YAML::Node& root, const Spec& x) {
+  if (x.centrifuge) {
     root["gravity"] = vec3_node({0.0, 0.0, 0.0});  // in orbit: the rotor is the only gravity
     YAML::Node f = flow_map();
     f["type"] = "centrifuge";
     f["axis"] = vec3_node({1.0, 0.0, 0.0});
-    f["centre"] = vec3_node({0.0, 0.0, radius});
-    f["g_level"] = number_node(G);
-    f["radius"] = number_node(radius);
+    f["centre"] = vec3_node({0.0, 0.0, x.radius});
+    f["g_level"] = number_node(x.G);
+    f["radius"] = number_node(x.radius);
     root["frame"] = f;
   } else {
-    root["gravity"] = vec3_node({0.0, 0.0, -G * motion::kStandardGravity});
+    root["gravity"] = vec3_node({0.0, 0.0, -x.G * motion::kStandardGravity});
   }
+}
 
-  // ---- the wall: the hourglass, flipped about y (perpendicular to gravity) in the flip phase
+// the wall: the hourglass, flipped about y (perpendicular to gravity) in the flip phase
+void write_wall(YAML::Node& root, const Spec& x) {
   YAML::Node wall;
   wall["type"] = "hourglass";
-  wall["material"] = wall_material;
-  write_geometry(wall, d);
+  wall["material"] = x.wall_material;
+  write_geometry(wall, x.d);
   YAML::Node rot = flow_map();
   rot["type"] = "rotate";
   rot["phase"] = "flip";
@@ -203,51 +234,52 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
   YAML::Node walls(YAML::NodeType::Sequence);
   walls.push_back(wall);
   root["walls"] = walls;
+}
 
-  // ---- the beads: poured into the lower chamber (z < 0) and its hopper, a union of boxes inside
-  const double W = d.chamber_width, L = d.total_length, t = d.thickness, w = d.throat_width;
-  const double hh = geometry::hourglass_hopper_height(d);
-  const double zc = 0.5 * d.throat_length + hh;  // chamber / hopper junction at z = -zc
-  const double tan_a = std::tan(d.hopper_half_angle_deg * kPi / 180.0);
+// the beads: poured into the lower chamber (z < 0) and its hopper, a union of boxes inside
+void write_insert(YAML::Node& root, const Spec& x) {
+  const double W = x.d.chamber_width, L = x.d.total_length, t = x.d.thickness, w = x.d.throat_width;
+  const double hh = geometry::hourglass_hopper_height(x.d);
+  const double zc = 0.5 * x.d.throat_length + hh;  // chamber / hopper junction at z = -zc
+  const double tan_a = std::tan(x.d.hopper_half_angle_deg * kPi / 180.0);
   YAML::Node ins;
-  ins["material"] = bead_material;
+  ins["material"] = x.bead_material;
   YAML::Node regions(YAML::NodeType::Sequence);
   regions.push_back(box_node({-W / 2, -t / 2, -L / 2}, {W / 2, t / 2, -zc}));
   constexpr int kSteps = 6;  // hopper staircase, each box as wide as the hopper at its top
   for (int j = 0; j < kSteps; ++j) {
     const double z_lo = -zc + hh * j / kSteps, z_hi = -zc + hh * (j + 1) / kSteps;
-    const double half = 0.5 * w + (-0.5 * d.throat_length - z_hi) * tan_a;
+    const double half = 0.5 * w + (-0.5 * x.d.throat_length - z_hi) * tan_a;
     regions.push_back(box_node({-half, -t / 2, z_lo}, {half, t / 2, z_hi}));
   }
   ins["regions"] = regions;
-  ins["diameters"] = list_node(diam);
-  ins["mass_fractions"] = list_node(frac);
-  ins["mass"] = number_node(mass);
-  ins["coarse_grain"] = number_node(k);
-  ins["seed"] = seed;
+  ins["diameters"] = list_node(x.sizes.diameters);
+  ins["mass_fractions"] = list_node(x.sizes.mass_fractions);
+  ins["mass"] = number_node(x.mass);
+  ins["coarse_grain"] = number_node(x.k);
+  ins["seed"] = x.seed;
   // 5 batches over fill_time, the mass scheduled in the first 3: the last two take what found
   // no room before the earlier beads had fallen and packed (a short batch carries over)
   constexpr int kBatches = 5, kScheduled = 3;
-  ins["rate"] = number_node(mass / (kScheduled * fill_time / kBatches));
-  ins["interval"] = number_node(fill_time / kBatches);
+  ins["rate"] = number_node(x.mass / (kScheduled * x.fill_time / kBatches));
+  ins["interval"] = number_node(x.fill_time / kBatches);
   ins["start"] = number_node(0.0);
   YAML::Node inserts(YAML::NodeType::Sequence);
   inserts.push_back(ins);
   root["insert"] = inserts;
+}
 
-  // the adhesion blocks state the real bead's adhesion: they get the beads' coarse grain, and
-  // their coarse_grain_rule (default bond) scales it (model/model.hpp)
-  coarse_grain_adhesion(rd, root, k);
-
-  // ---- probes: the mass in each half, in the wall's t = 0 coordinates, moving with it
-  const double m = std::max(2.0 * d_max, 1e-3);
+// probes: the mass in each half, in the wall's t = 0 coordinates, moving with it
+void write_probes(YAML::Node& root, const Spec& x) {
+  const double W = x.d.chamber_width, L = x.d.total_length, t = x.d.thickness;
+  const double m = std::max(2.0 * x.d_max, 1e-3);
   auto probe = [&](const char* name, double z_lo, double z_hi) {
     YAML::Node p = flow_map();
     p["name"] = name;
     p["type"] = "mass";
     p["region"] = box_node({-W / 2 - m, -t / 2 - m, z_lo}, {W / 2 + m, t / 2 + m, z_hi});
     p["attached_to"] = 0;
-    p["interval"] = number_node(probe_interval);
+    p["interval"] = number_node(x.probe_interval);
     return p;
   };
   YAML::Node probes(YAML::NodeType::Sequence);
@@ -255,14 +287,16 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
       probe(kUpper, -L / 2 - m, 0.0));  // the chamber filled first: upper after the flip
   probes.push_back(probe(kLower, 0.0, L / 2 + m));
   root["probes"] = probes;
+}
 
-  // ---- phases
-  const double settle_ke = 0.5 * m_mean * settle_speed * settle_speed;
+// phases: fill, settle, flip, discharge (until the upper half's mass is steady)
+void write_phases(YAML::Node& root, const Spec& x) {
+  const double settle_ke = 0.5 * x.m_mean * x.settle_speed * x.settle_speed;
   YAML::Node phases(YAML::NodeType::Sequence);
   {
     YAML::Node p = flow_map();
     p["name"] = "fill";
-    p["duration"] = number_node(fill_time);
+    p["duration"] = number_node(x.fill_time);
     phases.push_back(p);
   }
   {
@@ -270,16 +304,16 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
     p["name"] = "settle";
     YAML::Node crit = flow_map();
     crit["kinetic_energy_per_particle"] = number_node(settle_ke);
-    crit["for"] = number_node(settle_for);
+    crit["for"] = number_node(x.settle_for);
     p["until"]["settled"] = crit;
     p["until"].SetStyle(YAML::EmitterStyle::Flow);
-    p["max_duration"] = number_node(settle_max);
+    p["max_duration"] = number_node(x.settle_max);
     phases.push_back(p);
   }
   {
     YAML::Node p = flow_map();
     p["name"] = "flip";
-    p["duration"] = number_node(flip);
+    p["duration"] = number_node(x.flip);
     phases.push_back(p);
   }
   {
@@ -288,17 +322,19 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
     YAML::Node until = flow_map();
     until["probe"] = kUpper;
     YAML::Node steady = flow_map();
-    steady["tolerance"] = number_node(0.5 * m_min);
-    steady["for"] = number_node(stop_window);
+    steady["tolerance"] = number_node(0.5 * x.m_min);
+    steady["for"] = number_node(x.stop_window);
     until["steady"] = steady;
     p["until"] = until;
-    p["max_duration"] = number_node(discharge_max);
+    p["max_duration"] = number_node(x.discharge_max);
     phases.push_back(p);
   }
   root["phases"] = phases;
+}
 
-  // ---- time (the user's step settings kept; the end is an overall cap) and output defaults
-  const double cap = fill_time + settle_max + flip + discharge_max;
+// time (the user's step settings kept; the end is an overall cap) and output defaults
+void write_time_output(YAML::Node& root, const Spec& x) {
+  const double cap = x.fill_time + x.settle_max + x.flip + x.discharge_max;
   if (!root["time"].IsDefined()) {
     YAML::Node tm = flow_map();
     tm["end"] = number_node(cap);
@@ -310,12 +346,14 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
   if (!root["output"].IsDefined()) root["output"] = flow_map();
   if (is_map(root["output"])) {
     YAML::Node o = root["output"];
-    if (!o["interval"].IsDefined()) o["interval"] = number_node(0.01 / sg);
+    if (!o["interval"].IsDefined()) o["interval"] = number_node(0.01 / x.sg);
     if (!o["particles_csv"].IsDefined()) o["particles_csv"] = false;
     if (!o["contacts_csv"].IsDefined()) o["contacts_csv"] = false;
   }
+}
 
-  // ---- the analysis after the run
+// the analysis after the run
+void write_analysis(YAML::Node& root, const Spec& x) {
   YAML::Node a;
   a["type"] = "hourglass";
   a["upper_probe"] = kUpper;
@@ -323,13 +361,30 @@ void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
   a["flip_phase"] = "flip";
   a["flip_angle"] = "180 deg";
   a["flip_profile"] = "smootherstep";
-  write_geometry(a, d);
-  a["g_level"] = number_node(G);
-  a["coarse_grain"] = number_node(k);
-  a["seed"] = seed;
-  a["stop_window"] = number_node(stop_window);
-  a["plot"] = rd.flag_or(s, P, "plot", true);
+  write_geometry(a, x.d);
+  a["g_level"] = number_node(x.G);
+  a["coarse_grain"] = number_node(x.k);
+  a["seed"] = x.seed;
+  a["stop_window"] = number_node(x.stop_window);
+  a["plot"] = x.plot;
   root["analysis"] = a;
+}
+
+}  // namespace
+
+void expand(const Reader& rd, YAML::Node& root, const YAML::Node& s) {
+  const Spec x = read_spec(rd, root, s);
+  write_gravity(root, x);
+  write_wall(root, x);
+  write_insert(root, x);
+  // the adhesion blocks state the real bead's adhesion: they get the beads' coarse grain, and
+  // their coarse_grain_rule (default bond) scales it (model/model.hpp)
+  coarse_grain_adhesion(rd, root, x.k);
+
+  write_probes(root, x);
+  write_phases(root, x);
+  write_time_output(root, x);
+  write_analysis(root, x);
 }
 
 // ------------------------------------------------------------------------------ analysis
