@@ -76,6 +76,7 @@ add_library(sandglass
   geometry/hourglass.cpp
   insert/insert.cpp
   insert/pour.cpp
+  insert/lattice.cpp
   scenario/scenario.cpp
   scenario/inputs.cpp
   scenario/registry.cpp

@@ -42,11 +42,10 @@ CaseReading read_case_model(const Reader& rd, const YAML::Node& root, const std:
   c.base_dir = base_dir;
   Model& model = c.model;
   if (!is_map(root)) rd.fail(root, "(top level)", "a case file is a mapping of keys");
-  rd.check_keys(
-      root, "",
-      {"time", "gravity", "materials", "interactions", "particles", "fill", "walls", "output",
-       "domain", "neighbor", "guards", "checkpoint", "frame", "insert", "phases", "probes",
-       "analysis"});
+  rd.check_keys(root, "",
+                {"time", "gravity", "materials", "interactions", "particles", "fill", "walls",
+                 "output", "domain", "neighbor", "guards", "checkpoint", "frame", "insert",
+                 "phases", "probes", "analysis"});
 
   read_materials(rd, root, model);
   model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
@@ -54,12 +53,16 @@ CaseReading read_case_model(const Reader& rd, const YAML::Node& root, const std:
   std::vector<YAML::Node> inter_nodes;
   const std::vector<InteractionDef> inter = read_interactions(rd, root, model, inter_nodes);
   resolve_interactions(model, inter);
-  read_particles(rd, root, c, max_particles);
+  read_particles(rd, root, c, max_particles, r.fills);
   const Particles& p = c.state.particles;
-  r.inserts = read_inserts(rd, root, model, r.insert_nodes,
-                           max_particles - static_cast<int64_t>(p.size()));
+  int64_t planned = static_cast<int64_t>(p.size());
+  for (const insert::LatticeFill& f : r.fills)
+    planned += f.count >= 0 ? f.count : f.nx * f.ny * f.nz;
+  r.inserts = read_inserts(rd, root, model, r.insert_nodes, max_particles - planned);
   // the time step and the interactions see every size and material the run will hold
   r.sizes = p;
+  for (const insert::LatticeFill& f : r.fills)
+    for (double radius : f.radii) r.sizes.add(f.material, radius, f.density, {}, {}, {});
   for (const insert::InsertSpec& s : r.inserts)
     for (size_t k = 0; k < s.sizes.diameters.size(); ++k)
       r.sizes.add(s.material, 0.5 * s.diameter(k), s.density, {}, {}, {});

@@ -9,9 +9,11 @@
 #include <vector>
 
 #include "sandglass/insert/insert.hpp"
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/io/overrides.hpp"
 #include "sandglass/io/yaml_reader.hpp"
 #include "sandglass/model/model.hpp"
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/phase/phase.hpp"
 #include "sandglass/probe/probe.hpp"
 #include "sandglass/state/state.hpp"
@@ -86,9 +88,10 @@ namespace caseio {
 // particles). root must be a plain case (no `scenario:` block).
 struct CaseReading {
   Case c;
+  std::vector<insert::LatticeFill> fills;  // the fill blocks, placed before the inserts
   std::vector<insert::InsertSpec> inserts;
   std::vector<YAML::Node> insert_nodes, wall_nodes;  // where each block and wall was read
-  Particles sizes;  // every size and material the run will hold (the inserts' too, unplaced)
+  Particles sizes;  // every size and material the run will hold (fills' and inserts', unplaced)
 };
 CaseReading read_case_model(const Reader& rd, const YAML::Node& root, const std::string& file,
                             const std::string& base_dir, int64_t max_particles);

@@ -1,15 +1,17 @@
-// Case file sections: particles listed one by one and lattice fill blocks.
+// Case file sections: particles listed one by one (or from a data file) and lattice fill blocks
+// (read and sized here; insert::place_lattice places them).
 #include <cmath>
 #include <filesystem>
 
-#include "sandglass/core/rng.hpp"
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/io/case_sections.hpp"
 #include "sandglass/io/lammps_data.hpp"
 
 namespace sg::caseio {
 
 // Particle list entries and fill blocks.
-void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles) {
+void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles,
+                    std::vector<insert::LatticeFill>& fills) {
   Model& model = c.model;
   Particles& p = c.state.particles;
   if (const YAML::Node pf = root["particles"]; is_map(pf)) {
@@ -53,6 +55,8 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
       p.add(mat, r, model.materials[mat].density, x, v, w);
     }
   }
+  // fill blocks: read and sized here, placed by insert::place_lattice (run/load_case.cpp)
+  int64_t planned = static_cast<int64_t>(p.size());
   if (const YAML::Node list = root["fill"]; list.IsDefined()) {
     rd.expect_seq(list, "fill");
     for (size_t k = 0; k < list.size(); ++k) {
@@ -110,18 +114,19 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
       const int64_t count = rd.integer_or(e, path, "count", -1);
       if (e["count"].IsDefined())
         require(rd, count >= 1, e["count"], path + ".count", "must be >= 1");
-      Rng rng{static_cast<uint64_t>(rd.integer_or(e, path, "seed", 1))};
-      const Vec3 v = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
-      // number fractions from mass fractions: n_k ~ w_k / r_k^3
-      std::vector<double> cdf;
-      double total = 0.0;
-      for (size_t q = 0; q < radii.size(); ++q) {
-        total += weights[q] / (radii[q] * radii[q] * radii[q]);
-        cdf.push_back(total);
-      }
-      // lattice sites along one axis, as a double so a huge box cannot overflow
+      insert::LatticeFill f;
+      f.material = mat;
+      f.density = model.materials[mat].density;
+      f.radii = radii;
+      f.weights = weights;
+      f.lo = lo;
+      f.spacing = spacing;
+      f.jitter = jitter;
+      f.count = count;
+      f.seed = static_cast<uint64_t>(rd.integer_or(e, path, "seed", 1));
+      f.velocity = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
       const auto n_along = [&](double a, double b) {
-        return std::floor((b - a - 2.0 * r_max - 2.0 * jitter) / spacing) + 1.0;
+        return insert::lattice_sites(b - a, r_max, jitter, spacing);
       };
       const double fx = n_along(lo.x, hi.x), fy = n_along(lo.y, hi.y), fz = n_along(lo.z, hi.z);
       require(rd, fx > 0.0 && fy > 0.0 && fz > 0.0, e["max"], path + ".max",
@@ -130,30 +135,17 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
         require(rd, static_cast<double>(count) <= fx * fy * fz, e["count"], path + ".count",
                 "the box holds only " + fmt_num(fx * fy * fz) + " lattice sites at this spacing");
       const double sites = count >= 0 ? static_cast<double>(count) : fx * fy * fz;
-      require(rd, sites + static_cast<double>(p.size()) <= static_cast<double>(max_particles),
+      require(rd, sites + static_cast<double>(planned) <= static_cast<double>(max_particles),
               e["max"], path + ".max",
               "the case would hold more than " + std::to_string(max_particles) + " particles");
       require(rd, fx * fy <= static_cast<double>(max_particles), e["max"], path + ".max",
               "a layer of the box would hold more than " + std::to_string(max_particles) +
                   " particles");
-      const int64_t nx = static_cast<int64_t>(fx), ny = static_cast<int64_t>(fy);
-      const int64_t nz = static_cast<int64_t>(std::min(fz, static_cast<double>(max_particles)));
-      int64_t made = 0;
-      const Vec3 start = lo + Vec3{r_max + jitter, r_max + jitter, r_max + jitter};
-      for (int64_t iz = 0; iz < nz && made != count; ++iz)
-        for (int64_t iy = 0; iy < ny && made != count; ++iy)
-          for (int64_t ix = 0; ix < nx && made != count; ++ix) {
-            Vec3 x =
-                start + Vec3{spacing * static_cast<double>(ix), spacing * static_cast<double>(iy),
-                             spacing * static_cast<double>(iz)};
-            x += Vec3{jitter * (2.0 * rng.uniform() - 1.0), jitter * (2.0 * rng.uniform() - 1.0),
-                      jitter * (2.0 * rng.uniform() - 1.0)};
-            const double u = rng.uniform() * total;
-            size_t q = 0;
-            while (q + 1 < cdf.size() && u >= cdf[q]) ++q;
-            p.add(mat, radii[q], model.materials[mat].density, x, v, {});
-            ++made;
-          }
+      f.nx = static_cast<int64_t>(fx);
+      f.ny = static_cast<int64_t>(fy);
+      f.nz = static_cast<int64_t>(std::min(fz, static_cast<double>(max_particles)));
+      planned += static_cast<int64_t>(sites);
+      fills.push_back(std::move(f));
     }
   }
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/yaml_reader.hpp"
 
@@ -17,7 +18,9 @@ void read_materials(const Reader& rd, const YAML::Node& root, Model& model);  //
 std::vector<InteractionDef> read_interactions(const Reader& rd,
                                               const YAML::Node& root,  // interactions
                                               const Model& model, std::vector<YAML::Node>& nodes);
-void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles);
+// particles (placed) and fill blocks (read into fills, placed by the caller)
+void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t max_particles,
+                    std::vector<insert::LatticeFill>& fills);
 void read_time(const Reader& rd, const YAML::Node& root, Model& model, const Particles& p);
 void read_walls(const Reader& rd, const YAML::Node& root, Model& model,
                 std::vector<YAML::Node>& wall_nodes, const std::string& base_dir,

@@ -1,6 +1,7 @@
 #include "sandglass/run/load_case.hpp"
 
 #include "sandglass/insert/insert.hpp"
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/scenario/scenario.hpp"
 
 namespace sg {
@@ -21,8 +22,7 @@ void place_inserts(const Reader& rd, caseio::CaseReading& r) {
     rd.fail(by_mass ? e["mass"] : e["count"], spec.key + (by_mass ? ".mass" : ".count"),
             "the regions took only " + std::to_string(got.count) + " of " +
                 std::to_string(s.wanted) + " particles (" + caseio::fmt_num(1e3 * got.mass) +
-                " g, solid fraction " +
-                caseio::fmt_num(got.mass / spec.density / s.region_volume) +
+                " g, solid fraction " + caseio::fmt_num(got.mass / spec.density / s.region_volume) +
                 " of the regions' volume) before a particle found no room in " +
                 std::to_string(insert::kMaxAttempts) +
                 " random tries; enlarge the regions or insert less");
@@ -35,6 +35,7 @@ void place_inserts(const Reader& rd, caseio::CaseReading& r) {
 Case read_plain(const Reader& rd, const YAML::Node& root, const std::string& name,
                 const std::string& base_dir, int64_t max_particles) {
   caseio::CaseReading r = caseio::read_case_model(rd, root, name, base_dir, max_particles);
+  for (const insert::LatticeFill& f : r.fills) insert::place_lattice(f, r.c.state.particles);
   place_inserts(rd, r);
   Case c = caseio::read_case_settings(rd, root, std::move(r));
   scenario::check_analysis(rd, root);

@@ -13,6 +13,7 @@
 #include "sandglass/core/constants.hpp"
 #include "sandglass/core/error.hpp"
 #include "sandglass/core/sphere.hpp"
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/io/json.hpp"
 #include "sandglass/io/output.hpp"
 #include "sandglass/io/yaml_reader.hpp"
@@ -351,11 +352,9 @@ Lattice lattice(const DirectShearSpec& s) {
   const double jitter = 0.05 * r_max;
   l.count = static_cast<int64_t>(
       std::llround(s.packing_estimate * s.length * s.width * s.height / mean_volume(s)));
-  const double e = 0.02 * r_max;  // clearance from the walls
-  const auto per_axis = [&](double span) {
-    return static_cast<int64_t>(
-               std::floor((span - 2.0 * e - 2.0 * r_max - 2.0 * jitter) / l.spacing)) +
-           1;
+  const double e = 0.02 * r_max;            // clearance from the walls
+  const auto per_axis = [&](double span) {  // the fill block's rule, clear of the walls by e
+    return static_cast<int64_t>(insert::lattice_sites(span - 2.0 * e, r_max, jitter, l.spacing));
   };
   const int64_t per_layer = per_axis(s.length) * per_axis(s.width);
   const int64_t layers = (l.count + per_layer - 1) / per_layer;

@@ -4,6 +4,7 @@
 
 #include "sandglass/core/constants.hpp"
 #include "sandglass/core/sphere.hpp"
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/scenario/inputs.hpp"
 #include "sandglass/scenario/scenario.hpp"
 
@@ -59,8 +60,8 @@ double fill_spacing(const HeapInputs& in) {
 int64_t fill_capacity(const HeapInputs& in, Vec3 lo, Vec3 hi) {
   const double s = fill_spacing(in), jit = 0.02 * in.max_radius;
   auto sites = [&](double a, double b) {
-    const double span = b - a - 2.0 * in.max_radius - 2.0 * jit;
-    return span < 0.0 ? int64_t{0} : static_cast<int64_t>(std::floor(span / s)) + 1;
+    const double n = insert::lattice_sites(b - a, in.max_radius, jit, s);
+    return n > 0.0 ? static_cast<int64_t>(n) : int64_t{0};
   };
   return sites(lo.x, hi.x) * sites(lo.y, hi.y) * sites(lo.z, hi.z);
 }

@@ -16,6 +16,7 @@
 #include "sandglass/core/error.hpp"
 #include "sandglass/geometry/frustum.hpp"
 #include "sandglass/geometry/mesh_query.hpp"
+#include "sandglass/insert/lattice.hpp"
 #include "sandglass/integrate/step.hpp"
 #include "sandglass/neighbor/neighbor_list.hpp"
 #include "sandglass/run/load_case.hpp"
@@ -380,6 +381,46 @@ TEST(InsertPour, FullRegionEndsShortWithAWarning) {
   const std::vector<std::string> w = insert::pour_warnings(p.pours, p.state);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("ends short"), std::string::npos) << w[0];
+}
+
+// The lattice capacity rule: the first and last sites r + jitter inside the faces.
+TEST(Lattice, SitesAlongAnAxisAndTheFillStopsAtItsCount) {
+  EXPECT_EQ(insert::lattice_sites(10.0, 1.0, 0.0, 2.0), 5.0);  // centres 1, 3, 5, 7, 9
+  EXPECT_EQ(insert::lattice_sites(9.99, 1.0, 0.0, 2.0), 4.0);  // the fifth would poke out
+  EXPECT_EQ(insert::lattice_sites(10.0, 1.0, 0.5, 2.0), 4.0);  // jitter takes room at both ends
+  EXPECT_LE(insert::lattice_sites(1.5, 1.0, 0.0, 2.0), 0.0);   // not one particle
+  insert::LatticeFill f;
+  f.density = 1000.0;
+  f.radii = {1.0};
+  f.weights = {1.0};
+  f.lo = {0, 0, 0};
+  f.spacing = 2.0;
+  f.nx = f.ny = f.nz = 5;
+  f.count = 7;
+  Particles p;
+  insert::place_lattice(f, p);
+  ASSERT_EQ(p.size(), 7u);  // the first row of 5, then 2 of the next, x fastest
+  EXPECT_EQ(p.x[0].x, 1.0);
+  EXPECT_EQ(p.x[4].x, 9.0);
+  EXPECT_EQ(p.x[5].y, 3.0);
+  for (size_t q = 0; q < p.size(); ++q) {
+    EXPECT_EQ(p.x[q].z, 1.0);
+    EXPECT_NEAR(p.mass[q], 1000.0 * 4.0 / 3.0 * std::numbers::pi, 1e-9);
+  }
+  // two sizes by mass 1 : 1 and radii 1 : 2 are 8 : 1 by number
+  f.radii = {1.0, 2.0};
+  f.weights = {0.5, 0.5};
+  f.spacing = 4.0;
+  f.nx = f.ny = f.nz = 30;
+  f.count = -1;
+  f.jitter = 0.0;
+  Particles q2;
+  insert::place_lattice(f, q2);
+  ASSERT_EQ(q2.size(), 27000u);
+  size_t small = 0;
+  for (double r : q2.radius) small += r == 1.0;
+  EXPECT_NEAR(static_cast<double>(small) / 27000.0, 8.0 / 9.0,
+              0.01);  // about 5 sd of 27000 draws (sd 0.0019)
 }
 
 }  // namespace
