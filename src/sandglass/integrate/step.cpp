@@ -392,13 +392,211 @@ std::pair<int, int> share_of_blocks(const std::vector<double>& cost) {
   return {begin, std::max(begin, end)};
 }
 
+// ---- the force pass in stages: per block of particles, body forces, then the candidates sorted
+// into batches and single visits, then those run; then, per particle, the partners' shares
+
+// A block's particles: gravity and, in a moving frame, the frame's inertial force (its power
+// booked for the energy balance).
+void block_body_forces(const Model& model, const State& state, Workspace& ws, Vec3 g_lab,
+                       BlockSums& sums) {
+  const Particles& p = state.particles;
+  for (int i = sums.i0; i < sums.i1; ++i) {
+    Vec3 f = p.mass[i] * g_lab;
+    if (model.has_frame) {
+      // the frame's work: everything beyond the constant model.gravity of the potential energy
+      const Vec3 a = frame_acceleration(model, state.time, p.x[i], ws.v_eval[i]);
+      ws.power_body[i] = p.mass[i] * dot(g_lab - model.gravity + a, ws.v_eval[i]);
+      f += p.mass[i] * a;
+    }
+    sums.f[i - sums.i0] = f;
+    sums.t[i - sums.i0] = Vec3{};
+  }
+}
+
+// The lists of a block's contacts: the pairs in reach (for the batches), the planar walls (their
+// own batches), the others that need work (walls of other kinds, pairs that just went out of
+// reach, pairs under a local g); the pairs out of reach that were already inactive (most
+// candidates) are in none.
+struct BlockLists {
+  std::vector<int> to_batch, to_visit, to_plane;
+  int n_batch = 0, n_visit = 0, n_plane = 0;
+};
+
+template <bool kPeriodic>
+void sort_candidates(const Model& model, State& state, const Workspace& ws, bool one_material,
+                     int i0, int i1, BlockLists& l) {
+  const Particles& p = state.particles;
+  Contacts& cs = state.contacts;
+  const int k0 = ws.i_start[i0], k1 = ws.i_start[i1];
+  if (l.to_batch.size() < static_cast<size_t>(k1 - k0)) {
+    l.to_batch.resize(k1 - k0);
+    l.to_visit.resize(k1 - k0);
+    l.to_plane.resize(k1 - k0);
+  }
+  int* const batch_out = l.to_batch.data();
+  int* const visit_out = l.to_visit.data();
+  int* const plane_out = l.to_plane.data();
+  int n_batch = 0, n_visit = 0, n_plane = 0;
+  for (int i = i0; i < i1; ++i) {
+    int k = ws.i_start[i];
+    const int k_end = ws.i_start[i + 1];
+    // its walls first (j < 0), then its partners j > i (neighbor_list.cpp)
+    for (; k < k_end && cs.j[k] < 0; ++k) {
+      const Wall& wall = model.walls[-(cs.j[k] + 1)];
+      const contact::PairParams& pp =
+          one_material ? model.pairs[0] : model.pair(p.material[i], wall.material);
+      const bool planar = wall.mesh < 0 && !wall.is_frustum && !pp.g_adh_local;
+      plane_out[n_plane] = k;
+      n_plane += planar;
+      visit_out[n_visit] = k;
+      n_visit += !planar;
+    }
+    const Vec3 x_i = p.x[i];
+    const double R_i = p.radius[i];
+    const int m_i = p.material[i];
+    // (bitwise, not branches: whether a candidate is in reach is a coin toss the branch
+    // predictor loses)
+    for (; k < k_end; ++k) {
+      const int j = cs.j[k];
+      const contact::PairParams& pp =
+          one_material ? model.pairs[0] : model.pair(m_i, p.material[j]);
+      const double reach = R_i + p.radius[j] + pp.delta_adh;
+      Vec3 d = x_i - p.x[j];
+      if constexpr (kPeriodic) d = min_image(model.periodic, d);
+      const int in_reach = !(norm2(d) > reach * reach);
+      const int local = pp.g_adh_local != 0, active = cs.is_active[k] != 0;
+      // the history of a pair in reach is read and written below: ask for its line now, so
+      // that the loads of the batches find it (one in three candidates is in reach, too
+      // sparse for the hardware's stream prefetch)
+      SG_PREFETCH_W(&cs.history[in_reach ? k : k_end - 1]);
+      batch_out[n_batch] = k;
+      n_batch += in_reach & (1 - local);
+      visit_out[n_visit] = k;
+      n_visit += (in_reach & local) | ((1 - in_reach) & active);
+    }
+  }
+  l.n_batch = n_batch;
+  l.n_visit = n_visit;
+  l.n_plane = n_plane;
+}
+
+// The contacts that need work one at a time: a pair that went out of reach (no force, its
+// history reset), a pair under a local g, a mesh or frustum wall, a planar wall under a local g.
+template <bool kPeriodic>
+void visit_contacts(const Model& model, State& state, Workspace& ws, bool one_material,
+                    bool springs_move, const BlockLists& l, int& n_truncated, EnergyTerms& e,
+                    WorstOverlap& t_worst, BlockSums& sums) {
+  Particles& p = state.particles;
+  Contacts& cs = state.contacts;
+  for (int q = 0; q < l.n_visit; ++q) {
+    const int k = l.to_visit[q];
+    const int i = cs.i[k], j = cs.j[k];
+    // (one material: one parameter set, no lookup)
+    const contact::PairParams& pp =
+        one_material
+            ? model.pairs[0]
+            : model.pair(p.material[i], j >= 0 ? p.material[j] : model.walls[-(j + 1)].material);
+    if (j >= 0) {
+      // a pair out of reach (that was active, or it would not be here): no force, history reset
+      const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
+      Vec3 d = p.x[i] - p.x[j];
+      if constexpr (kPeriodic) d = min_image(model.periodic, d);
+      const double d2 = norm2(d);
+      if (d2 > reach * reach) {
+        e.released += cs.history[k].e_spring;
+        cs.history[k] = contact::ContactHistory{};
+        cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
+        cs.F_normal[k] = cs.F_t[k] = 0.0;
+        cs.is_active[k] = 0;
+        sums.put(ws, k, i, j, false, {}, {}, {});
+        continue;
+      }
+    }
+    double delta;
+    Shares out;
+    if (j >= 0) {
+      delta = pair_entry<kPeriodic>(model, state, ws, k, i, j, springs_move, pp, e, out);
+    } else if (cs.mesh_set[k] >= 0) {
+      delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated, e, out);
+    } else {
+      Geometry g = contact_geometry(model, state, ws, k, springs_move, pp);
+      g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
+      const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
+      out = {r.force, cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll, {}};
+      e.power += r.power;
+      e.power_ext += wall_power(g, r);
+      e.released += r.released;
+      cs.delta[k] = g.in.delta;
+      cs.F_normal[k] = r.F_normal;
+      cs.F_t[k] = norm(r.F_t);
+      cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
+      delta = g.in.delta;
+    }
+    sums.put(ws, k, i, j, cs.is_active[k] != 0, out.force, out.torque_i, out.torque_j);
+    const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
+    t_worst.see(delta / r_min, k);
+  }
+}
+
+// The listed contacts in batches of one parameter set each (pairs, or planar walls: kPlane).
+template <bool kPeriodic, bool kPlane>
+void run_batches(const Model& model, State& state, Workspace& ws, bool one_material,
+                 bool springs_move, const std::vector<int>& list, int n_list, Batch& batch,
+                 EnergyTerms& e, WorstOverlap& t_worst, BlockSums& sums) {
+  const Particles& p = state.particles;
+  const Contacts& cs = state.contacts;
+  for (int q = 0; q < n_list; ++q) {
+    const int k = list[q], j = cs.j[k];
+    const contact::PairParams& pp =
+        one_material ? model.pairs[0]
+                     : model.pair(p.material[cs.i[k]],
+                                  j >= 0 ? p.material[j] : model.walls[-(j + 1)].material);
+    if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
+      run_batch<kPeriodic, kPlane>(model, state, ws, batch, springs_move, e, t_worst, sums);
+    batch.pp = &pp;
+    batch.k[batch.n++] = k;
+  }
+  run_batch<kPeriodic, kPlane>(model, state, ws, batch, springs_move, e, t_worst, sums);
+}
+
+// Pass 2, per particle: the contacts from earlier blocks where it is the partner, in list order
+// (their kept slots; an inactive one holds zeros); then, with a kick, the step's closing
+// half-kick of the velocities (one pass over the particles instead of two).
+void partner_sums_and_kick(State& state, const Workspace& ws, double kick, Worst& worst) {
+  Particles& p = state.particles;
+  const int n = static_cast<int>(p.size());
+  int n_nan = 0;
+  double v2_max = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : n_nan) reduction(max : v2_max) \
+    if (n > kMinParallel)
+  for (int q = 0; q < n; ++q) {
+    Vec3 f = p.f[q], t = p.torque[q];
+    if (ws.j_start[q] != ws.j_start[q + 1]) {
+      for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
+        f -= ws.kept_force[s];
+        t += ws.kept_torque[s];
+      }
+      p.f[q] = f;
+      p.torque[q] = t;
+    }
+    if (kick > 0.0) {
+      p.v[q] += (kick / p.mass[q]) * f;
+      p.w[q] += (kick / p.inertia[q]) * t;
+      const Vec3 v = p.v[q];
+      if (!std::isfinite(v.x + v.y + v.z)) ++n_nan;
+      v2_max = std::max(v2_max, norm2(v));
+    }
+  }
+  worst.n_nan = n_nan;
+  worst.v2_max = v2_max;
+}
+
 template <bool kPeriodic>
 Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool springs_move,
                        double kick) {
   Particles& p = state.particles;
-  Contacts& cs = state.contacts;
   const int n = static_cast<int>(p.size());
-  const int n_c = static_cast<int>(cs.size());
+  const int n_c = static_cast<int>(state.contacts.size());
   const int B = ws.block;  // as the gather index was built for these n particles
   const int n_blocks = (n + B - 1) / B;
   ws.energy_blocks.resize(n_blocks);
@@ -426,7 +624,7 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
     WorstOverlap t_worst;
     Batch batch;
     BlockSums sums;
-    std::vector<int> to_batch, to_visit, to_plane;
+    BlockLists lists;
     const auto [b_begin, b_end] = share_of_blocks(ws.block_cost);
     for (int b = b_begin; b < b_end; ++b) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -434,133 +632,14 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
       const int i0 = b * B, i1 = std::min(n, (b + 1) * B);
       sums.i0 = i0;
       sums.i1 = i1;
-      for (int i = i0; i < i1; ++i) {
-        Vec3 f = p.mass[i] * g_lab;
-        if (model.has_frame) {
-          // the frame's work: everything beyond the constant model.gravity of the potential energy
-          const Vec3 a = frame_acceleration(model, state.time, p.x[i], ws.v_eval[i]);
-          ws.power_body[i] = p.mass[i] * dot(g_lab - model.gravity + a, ws.v_eval[i]);
-          f += p.mass[i] * a;
-        }
-        sums.f[i - i0] = f;
-        sums.t[i - i0] = Vec3{};
-      }
-      // the contacts, sorted without branches into the pairs in reach (to the batches), the others
-      // that need work (walls, pairs that just went out of reach, pairs under a local g), and the
-      // pairs out of reach that were already inactive (nothing to do: most candidates)
-      const int k0 = ws.i_start[i0], k1 = ws.i_start[i1];
-      if (to_batch.size() < static_cast<size_t>(k1 - k0)) {
-        to_batch.resize(k1 - k0);
-        to_visit.resize(k1 - k0);
-        to_plane.resize(k1 - k0);
-      }
-      int* const batch_out = to_batch.data();
-      int* const visit_out = to_visit.data();
-      int* const plane_out = to_plane.data();
-      int n_batch = 0, n_visit = 0, n_plane = 0;
-      for (int i = i0; i < i1; ++i) {
-        int k = ws.i_start[i];
-        const int k_end = ws.i_start[i + 1];
-        // its walls first (j < 0), then its partners j > i (neighbor_list.cpp)
-        for (; k < k_end && cs.j[k] < 0; ++k) {
-          const Wall& wall = model.walls[-(cs.j[k] + 1)];
-          const contact::PairParams& pp =
-              one_material ? model.pairs[0] : model.pair(p.material[i], wall.material);
-          const bool planar = wall.mesh < 0 && !wall.is_frustum && !pp.g_adh_local;
-          plane_out[n_plane] = k;
-          n_plane += planar;
-          visit_out[n_visit] = k;
-          n_visit += !planar;
-        }
-        const Vec3 x_i = p.x[i];
-        const double R_i = p.radius[i];
-        const int m_i = p.material[i];
-        // (bitwise, not branches: whether a candidate is in reach is a coin toss the branch
-        // predictor loses)
-        for (; k < k_end; ++k) {
-          const int j = cs.j[k];
-          const contact::PairParams& pp =
-              one_material ? model.pairs[0] : model.pair(m_i, p.material[j]);
-          const double reach = R_i + p.radius[j] + pp.delta_adh;
-          Vec3 d = x_i - p.x[j];
-          if constexpr (kPeriodic) d = min_image(model.periodic, d);
-          const int in_reach = !(norm2(d) > reach * reach);
-          const int local = pp.g_adh_local != 0, active = cs.is_active[k] != 0;
-          // the history of a pair in reach is read and written below: ask for its line now, so
-          // that the loads of the batches find it (one in three candidates is in reach, too
-          // sparse for the hardware's stream prefetch)
-          SG_PREFETCH_W(&cs.history[in_reach ? k : k_end - 1]);
-          batch_out[n_batch] = k;
-          n_batch += in_reach & (1 - local);
-          visit_out[n_visit] = k;
-          n_visit += (in_reach & local) | ((1 - in_reach) & active);
-        }
-      }
-      for (int q = 0; q < n_visit; ++q) {
-        const int k = to_visit[q];
-        const int i = cs.i[k], j = cs.j[k];
-        // (one material: one parameter set, no lookup)
-        const contact::PairParams& pp =
-            one_material ? model.pairs[0]
-                         : model.pair(p.material[i],
-                                      j >= 0 ? p.material[j] : model.walls[-(j + 1)].material);
-        if (j >= 0) {
-          // a pair out of reach (that was active, or it would not be here): no force, history reset
-          const double reach = p.radius[i] + p.radius[j] + pp.delta_adh;
-          Vec3 d = p.x[i] - p.x[j];
-          if constexpr (kPeriodic) d = min_image(model.periodic, d);
-          const double d2 = norm2(d);
-          if (d2 > reach * reach) {
-            e.released += cs.history[k].e_spring;
-            cs.history[k] = contact::ContactHistory{};
-            cs.delta[k] = p.radius[i] + p.radius[j] - std::sqrt(d2);
-            cs.F_normal[k] = cs.F_t[k] = 0.0;
-            cs.is_active[k] = 0;
-            sums.put(ws, k, i, j, false, {}, {}, {});
-            continue;
-          }
-        }
-        double delta;
-        Shares out;
-        if (j >= 0) {
-          delta = pair_entry<kPeriodic>(model, state, ws, k, i, j, springs_move, pp, e, out);
-        } else if (cs.mesh_set[k] >= 0) {
-          delta = mesh_entry(model, state, ws, k, springs_move, pp, n_truncated, e, out);
-        } else {
-          Geometry g = contact_geometry(model, state, ws, k, springs_move, pp);
-          g.in.g_adh = adhesion_g(model, state, pp, g, p.x[i]);
-          const contact::ContactResult r = contact::evaluate_contact(pp, g.in, cs.history[k]);
-          out = {r.force, cross(-g.r_i * g.in.n, r.F_t) + r.torque_roll, {}};
-          e.power += r.power;
-          e.power_ext += wall_power(g, r);
-          e.released += r.released;
-          cs.delta[k] = g.in.delta;
-          cs.F_normal[k] = r.F_normal;
-          cs.F_t[k] = norm(r.F_t);
-          cs.is_active[k] = g.in.delta > 0.0 || r.F_normal != 0.0;
-          delta = g.in.delta;
-        }
-        sums.put(ws, k, i, j, cs.is_active[k] != 0, out.force, out.torque_i, out.torque_j);
-        const double r_min = j >= 0 ? std::min(p.radius[i], p.radius[j]) : p.radius[i];
-        t_worst.see(delta / r_min, k);
-      }
-      // the listed contacts in batches of one parameter set each
-      const auto in_batches = [&]<bool kPlane>(const std::vector<int>& list, int n_list) {
-        for (int q = 0; q < n_list; ++q) {
-          const int k = list[q], j = cs.j[k];
-          const contact::PairParams& pp =
-              one_material ? model.pairs[0]
-                           : model.pair(p.material[cs.i[k]],
-                                        j >= 0 ? p.material[j] : model.walls[-(j + 1)].material);
-          if (batch.n == kLanes || (batch.n > 0 && batch.pp != &pp))
-            run_batch<kPeriodic, kPlane>(model, state, ws, batch, springs_move, e, t_worst, sums);
-          batch.pp = &pp;
-          batch.k[batch.n++] = k;
-        }
-        run_batch<kPeriodic, kPlane>(model, state, ws, batch, springs_move, e, t_worst, sums);
-      };
-      in_batches.template operator()<false>(to_batch, n_batch);
-      in_batches.template operator()<true>(to_plane, n_plane);
+      block_body_forces(model, state, ws, g_lab, sums);
+      sort_candidates<kPeriodic>(model, state, ws, one_material, i0, i1, lists);
+      visit_contacts<kPeriodic>(model, state, ws, one_material, springs_move, lists, n_truncated, e,
+                                t_worst, sums);
+      run_batches<kPeriodic, false>(model, state, ws, one_material, springs_move, lists.to_batch,
+                                    lists.n_batch, batch, e, t_worst, sums);
+      run_batches<kPeriodic, true>(model, state, ws, one_material, springs_move, lists.to_plane,
+                                   lists.n_plane, batch, e, t_worst, sums);
       ws.energy_blocks[b] = e;
       for (int i = i0; i < i1; ++i) {
         p.f[i] = sums.f[i - i0];
@@ -573,35 +652,9 @@ Worst compute_forces_t(const Model& model, State& state, Workspace& ws, bool spr
     worst.see(t_worst.ratio, t_worst.k);
   }
 
-  // pass 2: per particle, the contacts from earlier blocks where it is the partner, in list order
-  // (their kept slots; an inactive one holds zeros); then, with a kick, the step's closing
-  // half-kick of the velocities (one pass over the particles instead of two)
-  int n_nan = 0;
-  double v2_max = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : n_nan) reduction(max : v2_max) \
-    if (n > kMinParallel)
-  for (int q = 0; q < n; ++q) {
-    Vec3 f = p.f[q], t = p.torque[q];
-    if (ws.j_start[q] != ws.j_start[q + 1]) {
-      for (int s = ws.j_start[q]; s < ws.j_start[q + 1]; ++s) {
-        f -= ws.kept_force[s];
-        t += ws.kept_torque[s];
-      }
-      p.f[q] = f;
-      p.torque[q] = t;
-    }
-    if (kick > 0.0) {
-      p.v[q] += (kick / p.mass[q]) * f;
-      p.w[q] += (kick / p.inertia[q]) * t;
-      const Vec3 v = p.v[q];
-      if (!std::isfinite(v.x + v.y + v.z)) ++n_nan;
-      v2_max = std::max(v2_max, norm2(v));
-    }
-  }
+  partner_sums_and_kick(state, ws, kick, worst);
   ws.block_cost.swap(ws.block_time);
   worst.n_truncated = n_truncated;
-  worst.n_nan = n_nan;
-  worst.v2_max = v2_max;
   return worst;
 }
 
@@ -814,8 +867,7 @@ void step(const Model& model, State& state, Workspace& ws) {
   account_energy(model, state, ws, true);
   state.n_mesh_truncated += worst.n_truncated;
   update_servos(model, state, ws);
-  if (worst.n_nan > 0 || worst.v2_max > model.max_speed * model.max_speed)
-    fail_state(model, state);
+  if (worst.n_nan > 0 || worst.v2_max > model.max_speed * model.max_speed) fail_state(model, state);
 }
 
 std::vector<WallLoad> wall_loads(const Model& model, const State& state, const Workspace& ws) {
