@@ -17,7 +17,7 @@ namespace sg::test {
 namespace {
 
 constexpr double kR = 1.0e-3;       // sphere radius (m)
-constexpr double kG = 9.81;         // case gravity magnitude (m/s^2), != kEarthGravity on purpose
+constexpr double kG = 9.81;         // case gravity magnitude (m/s^2), != kG0 on purpose
 constexpr double kDeltaAdh = 1e-8;  // 10 nm, the value of the reference paper (m)
 // Restitution of every pair: strong damping (gamma_n = 1.335, damping ratio gamma_n / 2 = 0.67 of
 // the linearised contact, amplitude falling by e^-5.6 per period), so that a contact settles to
@@ -202,7 +202,7 @@ TEST(Adhesion, PairForceUsesSmallerMass) {
   const Particles& p = sim.state.particles;
   const double m1 = sc.m1(), m2 = sc.m2();
   ASSERT_NEAR(m2 / m1, 8.0, 1e-14);
-  const double F = f_adh * kEarthGravity * m1;  // Eq. (1) with min(m1, m2) = m1 (N)
+  const double F = f_adh * kG0 * m1;  // Eq. (1) with min(m1, m2) = m1 (N)
 
   // At the start: a candidate at a gap of 5 um although the skin is 10 nm, with the force of
   // Eq. (1) on both spheres, equal and opposite (exact up to one rounding: 1e-15 relative).
@@ -273,7 +273,7 @@ TEST(Adhesion, GravityOptionCaseVsEarth) {
   for (bool earth : {false, true}) {
     PlaneScene sc(false, f_adh, kDeltaAdh, {0, 0, -g_moon}, earth);
     Sim& sim = sc.sim;
-    const double g_adh = earth ? kEarthGravity : g_moon;
+    const double g_adh = earth ? kG0 : g_moon;
     EXPECT_EQ(sim.model.pair(sc.mat, sc.mat).g_adh, g_adh);  // exact: a copy (sqrt(g^2) = g)
     const double m = sc.mass();
     // contact force on the floor: weight plus adhesion, m (g_case + f g_adh)
@@ -294,14 +294,14 @@ TEST(Adhesion, GravityOptionCaseVsEarth) {
   for (bool earth : {false, true}) {
     PairScene sc(1.0, 1e-5, 0.5e-5, earth);
     Sim& sim = sc.sim;
-    EXPECT_EQ(sim.model.pair(sc.mat, sc.mat).g_adh, earth ? kEarthGravity : 0.0);
+    EXPECT_EQ(sim.model.pair(sc.mat, sc.mat).g_adh, earth ? kG0 : 0.0);
     sim.run(20);
     const double moved = PairScene::R1 + PairScene::R2 + 0.5e-5 - sim.state.particles.x[1].x +
                          sim.state.particles.x[0].x;
     if (earth) {
       // closing by a_rel t^2 / 2 (Verlet is exact for the constant force): 1e-9 relative
       const double m1 = sc.m1(), m2 = sc.m2();
-      const double a_rel = kEarthGravity * m1 * (1.0 / m1 + 1.0 / m2);
+      const double a_rel = kG0 * m1 * (1.0 / m1 + 1.0 / m2);
       const double t = sim.state.time;
       EXPECT_NEAR(moved / (0.5 * a_rel * t * t), 1.0, 1e-9);
     } else {

@@ -36,7 +36,6 @@ namespace {
 
 constexpr double kR = 1.0e-3;  // sphere radius (m)
 constexpr double kPi = std::numbers::pi;
-constexpr double kG0 = motion::kStandardGravity;
 
 void single_thread() {
 #ifdef _OPENMP

@@ -434,7 +434,7 @@ TEST(MovingWalls, GluedSphereRidesAFlip) {
   add_wall(sim, mat, {0, 0, 0}, {0, 0, 1}, flip);
   const double E_star = sim.model.pair(mat, mat).E_star;
   const double m = sphere_mass();
-  const double F_adh = f_adh * m * kEarthGravity;
+  const double F_adh = f_adh * m * kG0;
   const double delta_eq = hertz_overlap(E_star, kR, F_adh);
   const Vec3 x0{0.0, 0.0, kR - delta_eq};
   sim.add_particle(mat, kR, x0);

@@ -58,7 +58,7 @@ struct Pair {
     E_star = sim.model.pair(a, a).E_star;
     R_star = kRi * kRj / (kRi + kRj);
     const double m_j = 4.0 / 3.0 * M_PI * kRj * kRj * kRj * alumina().density;
-    F_c = 5.0 * m_j * kEarthGravity;
+    F_c = 5.0 * m_j * kG0;
     const double delta = std::pow(3.0 * F_c / (4.0 * E_star * std::sqrt(R_star)), 2.0 / 3.0);
     sim.add_particle(a, kRi, {0, 0, 0}, {}, {0, w0, 0});
     sim.add_particle(a, kRj, {kRi + kRj - delta, 0, 0});

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/file.hpp"
 
 namespace sg::geometry {
 namespace {
@@ -377,21 +378,11 @@ std::string TriangleMesh::to_binary_stl(const std::string& name) const {
   return out;
 }
 
-// Whole file through path.part and a rename.
+// Whole file at once (core/file.hpp).
 void TriangleMesh::write_stl(const std::string& path, StlFormat format,
                              const std::string& name) const {
   const std::string data = format == StlFormat::ascii ? to_ascii_stl(name) : to_binary_stl(name);
-  const std::string tmp = path + ".part";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw RunError("cannot open '" + tmp + "' for writing");
-    f.write(data.data(), static_cast<std::streamsize>(data.size()));
-    f.close();
-    if (!f) throw RunError("cannot write '" + tmp + "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw RunError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  write_file_atomic(path, data);
 }
 
 }  // namespace sg::geometry

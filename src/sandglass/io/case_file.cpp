@@ -48,7 +48,7 @@ CaseReading read_case_model(const Reader& rd, const YAML::Node& root, const std:
                  "phases", "probes", "analysis"});
 
   read_materials(rd, root, model);
-  model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kEarthGravity});
+  model.gravity = rd.vec3_or(root, "", "gravity", Dim::acceleration, {0.0, 0.0, -kG0});
   read_frame(rd, root, model);
   std::vector<YAML::Node> inter_nodes;
   const std::vector<InteractionDef> inter = read_interactions(rd, root, model, inter_nodes);

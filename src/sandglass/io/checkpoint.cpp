@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/core/file.hpp"
 #include "sandglass/core/hash.hpp"
 
 namespace sg {
@@ -142,21 +143,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
   const uint64_t sum = checksum(o.buf);
   file.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
 
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw RunError("cannot write checkpoint " + tmp + ": " + std::strerror(errno));
-  size_t done = 0;
-  while (done < file.size()) {
-    const ssize_t w = ::write(fd, file.data() + done, file.size() - done);
-    if (w < 0) {
-      ::close(fd);
-      throw RunError("cannot write checkpoint " + tmp + ": " + std::strerror(errno));
-    }
-    done += static_cast<size_t>(w);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    throw RunError("cannot sync checkpoint " + tmp + ": " + std::strerror(errno));
-  std::filesystem::rename(tmp, path);
+  write_file_atomic(path, file);
 }
 
 Checkpoint read_checkpoint(const std::string& path) {

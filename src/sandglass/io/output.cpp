@@ -21,18 +21,6 @@
 namespace sg {
 namespace fs = std::filesystem;
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw RunError("cannot write " + tmp);
-    out << text;
-    out.flush();
-    if (!out) throw RunError("write failed for " + tmp);
-  }
-  fs::rename(tmp, path);
-}
-
 namespace {
 
 std::FILE* open_csv(const std::string& path, const char* header, const uint64_t* resume_bytes) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sandglass/core/file.hpp"  // write_file_atomic
 #include "sandglass/integrate/step.hpp"
 #include "sandglass/io/case_file.hpp"
 #include "sandglass/io/checkpoint.hpp"
@@ -111,8 +112,5 @@ WallPolygons wall_polygons(const Model& model, const State& state);
 
 // Each wall as an ASCII STL file dir/wall_K.stl (K in case-file order), for inspection.
 void write_walls_stl(const Model& model, const State& state, const std::string& dir);
-
-// Write text to path atomically: temp file, flush, rename.
-void write_file_atomic(const std::string& path, const std::string& text);
 
 }  // namespace sg

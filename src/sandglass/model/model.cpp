@@ -53,7 +53,7 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
     static_cast<contact::AdhesionParams&>(p) = d.adhesion_params;
     contact::coarse_grain_adhesion(p, adhesion_coarse_grain_factor(d));
     p.delta_adh = d.adhesion == contact::AdhesionModel::none ? 0.0 : d.adhesion_distance;
-    p.g_adh = d.adhesion_gravity_earth ? kEarthGravity : norm(model.gravity);
+    p.g_adh = d.adhesion_gravity_earth ? kG0 : norm(model.gravity);
     // in a centrifuge, `case` means the local centrifugal plus lab gravity at the contact
     p.g_adh_local = !d.adhesion_gravity_earth && model.has_frame ? 1 : 0;
     model.pairs[d.material_a * n + d.material_b] = p;

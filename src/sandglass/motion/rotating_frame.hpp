@@ -33,8 +33,6 @@
 
 namespace sg::motion {
 
-constexpr double kStandardGravity = kG0;  // m/s^2 (core/constants.hpp)
-
 struct RotatingFrame {
   Vec3 axis{0.0, 0.0, 1.0};   // unit
   Vec3 centre;                // a point on the axis (m)
@@ -166,7 +164,7 @@ SG_HD inline double artificial_gravity_magnitude(const RotatingFrame& f, double 
 
 // Angular speed giving G times g0 of centrifugal acceleration at the radius (m): sqrt(G g0 / R).
 SG_HD inline double omega_for_g_level(double G, double radius) {
-  return std::sqrt(G * kStandardGravity / radius);
+  return std::sqrt(G * kG0 / radius);
 }
 
 }  // namespace sg::motion

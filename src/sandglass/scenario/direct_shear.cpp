@@ -206,7 +206,7 @@ DirectShearSpec read_direct_shear(const Reader& rd, const YAML::Node& root) {
   };
   // deposition: the lattice falls about its own height (estimated below in preparation_case:
   // about 2.2 x the specimen height); twice the free-fall time plus 0.1 s to come to rest
-  const double g_prep = s.preparation_g_level * kEarthGravity;
+  const double g_prep = s.preparation_g_level * kG0;
   s.settle_time = duration("settle_time", 2.0 * std::sqrt(2.0 * 2.2 * s.height / g_prep) + 0.1);
   s.consolidation_time = duration("consolidation_time", 0.05);
   s.seating_stress = rd.number_or(sc, P, "seating_stress", Dim::pressure, 0.1 * sigma_min);
@@ -404,7 +404,7 @@ void domain_block(YAML::Node& c, const DirectShearSpec& s) {
 YAML::Node preparation_case(const YAML::Node& root, const DirectShearSpec& s, Packing p) {
   YAML::Node c = base_case(root, s.coarse_grain);
   put(c["time"], "end", number_node(s.settle_time));
-  c["gravity"] = vec3_node({0, 0, -s.preparation_g_level * kEarthGravity});
+  c["gravity"] = vec3_node({0, 0, -s.preparation_g_level * kG0});
   if (p == Packing::dense) {
     // dense: deposited without friction and rolling resistance (the particles slide into the
     // voids), then sheared with the case's own interactions
@@ -452,7 +452,7 @@ YAML::Node shear_case(const YAML::Node& root, const DirectShearSpec& s, double s
   put(c["time"], "end", number_node(t1));
   put(c["time"], "step", number_node(dt));
   c["time"].remove("rayleigh_fraction");
-  c["gravity"] = vec3_node({0, 0, -s.g_level * kEarthGravity});
+  c["gravity"] = vec3_node({0, 0, -s.g_level * kG0});
   // the motion runs a little past the end, so that the last step still moves
   YAML::Node walls = box_walls(s, upper_top(s), t0, t1 + 10.0 * dt);
   YAML::Node lid = lid_wall(s, lid_z, sigma, s.lid_max_speed);
@@ -635,7 +635,7 @@ double prepare(const Reader& rd, const YAML::Node& root, const DirectShearSpec& 
   const double ke_per = pp.size() ? ke / static_cast<double>(pp.size()) : 0.0;
   // at rest: kinetic energy per particle below 1e-3 of m g d (the energy of a fall by 1e-3 d)
   const double scale = mass / static_cast<double>(std::max<size_t>(pp.size(), 1)) *
-                       s.preparation_g_level * kEarthGravity * s.d_mean;
+                       s.preparation_g_level * kG0 * s.d_mean;
   if (ke_per > 1e-3 * scale)
     warnings.push_back(tag + " ends with a kinetic energy of " + json_number(ke_per) +
                        " J per particle (" + json_number(ke_per / scale) +
@@ -674,7 +674,7 @@ RunResult shear(const Reader& rd, const YAML::Node& root, const DirectShearSpec&
   for (size_t q = 0; q < b.state.particles.size(); ++q) {
     v_all += sphere_volume(b.state.particles.radius[q]);
     if (b.state.particles.x[q].z > s.lower_depth + 0.5 * s.gap)
-      w_up += b.state.particles.mass[q] * s.g_level * kEarthGravity;
+      w_up += b.state.particles.mass[q] * s.g_level * kG0;
   }
   RunOptions o = options;
   o.out_dir = r.dir;

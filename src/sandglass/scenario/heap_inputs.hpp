@@ -18,7 +18,7 @@ struct HeapInputs {
   std::string material, wall_material;  // names in the case's materials
   double particle_density = 0.0;        // kg/m^3
   double g_level = 1.0;                 // G
-  double g = kEarthGravity;             // |gravity| (m/s^2)
+  double g = kG0;             // |gravity| (m/s^2)
   std::vector<double> radii;            // after coarse graining (m)
   std::vector<double> mass_fractions;
   double coarse_grain = 1.0;

@@ -213,7 +213,7 @@ void write_gravity(YAML::Node& root, const Spec& x) {
     f["radius"] = number_node(x.radius);
     root["frame"] = f;
   } else {
-    root["gravity"] = vec3_node({0.0, 0.0, -x.G * motion::kStandardGravity});
+    root["gravity"] = vec3_node({0.0, 0.0, -x.G * kG0});
   }
 }
 

@@ -55,31 +55,6 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-void write_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out) throw RunError("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
-}
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      o += '\\';
-      o += ch;
-    } else if (ch == '\n' || ch == '\t' || ch == '\r') {
-      o += ' ';
-    } else if (static_cast<unsigned char>(ch) >= 0x20) {
-      o += ch;
-    }
-  }
-  return o;
-}
-
 // Last non-empty line of a text file (a child's log): the reason a run died. A long one keeps its
 // start, which says where and what.
 std::string last_line(const std::string& path) {
@@ -394,7 +369,7 @@ class ProcessExecutor final : public Executor {
       }
       fs::create_directories(dir);
       if (!fs::exists(dir + "/case.yaml") || read_text(dir + "/case.yaml") != texts[i])
-        write_atomic(dir + "/case.yaml", texts[i]);
+        write_file_atomic(dir + "/case.yaml", texts[i]);
       Job j;
       j.index = i;
       j.key = keys[i];
@@ -453,10 +428,11 @@ class ProcessExecutor final : public Executor {
         f.status = "failed";
         f.message = fmt::format("exit code {}: {}", code, last_line(j.dir + "/log.txt"));
         f.wall_seconds = wall;
-        write_atomic(j.dir + "/summary.json",
-                     fmt::format("{{\n  \"status\": \"failed\",\n  \"message\": \"{}\",\n"
-                                 "  \"wall_seconds\": {:.6g}\n}}\n",
-                                 json_escape(f.message), wall));
+        RunSummary s;  // the run's own summary, where it died before writing one
+        s.status = "failed";
+        s.message = f.message;
+        s.wall_seconds = wall;
+        write_summary(j.dir, s);
         r = f;
       }
       r->key = j.key;
