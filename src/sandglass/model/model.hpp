@@ -54,8 +54,6 @@ struct InteractionDef {
 // rule by k^2.
 double adhesion_coarse_grain_factor(const InteractionDef& d);
 
-constexpr double kEarthGravity = kG0;  // m/s^2 (core/constants.hpp)
-
 struct Model {
   std::vector<Material> materials;
   std::vector<contact::PairParams> pairs;  // n_materials^2, symmetric
