@@ -153,6 +153,9 @@ def main():
     ap.add_argument("flip", nargs="?")
     ap.add_argument("--md", default="docs/convergence.md")
     ap.add_argument("--png", default="docs/img/convergence.png")
+    ap.add_argument("--json", default=None,
+                    help="the numbers as JSON (default: CONV/convergence.json); the gravity "
+                         "study's report reads it (study file key `convergence`)")
     a = ap.parse_args()
     runs = load_runs(a.conv)
     if not runs:
@@ -299,6 +302,45 @@ def main():
                 md.append(f"| {name} | {fl:g} | {pm(*beta_of(*ratio(pl, ph)))} | "
                           f"{pm(*beta_of(*ratio(sl, sh)))} | {ph['n']} / {pl['n']} |")
         md.append("")
+
+    # the numbers for the gravity study's report (its k against the extrapolated k -> 1)
+    def cell(v):  # a mean and its standard error (None where one seed gives none)
+        if v is None or v[0] is None or not math.isfinite(v[0]):
+            return None
+        return {"mean": v[0], "se": v[1] if v[1] is not None and math.isfinite(v[1]) else None}
+    rel = {}
+    for rule, _ in RULES:
+        for k in ks:
+            for G in (1.0, G_LOW):
+                n0, a0 = P.get((k, G, "none")), P.get((k, G, rule))
+                if n0 and a0 and n0["rate"]["n"] and a0["rate"]["n"]:
+                    rel[(rule, k, G)] = a0["rate"]["mean"] / n0["rate"]["mean"]
+    out = {"source": "scripts/convergence.py " + a.conv, "runs": len(runs),
+           "core_hours": total_wall / 3600, "low_g": G_LOW, "beta_paper": BETA_PAPER,
+           "adhesions": []}
+    for rule, name in RULES:
+        entry = {"adhesion": rule, "name": name, "k": [],
+                 "extrapolated_k1": {"R_rate": cell(extrap.get((rule, 0))),
+                                     "beta_rate": cell(beta_of(*extrap[(rule, 0)]) if (rule, 0) in extrap else None),
+                                     "R_steady": cell(extrap.get((rule, 1))),
+                                     "beta_steady": cell(beta_of(*extrap[(rule, 1)]) if (rule, 1) in extrap else None)}}
+        for k in ks:
+            hi, lo = P.get((k, 1.0, rule)), P.get((k, G_LOW, rule))
+            if not hi and not lo:
+                continue
+            Rr, Rs = R_of.get((rule, k), (None, None))
+            entry["k"].append({
+                "k": k, "R_rate": cell(Rr), "beta_rate": cell(beta_of(*Rr) if Rr else None),
+                "R_steady": cell(Rs), "beta_steady": cell(beta_of(*Rs) if Rs else None),
+                "rel_1g": rel.get((rule, k, 1.0)), "rel_low": rel.get((rule, k, G_LOW)),
+                "jammed_1g": hi["rate"]["jammed"] if hi else None,
+                "jammed_low": lo["rate"]["jammed"] if lo else None})
+        out["adhesions"].append(entry)
+    json_path = a.json or os.path.join(a.conv, "convergence.json")
+    with open(json_path, "w") as fo:
+        json.dump(out, fo, indent=1, allow_nan=False)
+        fo.write("\n")
+    print(f"wrote {json_path}")
 
     # the points measured, for the record
     md += ["## Every point", "", "| k | G | adhesion | beads | rate (g/s) | steady (g/s) | AoR (deg) "

@@ -32,6 +32,8 @@ calibration:
     max_runs: 5
     replicates: 1
 force: {density: 3827 kg/m^3, diameter: 222 um}
+# the report's "Against the coarse-grain convergence study": this study's k against k -> 1
+convergence: ../../docs/data/convergence/convergence.json
 validation: true
 centrifuge: false
 reductions:

@@ -6,10 +6,12 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 # The study's built-in default (examples/study/), compiled in.
 file(READ ${PROJECT_SOURCE_DIR}/examples/study/study.yaml SANDGLASS_DEFAULT_STUDY)
 file(READ ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml SANDGLASS_DEFAULT_STUDY_CASE)
+file(READ ${PROJECT_SOURCE_DIR}/docs/data/convergence/convergence.json SANDGLASS_DEFAULT_CONVERGENCE)
 configure_file(study/default_study.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sandglass/study/default_study.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/examples/study/study.yaml
-             ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml)
+             ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml
+             ${PROJECT_SOURCE_DIR}/docs/data/convergence/convergence.json)
 # The plotting scripts and the module they share (scripts/), compiled in as a table of texts:
 # run/plot.cpp writes the one it runs, and the module, to a private folder (run/plot.hpp), so the
 # scenarios and the study draw their figures alike and an installed binary needs no source tree.

@@ -211,7 +211,7 @@ int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
   StudyDef d;  // outside the body: an engine's error about an override is restated in its terms
   return guarded(cmd, [&]() -> int {
     d = cmd.study_file.empty()
-            ? load_study_text(default_study_text(), "<built-in default study>", ".")
+            ? load_study_text(default_study_text(), kBuiltInStudyName, ".")
             : load_study_file(cmd.study_file);
     const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
     const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;

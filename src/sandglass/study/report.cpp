@@ -1,6 +1,7 @@
 #include "sandglass/study/report.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -109,6 +110,88 @@ std::string points_json(const std::vector<TargetPoint>& p) {
   return o + "]";
 }
 
+// ---- where this study's reduced model stands against the coarse-grain convergence study
+
+// One adhesion of the convergence study (none, or the study's own coarse-graining rule): its
+// numbers at this study's k, if measured, and extrapolated to k -> 1.
+struct ConvergenceRow {
+  std::string adhesion, name;
+  double R = NAN, R_se = NAN, beta = NAN, beta_se = NAN;      // Eq. 2's R(low G) and beta at this k
+  double R1 = NAN, R1_se = NAN, beta1 = NAN, beta1_se = NAN;  // extrapolated to k = 1
+  double rel_1g = NAN, rel_low = NAN;                         // v(adhesion) / v(none) at this k
+  int jammed_1g = -1, jammed_low = -1;
+  std::string ks;  // the k measured
+};
+
+struct Convergence {
+  double k = NAN;
+  std::string rule;  // this study's rule: bond or stress (from the runs' adhesion factor)
+  double low_g = NAN;
+  int runs = 0;
+  std::vector<ConvergenceRow> rows;
+};
+
+Convergence convergence_of(const StudyResults& r) {
+  Convergence c;
+  if (r.def.convergence_text.empty() || r.levels.empty()) return c;
+  const LevelResult& L = r.levels.front();
+  c.k = L.coarse_grain;
+  c.rule = std::fabs(L.adhesion_factor * c.k - 1.0) < 1e-9 && c.k > 1.0 ? "stress" : "bond";
+  const YAML::Node j = YAML::Load(r.def.convergence_text);  // checked when the file was read
+  auto num = [](const YAML::Node& n) {
+    return n && n.IsScalar() && n.Scalar() != "null" ? n.as<double>() : NAN;
+  };
+  c.low_g = num(j["low_g"]);
+  c.runs = j["runs"] ? j["runs"].as<int>() : 0;
+  for (const YAML::Node& a : j["adhesions"]) {
+    const std::string tag = a["adhesion"].as<std::string>("");
+    if (tag != "none" && tag.rfind(c.rule + " ", 0) != 0) continue;
+    ConvergenceRow w;
+    w.adhesion = tag;
+    w.name = a["name"].as<std::string>(tag);
+    const YAML::Node x = a["extrapolated_k1"];
+    w.R1 = num(x["R_rate"]["mean"]);
+    w.R1_se = num(x["R_rate"]["se"]);
+    w.beta1 = num(x["beta_rate"]["mean"]);
+    w.beta1_se = num(x["beta_rate"]["se"]);
+    for (const YAML::Node& p : a["k"]) {
+      const double k = num(p["k"]);
+      w.ks += (w.ks.empty() ? "" : ", ") + fmt::format("{:g}", k);
+      if (std::fabs(k - c.k) > 1e-9 * c.k) continue;
+      w.R = num(p["R_rate"]["mean"]);
+      w.R_se = num(p["R_rate"]["se"]);
+      w.beta = num(p["beta_rate"]["mean"]);
+      w.beta_se = num(p["beta_rate"]["se"]);
+      w.rel_1g = num(p["rel_1g"]);
+      w.rel_low = num(p["rel_low"]);
+      w.jammed_1g = p["jammed_1g"] && !p["jammed_1g"].IsNull() ? p["jammed_1g"].as<int>() : -1;
+      w.jammed_low = p["jammed_low"] && !p["jammed_low"].IsNull() ? p["jammed_low"].as<int>() : -1;
+    }
+    c.rows.push_back(std::move(w));
+  }
+  return c;
+}
+
+std::string convergence_json(const StudyResults& r) {
+  const Convergence c = convergence_of(r);
+  if (r.def.convergence_text.empty()) return "  \"convergence\": null,\n";
+  std::string o = fmt::format(
+      "  \"convergence\": {{\"source\": {}, \"coarse_grain\": {}, \"rule\": {}, \"low_g\": {}, "
+      "\"runs\": {}, \"adhesions\": [",
+      q(r.def.convergence_path), j(c.k), q(c.rule), j(c.low_g), c.runs);
+  for (size_t i = 0; i < c.rows.size(); ++i) {
+    const ConvergenceRow& w = c.rows[i];
+    o += fmt::format(
+        "{}\n    {{\"adhesion\": {}, \"k_measured\": {}, \"R_at_k\": {}, \"R_at_k_stderr\": {}, "
+        "\"beta_at_k\": {}, \"beta_at_k_stderr\": {}, \"R_k1\": {}, \"R_k1_stderr\": {}, "
+        "\"beta_k1\": {}, \"beta_k1_stderr\": {}, \"rel_rate_1g_at_k\": {}, "
+        "\"rel_rate_low_g_at_k\": {}}}",
+        i ? "," : "", q(w.adhesion), q(w.ks), j(w.R), j(w.R_se), j(w.beta), j(w.beta_se), j(w.R1),
+        j(w.R1_se), j(w.beta1), j(w.beta1_se), j(w.rel_1g), j(w.rel_low));
+  }
+  return o + (c.rows.empty() ? "]},\n" : "\n  ]},\n");
+}
+
 std::string study_json(const StudyResults& r) {
   const StudyDef& d = r.def;
   const LineFit& f = r.force_fit;
@@ -195,6 +278,7 @@ std::string study_json(const StudyResults& r) {
       j(r.cf_centrifuge_rate),
       j(100.0 * (r.cf_centrifuge_rate - r.cf_uniform_rate) / r.cf_uniform_rate),
       j(r.cf_uniform_aor), j(r.cf_centrifuge_aor), q(r.cf_message));
+  o += convergence_json(r);
   o += "  \"reductions\": [";
   for (size_t k = 0; k < d.reductions.size(); ++k) o += (k ? ", " : "") + q(d.reductions[k]);
   o += "],\n";
@@ -339,6 +423,41 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
             "<p>The {} run's angle of repose comes from one flank of the heap only "
             "(the other was too short to fit): it is less certain.</p>\n",
             rr.phase);
+  }
+  if (!d.convergence_text.empty()) {
+    const Convergence c = convergence_of(r);
+    auto pmv = [&](double v, double se, int dig = 3) {
+      if (!std::isfinite(v)) return std::string("&ndash;");
+      return std::isfinite(se) ? fmt::format("{:.{}f} &plusmn; {:.{}f}", v, dig, se, dig)
+                               : fmt::format("{:.{}f}", v, dig);
+    };
+    o += "<h2>Against the coarse-grain convergence study</h2>\n";
+    o += fmt::format(
+        "<p>This study runs the beads coarse-grained k = {:g} times, its adhesion scaled by the "
+        "{} rule. The convergence study (<code>{}</code>, {} runs, docs/convergence.md) ran the "
+        "same vessel at several k, at 1 G and {:g} G, with no adhesion and with G-independent "
+        "real-bead adhesions; R = v({:g} G) / (v(1 G) sqrt({:g})) by Eq. 2, beta = ln R / ln "
+        "{:g} (the experiment: 0.0836), rel = v(adhesion) / v(none). How far this study's k is "
+        "from the extrapolated k &rarr; 1 is the reduction's bias at the levels measured.</p>\n",
+        c.k, h(c.rule), h(d.convergence_path), c.runs, c.low_g, c.low_g, c.low_g, c.low_g);
+    o += "<table>\n";
+    o += row({"adhesion", "k measured", fmt::format("R at k = {:g}", c.k), "R, k &rarr; 1",
+              fmt::format("beta at k = {:g}", c.k), "beta, k &rarr; 1",
+              fmt::format("rel 1 G at k = {:g}", c.k),
+              fmt::format("rel {:g} G at k = {:g}", c.low_g, c.k)},
+             true);
+    for (const ConvergenceRow& w : c.rows)
+      o += row({h(w.name), h(w.ks), pmv(w.R, w.R_se), pmv(w.R1, w.R1_se), pmv(w.beta, w.beta_se),
+                pmv(w.beta1, w.beta1_se), pmv(w.rel_1g, NAN),
+                w.jammed_low > 0 && !std::isfinite(w.rel_low)
+                    ? fmt::format("jammed ({} runs)", w.jammed_low)
+                    : pmv(w.rel_low, NAN)});
+    o += "</table>\n";
+    o += fmt::format(
+        "<p>This study's own beta: {} uncalibrated (the case's adhesion at every level), {} "
+        "calibrated.</p>\n",
+        r.sweep_law.ok ? fmt::format("{:.4f}", r.sweep_law.beta) : std::string("&ndash;"),
+        r.cal_law.ok ? fmt::format("{:.4f}", r.cal_law.beta) : std::string("&ndash;"));
   }
   o += "<h2>Inputs, assumptions and reductions</h2>\n<ul>\n";
   o += "<li>Study file: <code>" + h(d.file) + "</code>; scenario case: <code>" +

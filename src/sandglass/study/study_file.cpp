@@ -123,9 +123,10 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
   StudyDef d;
   d.file = file;
   d.base_dir = base_dir;
-  rd.keys(root, "",
-          {"kind", "name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep", "targets",
-           "calibration", "force", "validation", "centrifuge", "reductions", "jam"});
+  rd.keys(
+      root, "",
+      {"kind", "name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep", "targets",
+       "calibration", "force", "validation", "centrifuge", "reductions", "jam", "convergence"});
   d.lines["(top level)"] = std::max(1, Reader::line_of(root));
   if (root["name"]) d.name = rd.text(root["name"], "name");
   if (root["case"]) {
@@ -267,6 +268,31 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
   if (const YAML::Node r = root["reductions"]) {
     if (!r.IsSequence()) rd.fail(r, "reductions", "expected a list of sentences");
     for (const auto& e : r) d.reductions.push_back(rd.text(e, "reductions"));
+  }
+  if (const YAML::Node c = root["convergence"]) {
+    const std::filesystem::path p(rd.text(c, "convergence"));
+    d.convergence_path =
+        p.is_absolute() ? p.string() : (std::filesystem::path(base_dir) / p).string();
+    std::ifstream in(d.convergence_path);
+    if (in) {
+      std::stringstream ss;
+      ss << in.rdbuf();
+      d.convergence_text = ss.str();
+    } else if (file == kBuiltInStudyName) {
+      d.convergence_text = kDefaultConvergenceJson;  // the copy compiled in with the study
+    } else {
+      rd.fail(c, "convergence",
+              "no such file: " + d.convergence_path +
+                  " (the convergence.json that scripts/convergence.py writes)");
+    }
+    try {
+      const YAML::Node j = YAML::Load(d.convergence_text);  // JSON is YAML
+      if (!j.IsMap() || !j["adhesions"] || !j["adhesions"].IsSequence())
+        rd.fail(c, "convergence",
+                d.convergence_path + ": no `adhesions` list (not a convergence.json)");
+    } catch (const YAML::Exception& e) {
+      rd.fail(c, "convergence", d.convergence_path + ": not JSON (" + e.what() + ")");
+    }
   }
   return d;
 }

@@ -74,6 +74,11 @@ struct StudyDef {
   std::string mode_key = "scenario.gravity_mode";
   std::string radius_key = "scenario.radius";
   std::vector<std::string> reductions;  // stated in the report
+  // `convergence: PATH`: the coarse-grain convergence study's numbers (scripts/convergence.py's
+  // convergence.json), so that the report shows this study's k against the extrapolated k -> 1;
+  // the built-in default study has the built-in copy. Empty text: no such section.
+  std::string convergence_path;
+  std::string convergence_text;
   // the line of each key given in the file that names the case or a --set path: "case",
   // "set.PATH", "level_key", "seed_key", "calibration[K].parameter", "centrifuge.mode_key",
   // "centrifuge.radius_key"; and "(top level)", where the file's mapping starts
@@ -105,6 +110,8 @@ InputError restate_override(const std::string& file, const std::map<std::string,
                             const std::vector<std::pair<std::string, std::string>>& named,
                             const InputError& e);
 
+// The name the built-in default study is loaded under (its messages' file).
+inline constexpr const char* kBuiltInStudyName = "<built-in default study>";
 // The built-in default study (examples/study/study.yaml) and its case (examples/study/
 // hourglass.yaml), compiled in.
 const std::string& default_study_text();

@@ -260,6 +260,75 @@ TEST(Study, UnreachableAndFailedLevelsAreReportedAndDoNotStopTheStudy) {
   EXPECT_NE(ss.str().find("synthetic failure"), std::string::npos);
 }
 
+// The report's comparison with the coarse-grain convergence study: the rows of no adhesion and
+// of this study's own rule (stress: the runs' adhesion factor is 1 / k), at this study's k and
+// extrapolated to k -> 1, copied from the convergence.json it names.
+TEST(Study, ReportStandsAgainstTheConvergenceStudy) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  StudyResults r = run_study(tight_study(), ex);
+  for (LevelResult& L : r.levels) {
+    L.coarse_grain = 6.0;
+    L.adhesion_factor = 1.0 / 6.0;
+  }
+  r.def.convergence_path = "conv.json";
+  r.def.convergence_text = R"({"runs": 12, "low_g": 0.063, "adhesions": [
+    {"adhesion": "none", "name": "no adhesion", "k": [
+      {"k": 6, "R_rate": {"mean": 1.109, "se": 0.02}, "beta_rate": {"mean": -0.037, "se": 0.006},
+       "rel_1g": 1.0, "rel_low": 1.0, "jammed_1g": 0, "jammed_low": 0},
+      {"k": 4, "R_rate": {"mean": 1.107, "se": 0.017}, "beta_rate": null, "rel_1g": 1.0,
+       "rel_low": 1.0, "jammed_1g": 0, "jammed_low": 0}],
+     "extrapolated_k1": {"R_rate": {"mean": 1.103, "se": null}, "beta_rate": {"mean": -0.036, "se": null}}},
+    {"adhesion": "bond f=34", "name": "7.3 uN, bond rule", "k": [], "extrapolated_k1": {}},
+    {"adhesion": "stress f=2.56", "name": "0.55 uN, stress rule", "k": [
+      {"k": 6, "R_rate": {"mean": 1.007, "se": 0.012}, "beta_rate": {"mean": -0.002, "se": 0.004},
+       "rel_1g": 1.0, "rel_low": 0.908, "jammed_1g": 0, "jammed_low": 0}],
+     "extrapolated_k1": {"R_rate": {"mean": 0.896, "se": 0.03}, "beta_rate": {"mean": 0.04, "se": 0.012}}}]})";
+  const std::string out = testing::TempDir() + "/study_convergence";
+  std::filesystem::remove_all(out);
+  write_report(r, out, false);
+  const YAML::Node c = YAML::LoadFile(out + "/study.json")["convergence"];
+  ASSERT_TRUE(c.IsMap());
+  EXPECT_EQ(c["rule"].as<std::string>(), "stress");
+  EXPECT_EQ(c["coarse_grain"].as<double>(), 6.0);
+  EXPECT_EQ(c["runs"].as<int>(), 12);
+  ASSERT_EQ(c["adhesions"].size(), 2u);  // the bond-rule entry is another rule's
+  const YAML::Node none = c["adhesions"][0], st = c["adhesions"][1];
+  EXPECT_EQ(none["adhesion"].as<std::string>(), "none");
+  EXPECT_EQ(none["k_measured"].as<std::string>(), "6, 4");
+  EXPECT_EQ(none["R_at_k"].as<double>(), 1.109);
+  EXPECT_EQ(none["R_k1"].as<double>(), 1.103);
+  EXPECT_TRUE(none["R_k1_stderr"].IsNull());  // none in the file: written as null
+  EXPECT_EQ(st["adhesion"].as<std::string>(), "stress f=2.56");
+  EXPECT_EQ(st["beta_at_k"].as<double>(), -0.002);
+  EXPECT_EQ(st["beta_k1"].as<double>(), 0.04);
+  EXPECT_EQ(st["beta_k1_stderr"].as<double>(), 0.012);
+  EXPECT_EQ(st["rel_rate_low_g_at_k"].as<double>(), 0.908);
+  std::ifstream page(out + "/report.html");
+  std::stringstream hs;
+  hs << page.rdbuf();
+  EXPECT_NE(hs.str().find("Against the coarse-grain convergence study"), std::string::npos);
+  EXPECT_NE(hs.str().find("0.896 &plusmn; 0.030"), std::string::npos);
+}
+
+// The shipped default names the convergence.json in git; the built-in default carries its copy;
+// a missing file is refused at its key.
+TEST(StudyFile, ConvergenceFileIsReadOrRefused) {
+  const StudyDef d =
+      load_study_file(std::string(SANDGLASS_SOURCE_DIR) + "/examples/study/study.yaml");
+  EXPECT_NE(d.convergence_text.find("\"adhesions\""), std::string::npos);
+  const StudyDef b = load_study_text(default_study_text(), kBuiltInStudyName, ".");
+  EXPECT_EQ(b.convergence_text, d.convergence_text);  // the same file, compiled in
+  try {
+    load_study_text("convergence: no/such.json\n", "s.yaml", ".");
+    FAIL() << "a missing convergence file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "convergence");
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Study, ReportFilesHoldTheNumbers) {
   test::SyntheticHourglass s;
   SyntheticExecutor ex(s);
@@ -280,8 +349,10 @@ TEST(Study, ReportFilesHoldTheNumbers) {
   EXPECT_NEAR(j["a"].as<double>(), r.force_fit.slope, 1e-9 * std::fabs(r.force_fit.slope));
   EXPECT_NEAR(j["b"].as<double>(), r.force_fit.intercept, 1e-9 * std::fabs(r.force_fit.intercept));
   EXPECT_NEAR(j["r2"].as<double>(), r.force_fit.r2, 1e-9);
-  EXPECT_NEAR(j["a_uN"].as<double>(), r.force_fit.slope * 1e6, 1e-9 * std::fabs(r.force_fit.slope * 1e6));
-  EXPECT_NEAR(j["force_fit"]["a_N"].as<double>(), r.force_fit.slope, 1e-9 * std::fabs(r.force_fit.slope));
+  EXPECT_NEAR(j["a_uN"].as<double>(), r.force_fit.slope * 1e6,
+              1e-9 * std::fabs(r.force_fit.slope * 1e6));
+  EXPECT_NEAR(j["force_fit"]["a_N"].as<double>(), r.force_fit.slope,
+              1e-9 * std::fabs(r.force_fit.slope));
   EXPECT_EQ(j["force_fit"]["ok"].as<bool>(), true);
   EXPECT_EQ(j["force_fit"]["n"].as<int>(), r.force_fit.n);
   // the synthetic centrifuge run's heap has one flank: the report says so, once in the runs'
@@ -417,7 +488,8 @@ TEST(Study, JsonCarriesStandardErrorsAndTheValidationVerdict) {
   const YAML::Node j = YAML::LoadFile(out + "/study.json");
   ASSERT_TRUE(r.force_fit.ok);
   EXPECT_NEAR(j["a_stderr"].as<double>(), r.force_fit.slope_se, 1e-9 * r.force_fit.slope_se);
-  EXPECT_NEAR(j["b_stderr"].as<double>(), r.force_fit.intercept_se, 1e-9 * r.force_fit.intercept_se);
+  EXPECT_NEAR(j["b_stderr"].as<double>(), r.force_fit.intercept_se,
+              1e-9 * r.force_fit.intercept_se);
   EXPECT_GT(j["a_stderr"].as<double>(), 0.0);
   ASSERT_TRUE(r.cal_law.ok);
   EXPECT_NEAR(j["beta_stderr"].as<double>(), r.cal_law.beta_se, 1e-9);
