@@ -1,5 +1,5 @@
 // Case files: the minimal case of the spec, defaults, every rejected input (InputError with the
-// file, line and key), and one end-to-end run of the sandglass CLI.
+// file, line and key), and end-to-end runs of the sandglass CLI.
 #include "sandglass/run/load_case.hpp"
 
 #include <gtest/gtest.h>
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/run/runner.hpp"
 
 namespace sg {
 namespace {
@@ -409,6 +410,30 @@ TEST(CaseFile, OutputFlagsAndDirectory) {
   EXPECT_FALSE(c.output.contacts_csv);
   EXPECT_FALSE(c.output.vtk);
   EXPECT_EQ(c.output.directory, "results/run1");
+}
+
+// Without a checkpoint interval, a checkpoint every tenth of the run (README, checkpoint row), at
+// least one step; a run with no known end checkpoints every 10 output intervals. The three cases
+// are built so that the rules give different numbers (end / 10, 10 x output.interval, dt).
+TEST(CaseFile, CheckpointIntervalDefaultsToATenthOfTheRun) {
+  const Case c = load(with(kBase, "end: 1.0e-3", "end: 2.0e-3"));
+  EXPECT_TRUE(c.output.checkpoint);
+  EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 2.0e-4);  // not 10 x interval = 1e-4
+  // a checkpoint block that only enables keeps the default
+  const Case e = load(with(kBase, "end: 1.0e-3", "end: 2.0e-3") + "checkpoint: {enabled: true}\n");
+  EXPECT_DOUBLE_EQ(e.output.checkpoint_interval, 2.0e-4);
+  // a run shorter than ten steps: one checkpoint a step (dt = 0.2 Rayleigh times = 1.95 us)
+  const Case s = load(with(with(kBase, "end: 1.0e-3", "end: 1.0e-5"), "interval: 1.0e-5",
+                           "interval: 2.0e-6"));
+  ASSERT_LT(s.model.t_end / 10.0, s.model.dt);
+  EXPECT_DOUBLE_EQ(s.output.checkpoint_interval, s.model.dt);
+  // no end time (a phase that waits for settling): 10 output intervals
+  const Case n = load(with(with(kBase, "end: 1.0e-3, ", ""), "interval: 1.0e-5",
+                           "interval: 2.0e-5") +
+                      "phases:\n  - name: settle\n"
+                      "    until: {settled: {kinetic_energy_per_particle: 1.0e-20 J}}\n");
+  ASSERT_FALSE(std::isfinite(n.model.t_end));
+  EXPECT_DOUBLE_EQ(n.output.checkpoint_interval, 2.0e-4);
 }
 
 TEST(CaseFile, CheckpointBlock) {
@@ -1175,6 +1200,104 @@ TEST(CaseFileCli, BadCaseExitsWithCode2) {
                         "\" > /dev/null 2>&1"),
             0);
   EXPECT_FALSE(fs::exists(tmp.path / "res"));  // check runs nothing
+}
+
+// The number after "KEY": in a summary.json text; NaN (and a failure) when there is none.
+double summary_number(const std::string& summary, const std::string& key) {
+  std::smatch m;
+  const std::regex re("\"" + key + "\":\\s*([-+0-9.eE]+)");
+  if (!std::regex_search(summary, m, re)) {
+    ADD_FAILURE() << "no number for " << key << " in\n" << summary;
+    return std::nan("");
+  }
+  return std::stod(m[1].str());
+}
+
+// `sandglass run` with no case runs the built-in default case (examples/pour/pour.yaml, whose own
+// output.directory is `out`) into out/default/ under the current directory (README, "For a
+// first look"). 2 ms of the pour: 199 steps of its 1539 beads.
+TEST(CaseFileCli, NoCaseRunsTheDefaultIntoOutDefault) {
+  TempDir tmp("cli_default");
+  const Case def = load_case_text(default_case_text(), "<built-in default case>", ".");
+  ASSERT_EQ(def.state.particles.size(), 1539u);  // the pour's fill
+  const std::string cmd = "cd \"" + tmp.path.string() + "\" && \"" + SANDGLASS_CLI +
+                          "\" run --set time.end=0.002 --set output.vtk=false --threads 1 "
+                          "--quiet > stdout.txt 2> stderr.txt";
+  ASSERT_EQ(run_command(cmd), 0) << slurp(tmp.path / "stderr.txt");
+  const fs::path out = tmp.path / "out" / "default";
+  ASSERT_TRUE(fs::is_regular_file(out / "summary.json")) << slurp(tmp.path / "stderr.txt");
+  const std::string summary = slurp(out / "summary.json");
+  EXPECT_TRUE(contains(summary, "\"status\": \"completed\"")) << summary;
+  EXPECT_EQ(summary_number(summary, "n_particles"), 1539.0);
+  // the run ends at the first step at or after 2 ms (199 steps of 10.08 us)
+  EXPECT_EQ(summary_number(summary, "steps"), std::ceil(0.002 / def.model.dt)) << summary;
+  EXPECT_GE(summary_number(summary, "simulated_time"), 0.002) << summary;
+  EXPECT_LT(summary_number(summary, "simulated_time"), 0.002 + def.model.dt) << summary;
+  EXPECT_TRUE(fs::is_regular_file(out / "particles.csv"));
+  EXPECT_FALSE(fs::exists(out / "particles.pvd"));  // the --set reached the built-in case
+  // nothing else is written beside out/default
+  std::set<std::string> top, under_out;
+  for (const auto& e : fs::directory_iterator(tmp.path)) top.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(tmp.path / "out"))
+    under_out.insert(e.path().filename().string());
+  EXPECT_EQ(top, (std::set<std::string>{"out", "stderr.txt", "stdout.txt"}));
+  EXPECT_EQ(under_out, std::set<std::string>{"default"});
+}
+
+// A sphere set on the floor, touching and at rest, sinks to its Hertz static overlap and stays
+// there: m g = (4/3) E* sqrt(R) delta^(3/2), E* = E / (2 (1 - nu^2)) (sphere and wall of one
+// material). With e = 0.5 the oscillation about it (period ~1.2 ms, amplitude delta at first)
+// loses half its amplitude every half period; after 10 ms, ~17 half periods, less than 1e-4 of
+// delta is left, so 1e-3 relative bounds the check against Hertz. The floor is wall 0.
+const std::string kRest = R"(time: {end: 10.0e-3, step: 1.0e-5}
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.25}
+interactions:
+  - {materials: [glass, glass], restitution: 0.5, static_friction: 0.3}
+particles:
+  - {material: glass, radius: 1.2345678901234e-3, position: [0, 0, 1.2345678901234e-3]}
+walls:
+  - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}
+output: {directory: res, interval: 1.0e-3, vtk: false, contacts_csv: false}
+checkpoint: {enabled: false}
+)";
+
+// summary.json's `threads` is the --threads given, and its `max_overlap_fraction` (largest
+// overlap / smaller radius over the contacts active at the end) is the RunSummary's: the same
+// case run in process with one thread gives the same bits (results do not depend on the thread
+// count), and the file prints 6 significant digits, so they agree to 5e-6 relative.
+TEST(CaseFileCli, SummaryRecordsThreadsAndTheFinalOverlap) {
+  TempDir tmp("cli_summary_keys");
+  const fs::path case_path = tmp.path / "rest.yaml";
+  { std::ofstream(case_path) << kRest; }
+  const std::string cmd = std::string("\"") + SANDGLASS_CLI + "\" run \"" + case_path.string() +
+                          "\" --threads 2 --quiet 2> \"" + (tmp.path / "stderr.txt").string() +
+                          "\"";
+  ASSERT_EQ(run_command(cmd), 0) << slurp(tmp.path / "stderr.txt");
+  const std::string summary = slurp(tmp.path / "res" / "summary.json");
+  EXPECT_TRUE(contains(summary, "\"status\": \"completed\"")) << summary;
+  EXPECT_EQ(summary_number(summary, "threads"), 2.0) << summary;
+  const double file_overlap = summary_number(summary, "max_overlap_fraction");
+  ASSERT_TRUE(std::isfinite(file_overlap)) << summary;
+  EXPECT_GE(file_overlap, 0.0);
+  EXPECT_EQ(summary_number(summary, "active_contacts"), 1.0) << summary;
+
+  Case c = load_case_text(kRest, "rest.yaml", tmp.path.string());
+  RunOptions o;
+  o.out_dir = (tmp.path / "in_process").string();
+  o.threads = 1;
+  o.progress = false;
+  const RunSummary s = run_case(c, o);
+  ASSERT_EQ(s.status, "completed") << s.message;
+  EXPECT_EQ(s.threads, 1);
+  EXPECT_NEAR(file_overlap, s.max_overlap_fraction, 5e-6 * s.max_overlap_fraction);
+
+  const double R = 1.2345678901234e-3, E = 20e6, nu = 0.25, rho = 2500.0, g = 9.80665;
+  const double m = rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  const double E_star = E / (2.0 * (1.0 - nu * nu));
+  const double delta = std::pow(3.0 * m * g / (4.0 * E_star * std::sqrt(R)), 2.0 / 3.0);
+  EXPECT_NEAR(s.max_overlap_fraction, delta / R, 1e-3 * delta / R);
 }
 
 }  // namespace
