@@ -5,6 +5,8 @@
 //  - a duration phase ends at the step nearest its time; until time at the step nearest it;
 //  - a wall rotation given relative to a phase starts exactly at that phase's start, and the run
 //    is byte-identical to the same rotation given with absolute times;
+//  - a probe condition ends a phase at the probe's first evaluation under its threshold: a ball
+//    falling out of a mass probe's region;
 //  - max_duration ends a phase with a warning; time.end caps phases; summary.json and phases.csv
 //    carry the phases; the analysis hook adds results to summary.json.
 #include <fmt/format.h>
@@ -215,6 +217,69 @@ TEST_F(Phases, MaxDurationWarnsAndTimeEndCaps) {
   EXPECT_EQ(k.phases[1].end_reason, "time_end");
   ASSERT_EQ(k.warnings.size(), 1u);
   EXPECT_TRUE(contains(k.warnings[0], "reached time.end")) << k.warnings[0];
+}
+
+// ---------------------------------------------------------------- until a probe's value
+
+// A ball (R = 1 mm, m = 10.47 mg) falls from rest at z = 50 mm out of a box region whose floor is
+// at z = 40 mm; a mass probe of the region, evaluated every 0.1 ms (10 steps), reads m while the
+// centre is inside and 0 after. The phase waits for the probe below 5 mg: it ends at the first
+// evaluation after the centre crosses 40 mm at t* = sqrt(2 h / g) = 45.160 ms, i.e. at 45.2 ms.
+// t* lies 0.4 probe intervals (4 steps) from the nearest evaluation before it and 0.4 after, so
+// the integrator's error in the crossing time (exact for constant gravity with velocity Verlet,
+// and under one step for any first-order scheme) cannot move the end to another evaluation: the
+// end time is asserted to 1e-9 s (rounding of 4520 summed steps), far below one step.
+TEST_F(Phases, ProbeBelowEndsAtTheFirstEvaluationUnderTheThreshold) {
+  const double g = 9.80665, h = 10e-3, every = 1e-4;
+  const double m = 2500.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9;
+  const double t_cross = std::sqrt(2.0 * h / g);
+  const double t_end = std::ceil(t_cross / every) * every;
+  ASSERT_GT(t_end - t_cross, 0.3 * every);  // the setup is where the comment puts it
+  ASSERT_GT(t_cross - (t_end - every), 0.3 * every);
+  Case c = load_case_text(R"(time: {step: 1.0e-5}
+gravity: [0, 0, -9.80665]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, glass], restitution: 0.5, static_friction: 0.3}
+particles:
+  - {material: glass, radius: 1.0e-3, position: [0, 0, 50 mm]}
+walls:
+  - {type: plane, material: glass, point: [0, 0, 0], normal: [0, 0, 1]}
+probes:
+  - {name: inside, type: mass, region: {type: box, min: [-5 mm, -5 mm, 40 mm], max: [5 mm, 5 mm, 60 mm]}, interval: 0.1 ms}
+phases:
+  - name: fall
+    until: {probe: inside, below: 5 mg}
+    max_duration: 80 ms
+  - {name: after, duration: 1 ms}
+output: {interval: 1 ms, particles_csv: false, contacts_csv: false, vtk: false}
+checkpoint: {enabled: false}
+)",
+                          "fall.yaml", ".");
+  const RunSummary s = run(c, "fall");
+  ASSERT_EQ(s.status, "completed") << s.message;
+  ASSERT_EQ(s.phases.size(), 2u);
+  EXPECT_EQ(s.phases[0].end_reason, "probe_below");
+  EXPECT_NEAR(s.phases[0].end_s, t_end, 1e-9);
+  EXPECT_EQ(s.phases[1].start_s, s.phases[0].end_s);
+  EXPECT_TRUE(s.warnings.empty());
+  // probes.csv: the probe read the whole ball one evaluation before the end, none at the end
+  std::istringstream rows(slurp(root / "fall" / "probes.csv"));
+  std::string row;
+  double last_full = -1.0, first_empty = -1.0;
+  while (std::getline(rows, row)) {
+    const size_t a = row.find(','), b = row.rfind(',');
+    if (a == std::string::npos || row.substr(a + 1, b - a - 1) != "inside") continue;
+    const double t = std::stod(row.substr(0, a)), v = std::stod(row.substr(b + 1));
+    if (v > 0.5 * m) last_full = t;
+    if (v < 0.5 * m && first_empty < 0.0) first_empty = t;
+  }
+  EXPECT_NEAR(last_full, t_end - every, 1e-9);
+  EXPECT_NEAR(first_empty, s.phases[0].end_s, 1e-9);
+  // summary.json and phases.csv name the reason
+  EXPECT_TRUE(contains(slurp(root / "fall" / "summary.json"), "\"end_reason\": \"probe_below\""));
+  EXPECT_TRUE(contains(slurp(root / "fall" / "phases.csv"), ",probe_below\n1,after,"));
 }
 
 // ---------------------------------------------------------------- phase-relative motion
