@@ -396,14 +396,15 @@ void write_summary(const std::string& dir, const RunSummary& s) {
       "  \"steps_per_contact\": {},\n  \"simulated_time\": {:.14g},\n"
       "  \"wall_seconds\": {:.6g},\n  \"particle_steps_per_second\": {:.6g},\n"
       "  \"threads\": {},\n  \"simd\": {},\n  \"neighbor_rebuilds\": {},\n  \"records\": {},\n"
-      "  \"kinetic_energy\": {:.14g},\n  \"max_overlap_fraction\": {:.6g},\n"
+      "  \"kinetic_energy\": {},\n  \"max_overlap_fraction\": {:.6g},\n"
       "  \"active_contacts\": {},\n  \"removed\": {},\n  \"warnings\": [{}]",
       s.status, esc(s.message), s.n_particles, s.steps, s.time_step,
       s.impact_speed > 0.0 ? fmt::format("{:.6g}", s.impact_speed) : std::string("null"),
       s.steps_per_contact > 0.0 ? fmt::format("{:.6g}", s.steps_per_contact) : std::string("null"),
       s.simulated_time, s.wall_seconds, s.particle_steps_per_second, s.threads,
       s.simd.empty() ? std::string("null") : fmt::format("\"{}\"", esc(s.simd)), s.n_rebuilds,
-      s.n_records, s.kinetic_energy, s.max_overlap_fraction, s.n_active_contacts, s.n_removed, [&] {
+      s.n_records, num(s.kinetic_energy), s.max_overlap_fraction, s.n_active_contacts, s.n_removed,
+      [&] {
         std::string w;
         for (const std::string& x : s.warnings) w += (w.empty() ? "\"" : ", \"") + esc(x) + "\"";
         return w;

@@ -1,11 +1,13 @@
 // Run guards, end to end through sg::run_case: particles placed overlapping, a particle leaving
-// the domain and a speed above guards.max_speed each stop the run with a RunError that names the
-// particles and the cause, summary.json says "failed" with the same message, the CSV files get
-// their final names, and the last checkpoint (when one was written before the failure) is named.
+// the domain, a speed above guards.max_speed and a non-finite velocity each stop the run with a
+// RunError that names the particles and the cause, summary.json says "failed" with the same
+// message, the CSV files get their final names, and the last checkpoint (when one was written
+// before the failure) is named.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -236,6 +238,82 @@ checkpoint: {interval: 2.0e-3}
   const Checkpoint k = read_checkpoint(ckpt.string());
   EXPECT_NEAR(k.state.time, 4.0e-3, 1e-9);
   expect_failed_summary(f);
+}
+
+// The non-finite guard: a NaN in a velocity (put into the state after the case is read, as no
+// case file can hold one) stops the run at the first step, naming that particle and not the other,
+// with the step, the time and the likely cause.
+TEST(RunGuards, NonFiniteVelocityStopsTheRunAtTheFirstStep) {
+  TempDir tmp("nan");
+  const std::string text = "time: {end: 1.0e-3, step: 1.0e-5}\n" + kHead + R"(particles:
+  - {material: glass, radius: 1.0e-3, position: [-5.0e-3, 0, 0]}
+  - {material: glass, radius: 1.0e-3, position: [5.0e-3, 0, 0]}
+output: {interval: 1.0e-4, vtk: false}
+checkpoint: {enabled: false}
+)";
+#ifdef _OPENMP
+  omp_set_num_threads(1);
+#endif
+  Case c = load_case_text(text, "guards.yaml", tmp.path.string());
+  c.state.particles.v[1].y = std::nan("");
+  RunOptions o;
+  o.out_dir = (tmp.path / "res").string();
+  o.threads = 1;
+  o.progress = false;
+  Failure f;
+  f.out = tmp.path / "res";
+  try {
+    const RunSummary s = run_case(c, o);
+    ADD_FAILURE() << "the run was not stopped: status " << s.status << ", " << s.steps << " steps";
+  } catch (const RunError& e) {
+    f.threw = true;
+    f.message = e.what();
+  }
+  ASSERT_TRUE(f.threw);
+  EXPECT_TRUE(contains(f.message, "run stopped at step 1, t = 1e-05 s: particle 1 has a "
+                                  "non-finite position or velocity"))
+      << f.message;
+  EXPECT_FALSE(contains(f.message, "particle 0")) << f.message;
+  EXPECT_TRUE(contains(f.message, "Likely cause")) << f.message;
+  expect_failed_summary(f);
+}
+
+// The same guard from a case file, through the CLI: a gravity of 1e308 m/s^2 on a bead of 10 kg
+// (R = 0.1 m) makes its weight overflow to inf in the first step; exit 3, the diagnosis on
+// stderr, summary.json failed with the message and (a non-number has no JSON form) a null
+// kinetic energy.
+TEST(RunGuards, CliNonFiniteStateExitsWith3AndNamesTheStep) {
+  TempDir tmp("nan_cli");
+  const fs::path case_path = tmp.path / "overflow.yaml";
+  {
+    std::ofstream out(case_path);
+    out << R"(time: {end: 1.0e-3, step: 1.0e-5}
+gravity: [0, 0, -1.0e308]
+materials:
+  glass: {density: 2500, youngs_modulus: 2.0e7, poisson_ratio: 0.3}
+interactions:
+  - {materials: [glass, glass], restitution: 1.0}
+particles:
+  - {material: glass, radius: 0.1, position: [0, 0, 0]}
+output: {directory: res, interval: 1.0e-4, vtk: false}
+)";
+  }
+  const fs::path err = tmp.path / "stderr.txt";
+  const std::string cmd = std::string("\"") + SANDGLASS_CLI + "\" run \"" + case_path.string() +
+                          "\" --threads 1 --quiet > /dev/null 2> \"" + err.string() + "\"";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 3);
+  const std::string text = slurp(err);
+  EXPECT_TRUE(contains(text, "error: run stopped at step 1, t = 1e-05 s: particle 0 has a "
+                             "non-finite position or velocity. Likely cause:"))
+      << text;
+  const std::string json = slurp(tmp.path / "res" / "summary.json");
+  EXPECT_TRUE(contains(json, "\"status\": \"failed\"")) << json;
+  EXPECT_TRUE(contains(json, "particle 0 has a non-finite position or velocity")) << json;
+  EXPECT_TRUE(contains(json, "\"kinetic_energy\": null")) << json;
+  for (const char* bad : {": inf", ": -inf", ": nan", ": -nan"})
+    EXPECT_FALSE(contains(json, bad)) << bad << " is no JSON value\n" << json;
 }
 
 TEST(RunGuards, NoCheckpointNamedWhenDisabled) {
