@@ -1,0 +1,1 @@
+    adhesion: {model: none}
