@@ -79,6 +79,17 @@ endforeach()
 add_test(NAME example_study_case_is_valid
          COMMAND sandglass-cli check ${PROJECT_SOURCE_DIR}/examples/study/hourglass.yaml)
 set_tests_properties(example_study_case_is_valid PROPERTIES LABELS unit)
+# the peers' silo discharge cases run as they stand; they read the peers' packings from
+# ../shared/peers/data (outside the repository): skipped (77) where that file is absent
+foreach(n 5000 50000)
+  set(packing ${PROJECT_SOURCE_DIR}/../shared/peers/data/packing_${n}.data)
+  add_test(NAME example_peer_discharge_${n}_is_valid
+           COMMAND sh -c "test -f \"$1\" || { echo \"$1 is absent: skipped\"; exit 77; }; exec \"$2\" check \"$3\""
+                   sh ${packing} $<TARGET_FILE:sandglass-cli>
+                   ${PROJECT_SOURCE_DIR}/bench/peer-discharge/discharge_${n}.yaml)
+  set_tests_properties(example_peer_discharge_${n}_is_valid PROPERTIES LABELS unit
+                       SKIP_RETURN_CODE 77)
+endforeach()
 sandglass_test(physics_sink_tests physics physics/sink_test.cpp)
 sandglass_test(physics_periodic_tests physics physics/periodic_test.cpp)
 sandglass_test(insert_tests unit unit/insert/insert_test.cpp)
