@@ -7,17 +7,21 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/core/sphere.hpp"
+#include "sandglass/run/load_case.hpp"
 #include "sandglass/study/executor.hpp"
 #include "sandglass/study/report.hpp"
+#include "sandglass/study/sweep.hpp"
 #include "support/synthetic_hourglass.hpp"
 
 namespace sg::study {
@@ -538,6 +542,80 @@ TEST(StudyFile, ShippedPresetsLoad) {
   for (const Override& o : p.set)
     throat = throat || (o.path == "scenario.throat_width" && o.value == "6 mm");
   EXPECT_TRUE(throat);
+}
+
+// The shipped sweep presets (README: "the convergence and flip sweeps") are sweeps of the default
+// study's case with the grids their comments count: convergence.yaml 3 k x 2 G x 5 adhesions = 30
+// points, convergence-cluster.yaml the same with k = 2 and 1.5 added (50 points), flip.yaml 3
+// flip durations x 2 G x 2 adhesions = 12 points, 5 seeds from 1 each. The cluster preset's values
+// start with convergence.yaml's, as text, so the runs they share have the same keys and a cluster
+// study in the same directory reuses them. Every point is a case the engine reads (its
+// overrides and the first seed applied; `sandglass study` checks each axis's values only).
+TEST(StudyFile, ShippedSweepsLoadWithTheirGrids) {
+  const std::string dir = std::string(SANDGLASS_SOURCE_DIR) + "/examples/study";
+  struct Preset {
+    const char* file;
+    std::vector<std::pair<std::string, size_t>> axes;  // path, number of values
+    size_t points;
+  };
+  const std::string adhesion = "interactions[0].adhesion";
+  const std::vector<Preset> presets = {
+      {"convergence.yaml", {{"scenario.coarse_grain", 3}, {"scenario.g_level", 2}, {adhesion, 5}},
+       30},
+      {"convergence-cluster.yaml",
+       {{"scenario.coarse_grain", 5}, {"scenario.g_level", 2}, {adhesion, 5}},
+       50},
+      {"flip.yaml", {{"scenario.flip_duration", 3}, {"scenario.g_level", 2}, {adhesion, 2}}, 12}};
+  std::map<std::string, SweepDef> loaded;
+  for (const Preset& p : presets) {
+    SCOPED_TRACE(p.file);
+    const std::string file = dir + "/" + p.file;
+    const YAML::Node root = YAML::LoadFile(file);
+    ASSERT_TRUE(root["kind"]);
+    EXPECT_EQ(root["kind"].as<std::string>(), "sweep");
+    const SweepDef d = parse_sweep(root, file, dir);
+    EXPECT_EQ(d.case_path, "hourglass.yaml");
+    EXPECT_EQ(d.seeds, 5);
+    EXPECT_EQ(d.seed, 1);
+    EXPECT_EQ(d.seed_key, "scenario.seed");
+    EXPECT_EQ(d.jam_key, "discharged_fraction");
+    EXPECT_DOUBLE_EQ(d.jam_below, 0.95);
+    EXPECT_NE(std::find(d.keys.begin(), d.keys.end(), "mass_flow_rate_g_per_s"), d.keys.end());
+    ASSERT_EQ(d.grid.size(), p.axes.size());
+    for (size_t a = 0; a < p.axes.size(); ++a) {
+      EXPECT_EQ(d.grid[a].path, p.axes[a].first);
+      EXPECT_EQ(d.grid[a].values.size(), p.axes[a].second) << d.grid[a].path;
+    }
+    const std::vector<std::vector<size_t>> points = grid_points(d);
+    EXPECT_EQ(points.size(), p.points);
+    for (const std::vector<size_t>& pt : points) {
+      std::vector<Override> sets = d.set;
+      std::string where;
+      for (size_t a = 0; a < d.grid.size(); ++a) {
+        sets.push_back({d.grid[a].path, d.grid[a].values[pt[a]]});
+        where += " " + d.grid[a].path + "=" + d.grid[a].values[pt[a]];
+      }
+      std::vector<sg::Override> engine_sets;  // the engine's own override type
+      for (const Override& o : sets) engine_sets.push_back({o.path, o.value});
+      engine_sets.push_back({d.seed_key, std::to_string(d.seed)});
+      try {
+        (void)load_case_file(dir + "/" + d.case_path, engine_sets);
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << p.file << ":" << where << ": " << e.what();
+      }
+    }
+    loaded.emplace(p.file, d);
+  }
+  ASSERT_EQ(loaded.size(), 3u);
+  const SweepDef& small = loaded.at("convergence.yaml");
+  const SweepDef& cluster = loaded.at("convergence-cluster.yaml");
+  EXPECT_EQ(small.keys, cluster.keys);
+  ASSERT_EQ(small.grid.size(), cluster.grid.size());
+  for (size_t a = 0; a < small.grid.size(); ++a) {
+    ASSERT_LE(small.grid[a].values.size(), cluster.grid[a].values.size());
+    for (size_t v = 0; v < small.grid[a].values.size(); ++v)
+      EXPECT_EQ(small.grid[a].values[v], cluster.grid[a].values[v]) << small.grid[a].path;
+  }
 }
 
 TEST(StudyFile, BadKeysNameFileLineAndKey) {
