@@ -1244,6 +1244,23 @@ TEST(CaseFileCli, NoCaseRunsTheDefaultIntoOutDefault) {
   EXPECT_EQ(under_out, std::set<std::string>{"default"});
 }
 
+// An output directory that cannot be made (its parent is a file) fails the run: exit 3 (README,
+// exit codes), with the directory named, before any step.
+TEST(CaseFileCli, UnwritableOutputDirectoryExitsWith3) {
+  TempDir tmp("cli_unwritable");
+  const fs::path case_path = tmp.path / "drop.yaml";
+  { std::ofstream(case_path) << kDrop; }
+  { std::ofstream(tmp.path / "a_file") << "not a directory\n"; }
+  const fs::path out = tmp.path / "a_file" / "out";
+  const fs::path err = tmp.path / "stderr.txt";
+  const std::string cmd = std::string("\"") + SANDGLASS_CLI + "\" run \"" + case_path.string() +
+                          "\" --out \"" + out.string() + "\" --threads 1 --quiet 2> \"" +
+                          err.string() + "\"";
+  EXPECT_EQ(run_command(cmd), 3) << slurp(err);
+  EXPECT_TRUE(contains(slurp(err), "cannot create output directory " + out.string())) << slurp(err);
+  EXPECT_FALSE(fs::exists(tmp.path / "res"));
+}
+
 // A sphere set on the floor, touching and at rest, sinks to its Hertz static overlap and stays
 // there: m g = (4/3) E* sqrt(R) delta^(3/2), E* = E / (2 (1 - nu^2)) (sphere and wall of one
 // material). With e = 0.5 the oscillation about it (period ~1.2 ms, amplitude delta at first)
