@@ -669,6 +669,8 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
   const Particles& p = state.particles;
   std::ostringstream os;
   os << "run stopped at step " << state.step << ", t = " << state.time << " s: ";
+  // a non-finite state first, in any particle: a finite but huge speed elsewhere is its
+  // consequence, not its cause
   for (size_t q = 0; q < p.size(); ++q) {
     const Vec3 x = p.x[q], v = p.v[q];
     if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z)) {
@@ -677,6 +679,9 @@ Worst compute_forces(const Model& model, State& state, Workspace& ws, bool sprin
          << "step too large for the stiffness.";
       throw RunError(os.str());
     }
+  }
+  for (size_t q = 0; q < p.size(); ++q) {
+    const Vec3 x = p.x[q], v = p.v[q];
     if (norm(v) > model.max_speed) {
       os << "particle " << p.id[q] << " reached " << norm(v) << " m/s (guards.max_speed "
          << model.max_speed << " m/s): kinetic energy grew without a source. Likely cause: a "

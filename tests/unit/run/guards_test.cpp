@@ -256,6 +256,9 @@ checkpoint: {enabled: false}
 #endif
   Case c = load_case_text(text, "guards.yaml", tmp.path.string());
   c.state.particles.v[1].y = std::nan("");
+  // particle 0 finite but faster than any guard (its speed's length overflows): the non-finite
+  // state of particle 1 is the cause and is named first, whatever the order
+  c.state.particles.v[0].x = 1e303;
   RunOptions o;
   o.out_dir = (tmp.path / "res").string();
   o.threads = 1;
