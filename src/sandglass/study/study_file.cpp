@@ -272,7 +272,7 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
   if (const YAML::Node c = root["convergence"]) {
     const std::filesystem::path p(rd.text(c, "convergence"));
     d.convergence_path =
-        p.is_absolute() ? p.string() : (std::filesystem::path(base_dir) / p).string();
+        (p.is_absolute() ? p : std::filesystem::path(base_dir) / p).lexically_normal().string();
     std::ifstream in(d.convergence_path);
     if (in) {
       std::stringstream ss;
