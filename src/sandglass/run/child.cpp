@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 
 #include "sandglass/core/error.hpp"
 
@@ -48,6 +49,15 @@ int wait_child(pid_t pid) {
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) return 1;
   return exit_code(status);
+}
+
+std::string last_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  if (last.size() > 300) last = last.substr(0, 297) + "...";
+  return last;
 }
 
 }  // namespace sg

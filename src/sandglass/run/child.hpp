@@ -21,4 +21,8 @@ int exit_code(int status);
 // Wait for the child pid to end (through EINTR); its exit_code.
 int wait_child(pid_t pid);
 
+// The last non-empty line of a text file (a child's log): why it failed. A line over 300
+// characters keeps its start, which says where and what.
+std::string last_line(const std::string& path);
+
 }  // namespace sg

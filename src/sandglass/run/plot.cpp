@@ -85,15 +85,6 @@ struct TempFolder {
   TempFolder& operator=(const TempFolder&) = delete;
 };
 
-std::string last_line(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  if (last.size() > 300) last = last.substr(0, 297) + "...";
-  return last;
-}
-
 PlotOutcome run_plot_from(const std::string& script_path, const std::string& dir,
                           const std::vector<std::string>& args) {
   std::string tried;
@@ -124,8 +115,8 @@ PlotOutcome run_plot_from(const std::string& script_path, const std::string& dir
   std::string list;
   for (const std::string& w : without) list += (list.empty() ? "" : ", ") + w;
   if (!without.empty())
-    return {false, "no matplotlib for " + list +
-                       " (install python3-matplotlib, or set SANDGLASS_PYTHON)"};
+    return {false,
+            "no matplotlib for " + list + " (install python3-matplotlib, or set SANDGLASS_PYTHON)"};
   return {false, "no python3 found (tried " + tried +
                      "; install python3-matplotlib, or set SANDGLASS_PYTHON)"};
 }

@@ -591,6 +591,21 @@ struct Totals {
   }
 };
 
+// A completed shear run's strengths, stresses and packing, as named numbers (its summary.json
+// and its row of the scenario's "runs" table).
+std::vector<std::pair<std::string, double>> strength_fields(const RunResult& r) {
+  return {{"peak_shear_strength_pa", r.strength.peak},
+          {"peak_normal_stress_pa", r.strength.peak_normal_stress},
+          {"peak_displacement_m", r.strength.peak_displacement},
+          {"residual_shear_strength_pa", r.strength.residual},
+          {"residual_normal_stress_pa", r.strength.residual_normal_stress},
+          {"residual_std_pa", r.strength.residual_std},
+          {"inertial_number", r.inertial},
+          {"packing_fraction_start", r.packing_fraction_start},
+          {"packing_fraction_end", r.packing_fraction_end},
+          {"dilation_m", r.dilation}};
+}
+
 // soft: a missing python3 or matplotlib gives a warning, not an error
 void plot(const std::string& dir, std::vector<std::string>& warnings) {
   RunSummary s;
@@ -718,22 +733,13 @@ RunResult shear(const Reader& rd, const YAML::Node& root, const DirectShearSpec&
   r.dilation = curve.back().vertical_displacement;
   // this run's results in its summary.json (flat keys, units in the names)
   bs.result_texts = {{"scenario", "direct_shear"}, {"packing", packing_name(p)}};
-  bs.results = {{"normal_stress_target_pa", sigma},
-                {"peak_shear_strength_pa", r.strength.peak},
-                {"peak_normal_stress_pa", r.strength.peak_normal_stress},
-                {"peak_displacement_m", r.strength.peak_displacement},
-                {"residual_shear_strength_pa", r.strength.residual},
-                {"residual_normal_stress_pa", r.strength.residual_normal_stress},
-                {"residual_std_pa", r.strength.residual_std},
-                {"inertial_number", r.inertial},
-                {"packing_fraction_start", r.packing_fraction_start},
-                {"packing_fraction_end", r.packing_fraction_end},
-                {"dilation_m", r.dilation},
-                {"shear_speed_m_per_s", s.shear_speed},
-                {"g_level", s.g_level},
-                {"coarse_grain", static_cast<double>(s.coarse_grain)},
-                {"seed", static_cast<double>(s.seed)},
-                {"total_mass_g", totals.mass * 1e3}};
+  bs.results = {{"normal_stress_target_pa", sigma}};
+  for (const auto& kv : strength_fields(r)) bs.results.push_back(kv);
+  bs.results.insert(bs.results.end(), {{"shear_speed_m_per_s", s.shear_speed},
+                                       {"g_level", s.g_level},
+                                       {"coarse_grain", static_cast<double>(s.coarse_grain)},
+                                       {"seed", static_cast<double>(s.seed)},
+                                       {"total_mass_g", totals.mass * 1e3}});
   write_summary(r.dir, bs);
   plot(r.dir, warnings);
   return r;
@@ -747,19 +753,8 @@ RunSummary::JsonFields run_row(const RunResult& r) {
       {"directory", json_string(std::filesystem::path(r.dir).filename().string())},
       {"status", json_string(r.status)}};
   if (r.status != "completed") return f;
-  for (const auto& [key, v] : std::initializer_list<std::pair<const char*, double>>{
-           {"peak_shear_strength_pa", r.strength.peak},
-           {"peak_normal_stress_pa", r.strength.peak_normal_stress},
-           {"peak_displacement_m", r.strength.peak_displacement},
-           {"residual_shear_strength_pa", r.strength.residual},
-           {"residual_normal_stress_pa", r.strength.residual_normal_stress},
-           {"residual_std_pa", r.strength.residual_std},
-           {"inertial_number", r.inertial},
-           {"packing_fraction_start", r.packing_fraction_start},
-           {"packing_fraction_end", r.packing_fraction_end},
-           {"dilation_m", r.dilation},
-           {"wall_seconds", r.wall_seconds}})
-    f.emplace_back(key, json_number(v));
+  for (const auto& [key, v] : strength_fields(r)) f.emplace_back(key, json_number(v));
+  f.emplace_back("wall_seconds", json_number(r.wall_seconds));
   f.emplace_back("removed", std::to_string(r.n_removed));
   return f;
 }

@@ -55,17 +55,6 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-// Last non-empty line of a text file (a child's log): the reason a run died. A long one keeps its
-// start, which says where and what.
-std::string last_line(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  if (last.size() > 300) last = last.substr(0, 297) + "...";
-  return last;
-}
-
 std::vector<std::string> cli_args(const std::string& engine, const std::string& verb,
                                   const std::string& case_path, const std::vector<Override>& sets) {
   std::vector<std::string> a{engine, verb, case_path};
