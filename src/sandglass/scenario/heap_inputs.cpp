@@ -16,7 +16,14 @@ using caseio::Reader;
 using caseio::require;
 
 HeapInputs read_heap_inputs(const Reader& rd, const YAML::Node& root, const YAML::Node& scen,
-                            const std::string& type) {
+                            const std::string& type, const char* walls_why) {
+  refuse_keys(rd, root, type,
+              {{"walls", walls_why},
+               {"fill", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"particles", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"insert", "the scenario fills the cylinder itself (scenario.mass)"},
+               {"domain", "the scenario sets its own domain"},
+               {"analysis", "the scenario writes its own analysis"}});
   HeapInputs in;
   in.material = read_material(rd, root, scen, "material", 0, type);
   in.wall_material = read_material(rd, root, scen, "wall_material", 1, type);

@@ -18,7 +18,7 @@ struct HeapInputs {
   std::string material, wall_material;  // names in the case's materials
   double particle_density = 0.0;        // kg/m^3
   double g_level = 1.0;                 // G
-  double g = kG0;             // |gravity| (m/s^2)
+  double g = kG0;                       // |gravity| (m/s^2)
   std::vector<double> radii;            // after coarse graining (m)
   std::vector<double> mass_fractions;
   double coarse_grain = 1.0;
@@ -30,9 +30,10 @@ struct HeapInputs {
 // Reads scenario.{material, wall_material, g_level, diameters, mass_fractions, coarse_grain,
 // seed} against the case's materials and gravity (gravity given together with g_level is
 // refused; gravity alone sets g_level = |gravity| / g_E; neither: 1 G along -z).
-// `type` names the scenario in messages. The common readers are scenario/inputs.hpp's.
+// `type` names the scenario in messages. The common readers are scenario/inputs.hpp's. The keys
+// a heap scenario writes itself are refused first (walls_why: what it builds instead).
 HeapInputs read_heap_inputs(const caseio::Reader& rd, const YAML::Node& root,
-                            const YAML::Node& scen, const std::string& type);
+                            const YAML::Node& scen, const std::string& type, const char* walls_why);
 
 // A copy of the case without `scenario`, for the expansion to complete.
 YAML::Node copy_without_scenario(const YAML::Node& root);

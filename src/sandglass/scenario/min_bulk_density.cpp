@@ -29,16 +29,10 @@ YAML::Node expand_min_bulk_density(const Reader& rd, const YAML::Node& root) {
                  "coarse_grain", "seed", "mass", "mould_diameter", "mould_height",
                  "nozzle_diameter", "nozzle_length", "funnel_diameter", "funnel_half_angle",
                  "lift_speed", "overfill", "fill_time", "settle_time"});
-  refuse_keys(rd, root, "min_bulk_density",
-              {{"walls",
-                "the scenario builds its own walls (the mould and the funnel; set their sizes in "
-                "scenario:)"},
-               {"fill", "the scenario fills the cylinder itself (scenario.mass)"},
-               {"particles", "the scenario fills the cylinder itself (scenario.mass)"},
-               {"insert", "the scenario fills the cylinder itself (scenario.mass)"},
-               {"domain", "the scenario sets its own domain"},
-               {"analysis", "the scenario writes its own analysis"}});
-  const HeapInputs in = read_heap_inputs(rd, root, s, "min_bulk_density");
+  const HeapInputs in = read_heap_inputs(
+      rd, root, s, "min_bulk_density",
+      "the scenario builds its own walls (the mould and the funnel; set their sizes in "
+      "scenario:)");
   auto len = [&](const char* k, double fallback) {
     const double v = rd.number_or(s, P, k, Dim::length, fallback);
     require(rd, v > 0.0, s[k], P + "." + k, "must be > 0");

@@ -41,16 +41,10 @@ YAML::Node expand_repose(const Reader& rd, const YAML::Node& root) {
                 {"type", "material", "wall_material", "g_level", "diameters", "mass_fractions",
                  "coarse_grain", "seed", "mass", "cylinder_diameter", "base_diameter",
                  "base_friction", "base_material", "lift_speed", "fill_time", "settle_time"});
-  refuse_keys(rd, root, "repose",
-              {{"walls",
-                "the scenario builds its own walls (the cylinder and the base; set their sizes in "
-                "scenario:)"},
-               {"fill", "the scenario fills the cylinder itself (scenario.mass)"},
-               {"particles", "the scenario fills the cylinder itself (scenario.mass)"},
-               {"insert", "the scenario fills the cylinder itself (scenario.mass)"},
-               {"domain", "the scenario sets its own domain"},
-               {"analysis", "the scenario writes its own analysis"}});
-  const HeapInputs in = read_heap_inputs(rd, root, s, "repose");
+  const HeapInputs in = read_heap_inputs(
+      rd, root, s, "repose",
+      "the scenario builds its own walls (the cylinder and the base; set their sizes in "
+      "scenario:)");
   const double dmax = 2.0 * in.max_radius;
   auto len = [&](const char* k, double fallback) {
     const double v = rd.number_or(s, P, k, Dim::length, fallback);
