@@ -27,12 +27,12 @@ struct LatticeFill {
   Vec3 lo;                             // box corner (m)
   double spacing = 0.0, jitter = 0.0;  // m
   int64_t nx = 0, ny = 0, nz = 0;      // sites per axis (lattice_sites, checked)
-  int64_t count = -1;                  // particles to place; -1: every site
+  int64_t count = 0;                   // particles to place (at most nx ny nz)
   uint64_t seed = 1;
   Vec3 velocity;  // m/s, every particle's
 };
 
-// Append the block's particles to p, layer by layer (x fastest), until count or every site.
+// Append the block's count particles to p, layer by layer (x fastest).
 void place_lattice(const LatticeFill& f, Particles& p);
 
 }  // namespace sg::insert

@@ -57,7 +57,7 @@ CaseReading read_case_model(const Reader& rd, const YAML::Node& root, const std:
   const Particles& p = c.state.particles;
   int64_t planned = static_cast<int64_t>(p.size());
   for (const insert::LatticeFill& f : r.fills)
-    planned += f.count >= 0 ? f.count : f.nx * f.ny * f.nz;
+    planned += f.count;
   r.inserts = read_inserts(rd, root, model, r.insert_nodes, max_particles - planned);
   // the time step and the interactions see every size and material the run will hold
   r.sizes = p;

@@ -122,7 +122,6 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
       f.lo = lo;
       f.spacing = spacing;
       f.jitter = jitter;
-      f.count = count;
       f.seed = static_cast<uint64_t>(rd.integer_or(e, path, "seed", 1));
       f.velocity = rd.vec3_or(e, path, "velocity", Dim::velocity, {});
       const auto n_along = [&](double a, double b) {
@@ -144,7 +143,8 @@ void read_particles(const Reader& rd, const YAML::Node& root, Case& c, int64_t m
       f.nx = static_cast<int64_t>(fx);
       f.ny = static_cast<int64_t>(fy);
       f.nz = static_cast<int64_t>(std::min(fz, static_cast<double>(max_particles)));
-      planned += static_cast<int64_t>(sites);
+      f.count = static_cast<int64_t>(sites);  // the given count, or every site
+      planned += f.count;
       fills.push_back(std::move(f));
     }
   }

@@ -30,8 +30,7 @@ HeapInputs read_heap_inputs(const Reader& rd, const YAML::Node& root, const YAML
   in.particle_density = material_density(rd, root, in.material);
   const GravityLevel gl = read_g_level(rd, root, scen, type);
   in.g_level = gl.g_level;
-  in.g = gl.from_gravity ? norm(rd.vec3(root["gravity"], "gravity", Dim::acceleration))
-                         : in.g_level * kG0;
+  in.g = gl.g;
   in.coarse_grain = rd.number_or(scen, "scenario", "coarse_grain", Dim::none, 1.0);
   require(rd, std::isfinite(in.coarse_grain) && in.coarse_grain >= 1.0, scen["coarse_grain"],
           "scenario.coarse_grain", "must be >= 1 (diameters are multiplied by it)");

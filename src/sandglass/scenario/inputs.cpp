@@ -87,12 +87,14 @@ GravityLevel read_g_level(const Reader& rd, const YAML::Node& root, const YAML::
               "given together with gravity (line " +
                   std::to_string(root["gravity"].Mark().line + 1) +
                   "): the scenario sets gravity from g_level; give one of the two");
+    out.g = out.g_level * kG0;
   } else if (root["gravity"].IsDefined()) {
     const Vec3 g = rd.vec3(root["gravity"], "gravity", Dim::acceleration);
     const double gn = norm(g);
     require(rd, gn > 0.0 && g.z < 0.0 && std::fabs(g.x) + std::fabs(g.y) < 1e-9 * gn,
             root["gravity"], "gravity",
             "the " + type + " scenario needs gravity along -z ([0, 0, -g], g > 0)");
+    out.g = gn;
     out.g_level = gn / kG0;
     out.from_gravity = true;
   }

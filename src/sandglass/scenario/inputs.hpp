@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "sandglass/core/constants.hpp"
 #include "sandglass/insert/insert.hpp"
 #include "sandglass/io/yaml_reader.hpp"
 #include "sandglass/scenario/scenario.hpp"
@@ -40,6 +41,7 @@ double material_density(const caseio::Reader& rd, const YAML::Node& root, const 
 // both lines); neither: 1 G.
 struct GravityLevel {
   double g_level = 1.0;       // G
+  double g = kG0;             // |gravity| (m/s^2): the case's, or g_level g0
   bool from_gravity = false;  // the case's `gravity` gave it
 };
 GravityLevel read_g_level(const caseio::Reader& rd, const YAML::Node& root, const YAML::Node& scen,

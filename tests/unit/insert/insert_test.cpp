@@ -412,7 +412,7 @@ TEST(Lattice, SitesAlongAnAxisAndTheFillStopsAtItsCount) {
   f.weights = {0.5, 0.5};
   f.spacing = 4.0;
   f.nx = f.ny = f.nz = 30;
-  f.count = -1;
+  f.count = 30 * 30 * 30;  // every site
   f.jitter = 0.0;
   Particles q2;
   insert::place_lattice(f, q2);
