@@ -3,7 +3,7 @@
 
 usage: plot_study.py OUT_DIR
 reads OUT_DIR/levels.csv and OUT_DIR/study.json, writes OUT_DIR/fig_aor.png, fig_rate.png,
-fig_force.png and fig_fadh.png.
+fig_force.png and fig_fadh.png; with `laws:` also fig_laws.png (from study.json's laws).
 """
 import math
 import sys
@@ -129,6 +129,39 @@ def main():
     fig.tight_layout()
     fig.savefig(f"{out}/fig_fadh.png", dpi=dpi)
     plt.close(fig)
+
+    laws = st.get("laws") or []
+    if laws:
+        # each law's matched quantity at its fitted value over its target, against G: 1 is a
+        # law that meets every level
+        fig, ax = plt.subplots(figsize=(6, 4))
+        num = lambda v: v if v is not None else math.nan
+        drawn = False
+        for law in laws:
+            lv = law.get("levels") or []
+            t = [num(p["target"]) for p in lv]
+            x, y, e = finite([num(p["g"]) for p in lv],
+                             [num(p["q"]) / t[i] if t[i] else math.nan for i, p in enumerate(lv)],
+                             [num(p["q_stderr"]) / t[i] if t[i] else math.nan
+                              for i, p in enumerate(lv)])
+            if not x:
+                continue
+            value = law.get("value")
+            label = f"{law['name']} ({law['parameter']} = {value:.3g}; rank {law['rank']})" \
+                if value is not None else law["name"]
+            ax.errorbar(x, y, yerr=e, fmt="o-", capsize=3, label=label)
+            drawn = True
+        ax.axhline(1.0, color="k", ls="--", label="target")
+        ax.set_xlabel("gravity G (g0)")
+        ax.set_ylabel(laws[0].get("quantity", "q") + " over its target")
+        ax.set_xscale("log")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+        ax.set_title("Candidate adhesion laws, each fitted across the levels"
+                     + ("" if drawn else " (none fitted)"), fontsize=10)
+        fig.tight_layout()
+        fig.savefig(f"{out}/fig_laws.png", dpi=dpi)
+        plt.close(fig)
 
 
 if __name__ == "__main__":

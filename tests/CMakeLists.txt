@@ -17,6 +17,7 @@ endfunction()
 sandglass_test(unit_tests unit
   unit/model/restitution_test.cpp
   unit/model/adhesion_coarse_grain_test.cpp
+  unit/contact/impact_test.cpp
   unit/io/units_test.cpp
   unit/io/case_file_test.cpp
   unit/neighbor/neighbor_list_test.cpp
@@ -49,6 +50,7 @@ sandglass_test(physics_friction_tests physics
 sandglass_test(physics_adhesion_tests physics
   physics/adhesion_test.cpp
   physics/linear_gravity_adhesion_test.cpp
+  physics/overlap_history_adhesion_test.cpp
 )
 add_dependencies(unit_tests sandglass-cli)
 sandglass_test(motion_tests unit

@@ -99,6 +99,8 @@ add_library(sandglass
   study/study.cpp
   study/report.cpp
   study/report_kit.cpp
+  study/laws.cpp
+  study/laws_report.cpp
   study/sweep.cpp
   study/command.cpp
 )

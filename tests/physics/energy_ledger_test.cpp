@@ -149,6 +149,9 @@ Make cluster(contact::AdhesionModel model) {
     d.adhesion_params.a_adh = 1.2e-3;
     d.adhesion_params.b_adh = 0.4e-3;
     d.adhesion_params.m_ref_adh = 4.0 / 3.0 * kPi * 1e-9 * alumina().density;
+    // overlap_history: the constant term as above, and a memory term of ~0.4 mN at 6 um
+    d.adhesion_params.f_hist = 10.0;
+    d.adhesion_params.kappa_hist = 0.02;
     sim.set_interactions({d});
     lattice(sim, a, {0, 0, 0}, 1.998e-3, 1e-3, 0.02, 20.0, 0.002, 1e-6);
     return sim;
@@ -185,6 +188,10 @@ TEST(EnergyLedger, CohesiveClusterConstantAdhesion) {
 TEST(EnergyLedger, CohesiveClusterLinearGravityAdhesion) {
   check_cluster(contact::AdhesionModel::linear_gravity, "cohesive cluster, linear_gravity");
 }
+// the memory term has no potential: its work goes to dissipated (ContactResult::power)
+TEST(EnergyLedger, CohesiveClusterOverlapHistoryAdhesion) {
+  check_cluster(contact::AdhesionModel::overlap_history, "cohesive cluster, overlap_history");
+}
 
 // An adhesive pour: energy_balance_test's 27 spheres (radius 1 mm +- 10 %, 0.3 m/s, 300 rad/s)
 // onto a floor, now sticky: constant adhesion of 2 weights (linear_gravity: a G + b with
@@ -206,6 +213,8 @@ Make adhesive_pour(contact::AdhesionModel model) {
     d.adhesion_distance = 1e-5;
     d.adhesion_params.a_adh = 0.3e-3;
     d.adhesion_params.b_adh = 0.05e-3;
+    d.adhesion_params.f_hist = 2.0;
+    d.adhesion_params.kappa_hist = 0.002;
     sim.set_interactions({d});
     sim.add_plane(a, {0, 0, 0}, {0, 0, 1});
     lattice(sim, a, {0, 0, 1.5e-3}, 2.4e-3, 1e-3, 0.3, 300.0, 0.1);
@@ -232,6 +241,9 @@ TEST(EnergyLedger, AdhesivePourConstantAdhesion) {
 }
 TEST(EnergyLedger, AdhesivePourLinearGravityAdhesion) {
   check_adhesive_pour(contact::AdhesionModel::linear_gravity, "adhesive pour, linear_gravity");
+}
+TEST(EnergyLedger, AdhesivePourOverlapHistoryAdhesion) {
+  check_adhesive_pour(contact::AdhesionModel::overlap_history, "adhesive pour, overlap_history");
 }
 
 // What holds where the adhesion starts or stops: the law is a step, F_adh within the gap

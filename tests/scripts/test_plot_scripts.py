@@ -141,6 +141,25 @@ def study_out(out):
     return ["fig_aor.png", "fig_rate.png", "fig_force.png", "fig_fadh.png"]
 
 
+def study_laws_out(out):
+    """A study with `laws:`: study.json's laws as the engine writes them (a fitted one, one
+    with no value, a null level)."""
+    pngs = study_out(out)
+    with open(os.path.join(out, "study.json")) as f:
+        st = json.load(f)
+    lv = [{"g": G, "q": G ** 0.58 * 1.02, "q_stderr": 0.01, "target": G ** 0.5836}
+          for G in (0.063, 0.17, 0.5)]
+    st["laws"] = [
+        {"name": "linear", "parameter": "b", "value": 1e-7, "rank": 1, "levels": lv,
+         "quantity": "v(G) / v(1 G)"},
+        {"name": "all jammed", "parameter": "fraction", "value": None, "rank": 0, "levels": []},
+        {"name": "a null", "parameter": "coefficient", "value": 0.01, "rank": 2,
+         "levels": lv + [{"g": 0.75, "q": None, "q_stderr": None, "target": 0.85}]},
+    ]
+    write(os.path.join(out, "study.json"), json.dumps(st))
+    return pngs + ["fig_laws.png"]
+
+
 def sweep_out(out):
     points = []
     for a in (0.1, 0.3):
@@ -184,6 +203,7 @@ CASES = {
     "shear": ("plot_shear.py", shear_out, []),
     "shear_scenario": ("plot_shear.py", shear_scenario_out, []),
     "study": ("plot_study.py", study_out, []),
+    "study_laws": ("plot_study.py", study_laws_out, []),
     "sweep": ("plot_sweep.py", sweep_out, []),
 }
 

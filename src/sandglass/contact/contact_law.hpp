@@ -54,9 +54,12 @@ struct ContactResult {
   Vec3 torque_roll;       // rolling torque on i (N m); j gets -torque_roll
   double F_normal = 0.0;  // net signed normal force, + repulsive, adhesion included (N)
   // Energy bookkeeping (integrate/step.cpp: energy.csv). power: the rate at which the contact
-  // takes energy from the particles beyond the elastic normal spring and adhesion (W),
-  //   (F_e - F_c) v_n - F_t . v_t - M_r . w_r,
-  // at the evaluation velocities: normal damping (with the clamp), tangential and rolling forces.
+  // takes energy from the particles beyond the elastic normal spring and adhesion's potential
+  // (W),
+  //   (F_e - F_c) v_n - F_t . v_t - M_r . w_r + F_hyst v_n,
+  // at the evaluation velocities: normal damping (with the clamp), tangential and rolling forces,
+  // and the adhesion that has no potential (the law's hysteretic_force, contact/laws.hpp; in a
+  // gap the last term alone).
   // released: the drop of the springs' stored energy over this evaluation, e_spring before minus
   // after (J). Dissipated over a step = the time integral of power + released: what the
   // tangential and rolling forces take and their springs do not keep (damping, sliding and
@@ -73,12 +76,13 @@ SG_FORCE_INLINE SG_HD inline ContactResult evaluate_contact_as(const PairParams&
                                                                const ContactInput& c,
                                                                ContactHistory& h) {
   // adhesion (contact/laws.hpp): the law's own history is its to keep, before the springs'
-  double F_adh = 0.0;
+  double F_adh = 0.0, F_hyst = 0.0;
   if constexpr (kAdhesion != AdhesionModel::none) {
     using Law = AdhesionLaw<kAdhesion>;
     const AdhesionInput in{c.delta, p.delta_adh, c.g_adh, c.m_min, c.R_star, p.E_star};
     Law::update(p, in, h);
     F_adh = Law::force(p, in, h);
+    F_hyst = Law::hysteretic_force(p, in, h);
   }
   const double e_before = h.e_spring;
 
@@ -109,7 +113,8 @@ SG_FORCE_INLINE SG_HD inline ContactResult evaluate_contact_as(const PairParams&
   }
   t.e_spring = e_after;
   r.released = e_before - e_after;
-  r.power = (hz.F_e - hz.F_c) * v_n - dot(r.F_t, v_t) - dot(r.torque_roll, w_r);
+  const double p_hyst = F_hyst * v_n;
+  r.power = (hz.F_e - hz.F_c) * v_n - dot(r.F_t, v_t) - dot(r.torque_roll, w_r) + p_hyst;
 
   // a gap (delta <= 0): adhesion only, the springs let go
   const bool touches = c.delta > 0.0;
@@ -122,7 +127,7 @@ SG_FORCE_INLINE SG_HD inline ContactResult evaluate_contact_as(const PairParams&
   r.F_t = select(touches, r.F_t, Vec3{});
   r.torque_roll = select(touches, r.torque_roll, Vec3{});
   r.F_normal = touches ? r.F_normal : F_gap;
-  r.power = touches ? r.power : 0.0;
+  r.power = touches ? r.power : p_hyst;
   r.released = touches ? r.released : e_before;
   return r;
 }

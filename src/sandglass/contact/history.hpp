@@ -10,6 +10,10 @@ struct ContactHistory {
   Vec3 xi;      // tangential spring elongation (m)
   Vec3 m_roll;  // Type C rolling spring torque (N m)
   int is_sliding = 0;
+  // the largest overlap this contact has reached since it formed (m), for the overlap_history
+  // adhesion (contact/adhesion.hpp); 0 for the other laws. Single precision (relative 6e-8) so
+  // that the record stays one cache line: it fills what was padding beside is_sliding.
+  float delta_max = 0.0f;
   // energy held by the tangential and rolling springs after the last update (J):
   // S_t |xi|^2 / 2 + |m_roll|^2 / (2 k_r)
   double e_spring = 0.0;

@@ -16,9 +16,13 @@
 //   potential(params, in, history)  its potential energy (J), for the energy ledger
 //   stiffness(params, in, history)  dF_adh/d delta (N/m) at a touching contact; the servo walls
 //                                   subtract it from the Hertz stiffness (wall/servo.cpp)
-//   scales_with_mass(params)        true when the force follows the beads' mass (the coarse-
-//                                   grain rule, model/model.cpp: adhesion_coarse_grain_factor)
-//   coarse_grain(params&, k)        the stated force scaled by the coarse-grain factor k
+//   hysteretic_force(params, in, h) the part of force() that has no potential (a force that
+//                                   depends on the contact's path): its work is booked as
+//                                   dissipated (contact_law.hpp: ContactResult::power); 0 for a
+//                                   conservative law
+//   coarse_grain(params&, k, stress) the real bead's stated forces scaled, term by term, to
+//                                   beads k times larger under the bond (false: F ~ k^3) or
+//                                   the stress rule (true: F ~ k^2) (model/model.cpp)
 // with `in` the contact's AdhesionInput (adhesion.hpp). Adding a law: its header, its row in
 // SG_ADHESION_LAWS, and its keys in the case-file reader (io/case_materials.cpp).
 #include "sandglass/contact/adhesion.hpp"
@@ -27,9 +31,10 @@
 
 // X(id, Law): id is the model's case-file name (interactions[].adhesion.model) and its
 // AdhesionModel enumerator, Law its struct. `none` comes first and is no law.
-#define SG_ADHESION_LAWS(X)    \
-  X(constant, ConstantAdhesion) \
-  X(linear_gravity, LinearGravityAdhesion)
+#define SG_ADHESION_LAWS(X)                \
+  X(constant, ConstantAdhesion)            \
+  X(linear_gravity, LinearGravityAdhesion) \
+  X(overlap_history, OverlapHistoryAdhesion)
 
 // X(id): the rolling models after `none` (contact/rolling.hpp; evaluated in contact_law.hpp).
 #define SG_ROLLING_MODELS(X) \
@@ -50,12 +55,12 @@ struct ModelName {
   Id id;
 };
 #define SG_NAME_ROW(id, ...) {#id, AdhesionModel::id},
-inline constexpr ModelName<AdhesionModel> kAdhesionNames[] = {
-    {"none", AdhesionModel::none}, SG_ADHESION_LAWS(SG_NAME_ROW)};
+inline constexpr ModelName<AdhesionModel> kAdhesionNames[] = {{"none", AdhesionModel::none},
+                                                              SG_ADHESION_LAWS(SG_NAME_ROW)};
 #undef SG_NAME_ROW
 #define SG_NAME_ROW(id) {#id, RollingModel::id},
-inline constexpr ModelName<RollingModel> kRollingNames[] = {
-    {"none", RollingModel::none}, SG_ROLLING_MODELS(SG_NAME_ROW)};
+inline constexpr ModelName<RollingModel> kRollingNames[] = {{"none", RollingModel::none},
+                                                            SG_ROLLING_MODELS(SG_NAME_ROW)};
 #undef SG_NAME_ROW
 
 // `none`: no attraction.
@@ -72,8 +77,11 @@ struct NoAdhesion {
   SG_HD static double stiffness(const Params&, const AdhesionInput&, const ContactHistory&) {
     return 0.0;
   }
-  SG_HD static bool scales_with_mass(const Params&) { return false; }
-  SG_HD static void coarse_grain(Params&, double) {}
+  SG_FORCE_INLINE SG_HD static double hysteretic_force(const Params&, const AdhesionInput&,
+                                                       const ContactHistory&) {
+    return 0.0;
+  }
+  SG_HD static void coarse_grain(Params&, double, bool) {}
 };
 
 // The law of an id: AdhesionLaw<AdhesionModel::constant> is ConstantAdhesion.
@@ -81,10 +89,10 @@ template <AdhesionModel A>
 struct AdhesionLawOf {
   using type = NoAdhesion;
 };
-#define SG_LAW_OF(id, Law)                   \
-  template <>                                \
-  struct AdhesionLawOf<AdhesionModel::id> {  \
-    using type = Law;                        \
+#define SG_LAW_OF(id, Law)                  \
+  template <>                               \
+  struct AdhesionLawOf<AdhesionModel::id> { \
+    using type = Law;                       \
   };
 SG_ADHESION_LAWS(SG_LAW_OF)
 #undef SG_LAW_OF
@@ -102,7 +110,7 @@ struct AdhesionParams : ParamsOf<SG_ADHESION_LAWS(SG_LAW_TYPE) NoAdhesion> {};
 template <class F>
 SG_HD inline decltype(auto) with_adhesion(AdhesionModel a, F&& f) {
   switch (a) {
-#define SG_CASE(id, ...) \
+#define SG_CASE(id, ...)  \
   case AdhesionModel::id: \
     return f.template operator()<AdhesionModel::id>();
     SG_ADHESION_LAWS(SG_CASE)
@@ -147,12 +155,9 @@ SG_HD inline double adhesion_stiffness(AdhesionModel a, const AdhesionParams& p,
                                        const AdhesionInput& in, const ContactHistory& h) {
   return with_adhesion(a, [&]<AdhesionModel A>() { return AdhesionLaw<A>::stiffness(p, in, h); });
 }
-SG_HD inline bool adhesion_scales_with_mass(AdhesionModel a, const AdhesionParams& p) {
-  return with_adhesion(a, [&]<AdhesionModel A>() { return AdhesionLaw<A>::scales_with_mass(p); });
-}
-// Every law's stated forces scaled by k (the coarse-grain factor of the pair's law).
-SG_HD inline void coarse_grain_adhesion(AdhesionParams& p, double k) {
-#define SG_SCALE(id, Law) Law::coarse_grain(p, k);
+// Every law's stated (real-bead) forces scaled to beads k times larger under the rule.
+SG_HD inline void coarse_grain_adhesion(AdhesionParams& p, double k, bool stress_rule) {
+#define SG_SCALE(id, Law) Law::coarse_grain(p, k, stress_rule);
   SG_ADHESION_LAWS(SG_SCALE)
 #undef SG_SCALE
 }

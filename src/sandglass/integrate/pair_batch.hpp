@@ -106,6 +106,7 @@ struct LaneHistories {
   static constexpr int W = kLanes;
   alignas(64) double hx[W], hy[W], hz[W], hmx[W], hmy[W], hmz[W], he[W];
   alignas(64) int hs[W];
+  alignas(64) float hd[W];
 };
 
 struct PairLanes {
@@ -146,6 +147,7 @@ SG_FORCE_INLINE inline void gather_pair_lanes(const Model& model, const State& s
     L.h.hmx[l] = h.m_roll.x, L.h.hmy[l] = h.m_roll.y, L.h.hmz[l] = h.m_roll.z;
     L.h.he[l] = h.e_spring;
     L.h.hs[l] = h.is_sliding;
+    L.h.hd[l] = h.delta_max;
   }
 }
 
@@ -154,10 +156,10 @@ SG_FORCE_INLINE inline void gather_pair_lanes(const Model& model, const State& s
 // And the updated histories of lanes [0, n) stored back.
 template <bool kPeriodic>
 SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const State& state,
-                                               const Workspace& ws, const int* ks, int n,
-                                               bool springs_move, PairLanes& L);
+                                                      const Workspace& ws, const int* ks, int n,
+                                                      bool springs_move, PairLanes& L);
 SG_TARGET_AVX512 inline void store_pair_histories_avx512(State& state, const int* ks, int n,
-                                                  const LaneHistories& H);
+                                                         const LaneHistories& H);
 #endif
 
 // Contacts ks[0 .. n) (1 <= n <= kLanes): particle pairs i < j of material pair pp, whose adhesion
@@ -215,12 +217,14 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
     h.xi = {L.h.hx[l], L.h.hy[l], L.h.hz[l]};
     h.m_roll = {L.h.hmx[l], L.h.hmy[l], L.h.hmz[l]};
     h.is_sliding = L.h.hs[l];
+    h.delta_max = L.h.hd[l];
     h.e_spring = L.h.he[l];
     const contact::ContactResult r = contact::evaluate_contact_as<kRolling, kAdhesion>(pp, c, h);
     H.hx[l] = h.xi.x, H.hy[l] = h.xi.y, H.hz[l] = h.xi.z;
     H.hmx[l] = h.m_roll.x, H.hmy[l] = h.m_roll.y, H.hmz[l] = h.m_roll.z;
     H.he[l] = h.e_spring;
     H.hs[l] = h.is_sliding;
+    H.hd[l] = h.delta_max;
     fx[l] = r.force.x, fy[l] = r.force.y, fz[l] = r.force.z;
     const Vec3 ti = cross(-r_i * c.n, r.F_t) + r.torque_roll;
     const Vec3 tj = cross(r_j * c.n, -r.F_t) - r.torque_roll;
@@ -242,6 +246,7 @@ SG_FORCE_INLINE inline void pair_batch_lanes(const Model& model, State& state, W
       h.xi = {H.hx[l], H.hy[l], H.hz[l]};
       h.m_roll = {H.hmx[l], H.hmy[l], H.hmz[l]};
       h.is_sliding = H.hs[l];
+      h.delta_max = H.hd[l];
       h.e_spring = H.he[l];
     }
     cs.delta[k] = del[l];
@@ -273,6 +278,7 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
   alignas(64) double tv[3][W], tw[3][W], tp[3][W], mv[3][W], mw[3][W], mp[3][W];
   alignas(64) double hxi[3][W], hm[3][W], he[W];
   alignas(64) int hs[W];
+  alignas(64) float hd[W];
   const auto put = [](double(&a)[3][W], int l, Vec3 v) {
     a[0][l] = v.x, a[1][l] = v.y, a[2][l] = v.z;
   };
@@ -292,6 +298,7 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
     put(hxi, l, h.xi), put(hm, l, h.m_roll);
     he[l] = h.e_spring;
     hs[l] = h.is_sliding;
+    hd[l] = h.delta_max;
   }
   alignas(64) double f[3][W], ti[3][W], del[W], Fn[W], Ft[W], pw[W], pe[W], rel[W];
   const double dt = model.dt;
@@ -327,11 +334,13 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
     h.xi = get(hxi, l);
     h.m_roll = get(hm, l);
     h.is_sliding = hs[l];
+    h.delta_max = hd[l];
     h.e_spring = he[l];
     const contact::ContactResult r = contact::evaluate_contact_as<kRolling, kAdhesion>(pp, c, h);
     put(hxi, l, h.xi), put(hm, l, h.m_roll);
     he[l] = h.e_spring;
     hs[l] = h.is_sliding;
+    hd[l] = h.delta_max;
     put(f, l, r.force);
     put(ti, l, cross(-r_i * c.n, r.F_t) + r.torque_roll);
     del[l] = c.delta;
@@ -347,6 +356,7 @@ SG_FORCE_INLINE inline void plane_batch_lanes(const Model& model, State& state, 
     h.xi = get(hxi, l);
     h.m_roll = get(hm, l);
     h.is_sliding = hs[l];
+    h.delta_max = hd[l];
     h.e_spring = he[l];
     cs.delta[k] = del[l];
     cs.F_normal[k] = Fn[l];
@@ -424,8 +434,8 @@ template <contact::RollingModel kRolling, contact::AdhesionModel kAdhesion>
 VectorLevel plane_batch(const Model& model, State& state, Workspace& ws, const int* ks, int n,
                         bool springs_move, const contact::PairParams& pp, EnergyTerms& e,
                         WorstOverlap& worst, BlockSums& sums) {
-  return run_kernel<PlaneKernel<kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp,
-                                                      e, worst, sums);
+  return run_kernel<PlaneKernel<kRolling, kAdhesion>>(model, state, ws, ks, n, springs_move, pp, e,
+                                                      worst, sums);
 }
 
 }  // namespace sg

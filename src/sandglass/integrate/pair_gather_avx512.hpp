@@ -92,11 +92,12 @@ SG_TARGET_AVX512 inline void lanes_of_difference(const Vec3* a, const int* i, co
 
 }  // namespace wide
 
-// ContactHistory as eight doubles: xi, m_roll, is_sliding (an int in the low half of the seventh,
-// the padding zero), e_spring.
+// ContactHistory as eight doubles: xi, m_roll, is_sliding and delta_max (an int in the low half
+// of the seventh, a float in its high half), e_spring.
 static_assert(sizeof(contact::ContactHistory) == 64 &&
               offsetof(contact::ContactHistory, m_roll) == 24 &&
               offsetof(contact::ContactHistory, is_sliding) == 48 &&
+              offsetof(contact::ContactHistory, delta_max) == 52 &&
               offsetof(contact::ContactHistory, e_spring) == 56);
 
 template <bool kPeriodic>
@@ -144,8 +145,10 @@ SG_TARGET_AVX512 inline void gather_pair_lanes_avx512(const Model& model, const 
   wide::transpose8(h, c);
   double* const cols[6] = {L.h.hx, L.h.hy, L.h.hz, L.h.hmx, L.h.hmy, L.h.hmz};
   for (int q = 0; q < 6; ++q) _mm512_store_pd(cols[q], c[q]);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(L.h.hs),
-                     _mm512_cvtepi64_epi32(_mm512_castpd_si512(c[6])));
+  const __m512i flags = _mm512_castpd_si512(c[6]);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(L.h.hs), _mm512_cvtepi64_epi32(flags));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(L.h.hd),
+                     _mm512_cvtepi64_epi32(_mm512_srli_epi64(flags, 32)));
   _mm512_store_pd(L.h.he, c[7]);
 }
 
@@ -154,8 +157,11 @@ SG_TARGET_AVX512 inline void store_pair_histories_avx512(State& state, const int
   __m512d c[kLanes], h[kLanes];
   const double* const cols[6] = {H.hx, H.hy, H.hz, H.hmx, H.hmy, H.hmz};
   for (int q = 0; q < 6; ++q) c[q] = _mm512_load_pd(cols[q]);
-  c[6] = _mm512_castsi512_pd(
-      _mm512_cvtepi32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(H.hs))));
+  const __m512i sliding =
+      _mm512_cvtepu32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(H.hs)));
+  const __m512i delta_max =
+      _mm512_cvtepu32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(H.hd)));
+  c[6] = _mm512_castsi512_pd(_mm512_or_si512(sliding, _mm512_slli_epi64(delta_max, 32)));
   c[7] = _mm512_load_pd(H.he);
   wide::transpose8(c, h);
   contact::ContactHistory* const history = state.contacts.history.data();

@@ -88,7 +88,7 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
       const std::string ap = path + ".adhesion";
       rd.check_keys(a, ap,
                     {"model", "fraction", "distance", "gravity", "a", "b", "reference_mass",
-                     "coarse_grain", "coarse_grain_rule"});
+                     "coefficient", "exponent", "coarse_grain", "coarse_grain_rule"});
       // the laws of the table (contact/laws.hpp); each law's keys below
       d.adhesion = rd.choice(a, ap, "model", "adhesion model", contact::kAdhesionNames);
       if (d.adhesion == contact::AdhesionModel::none && a.size() > 1)
@@ -112,10 +112,27 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
           if (a[key].IsDefined())
             rd.fail(a[key], ap + "." + key, "only model linear_gravity takes this key");
       }
-      if (d.adhesion == contact::AdhesionModel::constant) {
-        contact::ConstantAdhesion::Params& q = d.adhesion_params;
-        q.f_adh = rd.number(a, ap, "fraction", Dim::none);
-        require(rd, q.f_adh >= 0.0, a["fraction"], ap + ".fraction", "must be >= 0");
+      const bool history = d.adhesion == contact::AdhesionModel::overlap_history;
+      if (!history)
+        for (const char* key : {"coefficient", "exponent"})
+          if (a[key].IsDefined())
+            rd.fail(a[key], ap + "." + key, "only model overlap_history takes this key");
+      if (d.adhesion == contact::AdhesionModel::constant || history) {
+        // the constant law's term: f_adh g min(m_i, m_j)
+        double& f = history ? d.adhesion_params.f_hist : d.adhesion_params.f_adh;
+        f = history ? rd.number_or(a, ap, "fraction", Dim::none, 0.0)
+                    : rd.number(a, ap, "fraction", Dim::none);
+        require(rd, f >= 0.0, a["fraction"], ap + ".fraction", "must be >= 0");
+        if (history) {
+          // the memory term: kappa E* R*^(2-p) delta_max^p
+          contact::OverlapHistoryAdhesion::Params& q = d.adhesion_params;
+          q.kappa_hist = rd.number(a, ap, "coefficient", Dim::none);
+          require(rd, std::isfinite(q.kappa_hist) && q.kappa_hist >= 0.0, a["coefficient"],
+                  ap + ".coefficient", "must be >= 0");
+          q.p_hist = rd.number_or(a, ap, "exponent", Dim::none, 1.0);
+          require(rd, std::isfinite(q.p_hist) && q.p_hist > 0.0 && q.p_hist <= 3.0, a["exponent"],
+                  ap + ".exponent", "must be in (0, 3]");
+        }
         d.adhesion_distance = rd.number_or(a, ap, "distance", Dim::length, 1.0e-8);
         require(rd, d.adhesion_distance >= 0.0, a["distance"], ap + ".distance", "must be >= 0");
         const std::string g = a["gravity"].IsDefined() ? rd.text(a, ap, "gravity") : "case";
@@ -126,10 +143,11 @@ std::vector<InteractionDef> read_interactions(const Reader& rd, const YAML::Node
       }
       if (d.adhesion != contact::AdhesionModel::none) {
         // the block states the real bead's adhesion; beads coarse_grain times larger get it
-        // scaled by the rule (model/model.hpp: adhesion_coarse_grain_factor)
+        // scaled by the rule (each law's coarse_grain, contact/adhesion.hpp)
         d.adhesion_coarse_grain = rd.number_or(a, ap, "coarse_grain", Dim::none, 1.0);
-        require(rd, std::isfinite(d.adhesion_coarse_grain) && d.adhesion_coarse_grain >= 1.0 &&
-                        d.adhesion_coarse_grain <= 100.0,
+        require(rd,
+                std::isfinite(d.adhesion_coarse_grain) && d.adhesion_coarse_grain >= 1.0 &&
+                    d.adhesion_coarse_grain <= 100.0,
                 a["coarse_grain"], ap + ".coarse_grain", "must be in [1, 100]");
         if (a["coarse_grain_rule"].IsDefined())
           d.adhesion_stress_rule = rd.choice<bool>(a, ap, "coarse_grain_rule", "coarse-grain rule",

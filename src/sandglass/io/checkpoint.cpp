@@ -157,9 +157,10 @@ Checkpoint read_checkpoint(const std::string& path) {
     throw RunError(path + ": not a sandglass checkpoint");
   uint32_t version;
   std::memcpy(&version, data.data() + sizeof(kMagic), sizeof(version));
-  if (version != kCheckpointVersion)
+  if (version != kCheckpointVersion && version != kOldestCheckpointVersion)
     throw RunError(path + ": checkpoint format version " + std::to_string(version) +
-                   ", this sandglass reads version " + std::to_string(kCheckpointVersion));
+                   ", this sandglass reads versions " + std::to_string(kOldestCheckpointVersion) +
+                   " to " + std::to_string(kCheckpointVersion));
   uint64_t n;
   std::memcpy(&n, data.data() + sizeof(kMagic) + sizeof(version), sizeof(n));
   if (data.size() != head + n + sizeof(uint64_t))
@@ -214,6 +215,12 @@ Checkpoint read_checkpoint(const std::string& path) {
     sp.end_s = in.pod<double>();
     sp.reason = static_cast<phase::EndReason>(in.pod<int32_t>());
     c.phases.spans.push_back(sp);
+  }
+  if (version == 5) {
+    // version 5 had no contact memory: its bytes where delta_max now lies were padding
+    for (contact::ContactHistory& h : k.history) h.delta_max = 0.0f;
+    for (MeshSlots& m : s.mesh_slots)
+      for (contact::ContactHistory& h : m.history) h.delta_max = 0.0f;
   }
   const size_t np = p.x.size(), nc = k.i.size();
   bool same = c.x_at_build.size() == np;

@@ -17,8 +17,13 @@ namespace sg {
 
 // 2: the energy ledger (State::energy) and the energy.csv position; 3: pouring progress
 // (State::inserts); 4: the probes.csv position and the phase progress; 5: the mesh truncation
-// count (State::n_mesh_truncated)
-constexpr uint32_t kCheckpointVersion = 5;
+// count (State::n_mesh_truncated); 6: the largest overlap of a contact
+// (ContactHistory::delta_max, overlap_history adhesion)
+constexpr uint32_t kCheckpointVersion = 6;
+// the oldest version read: 5, whose ContactHistory had padding where delta_max lies (zeroed
+// when read: no law of version 5 kept a contact memory), so that a stored study run made
+// before version 6 can still be re-analysed or resumed
+constexpr uint32_t kOldestCheckpointVersion = 5;
 
 // Where the outputs stood when the checkpoint was taken.
 struct OutputPosition {

@@ -9,13 +9,6 @@
 
 namespace sg {
 
-double adhesion_coarse_grain_factor(const InteractionDef& d) {
-  const double k = d.adhesion_coarse_grain;
-  const bool by_mass = contact::adhesion_scales_with_mass(d.adhesion, d.adhesion_params);
-  if (by_mass) return d.adhesion_stress_rule ? 1.0 / k : 1.0;
-  return d.adhesion_stress_rule ? k * k : k * k * k;
-}
-
 void set_periodic(Model& model, bool x, bool y, bool z) {
   PeriodicBox b;
   b.axis[0] = x, b.axis[1] = y, b.axis[2] = z;
@@ -51,7 +44,9 @@ void resolve_interactions(Model& model, const std::vector<InteractionDef>& inter
     p.eta_r = d.rolling_damping;
     p.adhesion = d.adhesion;
     static_cast<contact::AdhesionParams&>(p) = d.adhesion_params;
-    contact::coarse_grain_adhesion(p, adhesion_coarse_grain_factor(d));
+    // the stated (real-bead) adhesion, scaled term by term to the coarse beads (each law's
+    // coarse_grain, contact/adhesion.hpp)
+    contact::coarse_grain_adhesion(p, d.adhesion_coarse_grain, d.adhesion_stress_rule);
     p.delta_adh = d.adhesion == contact::AdhesionModel::none ? 0.0 : d.adhesion_distance;
     p.g_adh = d.adhesion_gravity_earth ? kG0 : norm(model.gravity);
     // in a centrifuge, `case` means the local centrifugal plus lab gravity at the contact

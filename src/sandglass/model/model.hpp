@@ -40,19 +40,15 @@ struct InteractionDef {
   double adhesion_distance = 0.0;
   bool adhesion_gravity_earth = false;  // false: |gravity| of the case; true: 9.80665 m/s^2
   // coarse graining of the adhesion (adhesion.coarse_grain, .coarse_grain_rule): the block
-  // states the real bead's adhesion; beads k times larger get it scaled by the rule
+  // states the real bead's adhesion; beads k times larger get it scaled by the rule, term by
+  // term (each law's coarse_grain, contact/adhesion.hpp: a force proportional to the bead mass
+  // grows as k^3 by itself, so the bond rule keeps it and the stress rule takes 1 / k; a force
+  // in newtons is multiplied by k^3 or k^2)
   double adhesion_coarse_grain = 1.0;
   bool adhesion_stress_rule = false;  // false: bond (F ~ k^3, Bond number kept); true: stress
                                       // (F ~ k^2, cohesive stress F / d^2 kept)
 };
 
-// The factor on the stated adhesion force of a coarse-grained pair (beads k times the real
-// size, k^3 times the mass). A force proportional to the bead mass (the law's
-// scales_with_mass: constant; linear_gravity with a reference mass) grows as k^3 by itself: the
-// bond rule keeps it (1), the stress rule takes 1/k. A force given in newtons (linear_gravity
-// without a reference mass) is the real pair's: the bond rule multiplies it by k^3, the stress
-// rule by k^2.
-double adhesion_coarse_grain_factor(const InteractionDef& d);
 
 struct Model {
   std::vector<Material> materials;

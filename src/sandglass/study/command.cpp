@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,7 +20,6 @@
 #include "sandglass/study/report.hpp"
 #include "sandglass/study/study.hpp"
 #include "sandglass/study/sweep.hpp"
-#include <algorithm>
 
 namespace fs = std::filesystem;
 
@@ -87,6 +87,19 @@ void check_overrides(const StudyDef& d, const std::string& engine, const std::st
         throw;
       }
     }
+  // every law's block, at each of its values, is a case the engine accepts
+  for (const LawDef& law : d.laws)
+    for (double v : law.values) {
+      std::vector<Override> sets = at_level(G);
+      sets.push_back({law.block, law_block_value(law, v)});
+      check_size(engine, case_path, sets);
+    }
+  // every static test's case, as it is and with each law's block at its first value
+  for (const StaticTest& t : d.statics) {
+    check_size(engine, t.case_path, {});
+    for (const LawDef& law : d.laws)
+      check_size(engine, t.case_path, {{t.block, law_block_value(law, law.values.front())}});
+  }
   if (d.centrifuge) {
     std::vector<Override> sets = at_level(d.centrifuge_level);
     sets.push_back({d.mode_key, "centrifuge"});
@@ -102,9 +115,9 @@ double timed_sample(const std::string& engine, const std::string& case_text, con
   fs::remove_all(dir);
   fs::create_directories(dir);
   { std::ofstream(dir + "/case.yaml") << case_text; }
-  const pid_t pid = spawn({engine, "run", dir + "/case.yaml", "--out", dir, "--threads", "1",
-                           "--quiet"},
-                          dir + "/log.txt");
+  const pid_t pid =
+      spawn({engine, "run", dir + "/case.yaml", "--out", dir, "--threads", "1", "--quiet"},
+            dir + "/log.txt");
   const auto t0 = std::chrono::steady_clock::now();
   int status = 0;
   bool ended = false;
@@ -146,6 +159,8 @@ int dry_run(const StudyDef& d, const std::string& engine, const std::string& cas
     sets.push_back({d.seed_key, std::to_string(d.seed)});
     sizes.push_back(check_size(engine, case_path, sets));
   }
+  int law_runs = 0;
+  for (const LawDef& law : d.laws) law_runs += static_cast<int>(law.values.size()) * law.seeds;
   std::vector<Override> first = d.set;
   first.push_back({d.level_key, fmt::format("{:.6g}", d.levels.back())});
   first.push_back({d.seed_key, std::to_string(d.seed)});
@@ -157,7 +172,7 @@ int dry_run(const StudyDef& d, const std::string& engine, const std::string& cas
   std::printf("  %.4g particle-steps per second on one thread\n\n", pps);
   std::printf("%-10s %10s %12s %12s %s\n", "G", "particles", "steps (max)", "est. time",
               "runs (at most)");
-  int per_level = d.sweep_seeds + (d.validation ? 1 : 0);
+  int per_level = d.sweep_seeds + (d.validation ? 1 : 0) + law_runs;
   for (const CalibrationStage& s : d.stages) per_level += s.max_runs + 1;
   double total = 0.0;
   int nruns = 0;
@@ -174,10 +189,13 @@ int dry_run(const StudyDef& d, const std::string& engine, const std::string& cas
   }
   std::printf(
       "\nat most %d runs (sweep %d, calibration up to %d per level and stage, validation "
-      "%d, centrifuge %d); fewer when the calibration converges early\n",
+      "%d, centrifuge %d, laws %d, static tests %d, not in the cost below); fewer when the "
+      "calibration converges early\n",
       nruns, static_cast<int>(d.levels.size()) * d.sweep_seeds,
       d.stages.empty() ? 0 : d.stages[0].max_runs + 1,
-      d.validation ? static_cast<int>(d.levels.size()) : 0, d.centrifuge ? 2 : 0);
+      d.validation ? static_cast<int>(d.levels.size()) : 0, d.centrifuge ? 2 : 0,
+      law_runs * static_cast<int>(d.levels.size()),
+      static_cast<int>(d.statics.size() * (d.laws.size() + 1)));
   std::printf(
       "estimated cost: %s of single-thread CPU time at most; %s of wall time on %d "
       "worker(s) x %d rank(s) (steps are an upper bound where a phase ends early)\n",
@@ -209,172 +227,185 @@ int guarded(const StudyCommand& cmd, Body body, Restate restate) {
 // The gravity study (kind: gravity, the default): the reference's Section 4.
 int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
   StudyDef d;  // outside the body: an engine's error about an override is restated in its terms
-  return guarded(cmd, [&]() -> int {
-    d = cmd.study_file.empty()
-            ? load_study_text(default_study_text(), kBuiltInStudyName, ".")
-            : load_study_file(cmd.study_file);
-    const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
-    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
-    std::string case_path;
-    if (cmd.study_file.empty() && d.case_path == "hourglass.yaml") {
-      fs::create_directories(out + "/inputs");
-      case_path = out + "/inputs/case.yaml";  // the built-in study's built-in case
-      if (rank == 0) std::ofstream(case_path) << default_study_case_text();
-    } else {
-      const auto at = d.lines.find(d.case_path.empty() ? "(top level)" : "case");
-      const int line = at == d.lines.end() ? 0 : at->second;
-      if (d.case_path.empty())
-        throw InputError(d.file, line, "case", "missing required key (the scenario case file)");
-      case_path = fs::path(d.case_path).is_absolute()
-                      ? d.case_path
-                      : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
-      if (!fs::is_regular_file(case_path))
-        throw InputError(d.file, line, "case", "no such file: " + case_path);
-      check_overrides(d, engine, case_path);  // before the output directory is made
-      fs::create_directories(out + "/inputs");
-      if (rank == 0)
-        fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
-    }
-    {
-      std::ifstream in(case_path);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      d.case_text = cmd.study_file.empty() && d.case_path == "hourglass.yaml"
-                        ? default_study_case_text()
-                        : ss.str();
-    }
-    if (rank == 0)
-      std::ofstream(out + "/inputs/study.yaml")
-          << (cmd.study_file.empty() ? default_study_text() : [&] {
-               std::ifstream in(cmd.study_file);
-               std::stringstream ss;
-               ss << in.rdbuf();
-               return ss.str();
-             }());
-    const unsigned hw = std::thread::hardware_concurrency();
-    const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
-    if (cmd.dry_run)
-      return rank == 0 ? dry_run(d, engine, case_path, out, workers, ranks, cmd.sample_seconds) : 0;
-    ProcessOptions po;
-    po.engine = engine;
-    po.case_path = case_path;
-    po.base_sets = d.set;
-    po.out_dir = out;
-    po.workers = workers;
-    po.stop = cmd.stop;
-    po.live = isatty(2) && rank == 0;
-    po.quiet = cmd.quiet || rank != 0;
-    po.rank = rank;
-    po.nranks = ranks;
-    if (rank == 0)
-      std::fprintf(stderr, "sandglass study: %s: %zu levels, %d worker(s)%s, output in %s\n",
-                   d.file.c_str(), d.levels.size(), workers,
-                   ranks > 1 ? fmt::format(" x {} MPI ranks", ranks).c_str() : "", out.c_str());
-    auto ex = make_process_executor(po);
-    StudyResults r = run_study(d, *ex);
-    r.workers = workers;
-    r.ranks = ranks;
-    if (rank == 0) {
-      const ReportFiles rf = write_report(r, out);
-      if (!rf.figures)
-        std::fprintf(stderr, "sandglass study: figures not drawn: %s\n", rf.figure_message.c_str());
-      std::printf("%s", summary_text(r, out).c_str());
-    }
-    return 0;
-  }, [&](const InputError& e) { return in_study_terms(d, e); });
+  return guarded(
+      cmd,
+      [&]() -> int {
+        d = cmd.study_file.empty() ? load_study_text(default_study_text(), kBuiltInStudyName, ".")
+                                   : load_study_file(cmd.study_file);
+        const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
+        const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
+        std::string case_path;
+        if (cmd.study_file.empty() && d.case_path == "hourglass.yaml") {
+          fs::create_directories(out + "/inputs");
+          case_path = out + "/inputs/case.yaml";  // the built-in study's built-in case
+          if (rank == 0) std::ofstream(case_path) << default_study_case_text();
+        } else {
+          const auto at = d.lines.find(d.case_path.empty() ? "(top level)" : "case");
+          const int line = at == d.lines.end() ? 0 : at->second;
+          if (d.case_path.empty())
+            throw InputError(d.file, line, "case", "missing required key (the scenario case file)");
+          case_path = fs::path(d.case_path).is_absolute()
+                          ? d.case_path
+                          : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
+          if (!fs::is_regular_file(case_path))
+            throw InputError(d.file, line, "case", "no such file: " + case_path);
+          check_overrides(d, engine, case_path);  // before the output directory is made
+          fs::create_directories(out + "/inputs");
+          if (rank == 0)
+            fs::copy_file(case_path, out + "/inputs/case.yaml",
+                          fs::copy_options::overwrite_existing);
+        }
+        {
+          std::ifstream in(case_path);
+          std::stringstream ss;
+          ss << in.rdbuf();
+          d.case_text = cmd.study_file.empty() && d.case_path == "hourglass.yaml"
+                            ? default_study_case_text()
+                            : ss.str();
+        }
+        if (rank == 0)
+          std::ofstream(out + "/inputs/study.yaml")
+              << (cmd.study_file.empty() ? default_study_text() : [&] {
+                   std::ifstream in(cmd.study_file);
+                   std::stringstream ss;
+                   ss << in.rdbuf();
+                   return ss.str();
+                 }());
+        const unsigned hw = std::thread::hardware_concurrency();
+        const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
+        if (cmd.dry_run)
+          return rank == 0 ? dry_run(d, engine, case_path, out, workers, ranks, cmd.sample_seconds)
+                           : 0;
+        ProcessOptions po;
+        po.engine = engine;
+        po.case_path = case_path;
+        po.base_sets = d.set;
+        po.out_dir = out;
+        po.workers = workers;
+        po.stop = cmd.stop;
+        po.live = isatty(2) && rank == 0;
+        po.quiet = cmd.quiet || rank != 0;
+        po.rank = rank;
+        po.nranks = ranks;
+        if (rank == 0)
+          std::fprintf(stderr, "sandglass study: %s: %zu levels, %d worker(s)%s, output in %s\n",
+                       d.file.c_str(), d.levels.size(), workers,
+                       ranks > 1 ? fmt::format(" x {} MPI ranks", ranks).c_str() : "", out.c_str());
+        auto ex = make_process_executor(po);
+        StudyResults r = run_study(d, *ex);
+        r.workers = workers;
+        r.ranks = ranks;
+        if (rank == 0) {
+          const ReportFiles rf = write_report(r, out);
+          if (!rf.figures)
+            std::fprintf(stderr, "sandglass study: figures not drawn: %s\n",
+                         rf.figure_message.c_str());
+          std::printf("%s", summary_text(r, out).c_str());
+        }
+        return 0;
+      },
+      [&](const InputError& e) { return in_study_terms(d, e); });
 }
 
 // A sweep (kind: sweep): a grid of --set values times seeds (sweep.hpp).
 int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int ranks) {
   SweepDef d;  // outside the body: an engine's error about an override is restated in its terms
-  return guarded(cmd, [&]() -> int {
-    const std::string base_dir = fs::path(cmd.study_file).parent_path().empty()
-                                     ? "."
-                                     : fs::path(cmd.study_file).parent_path().string();
-    d = parse_sweep(root, cmd.study_file, base_dir);
-    const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
-    const std::string case_path =
-        fs::path(d.case_path).is_absolute()
-            ? d.case_path
-            : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
-    if (!fs::exists(case_path))
-      throw InputError(d.file, root["case"].Mark().line + 1, "case", "no such file: " + case_path);
-    const unsigned hw = std::thread::hardware_concurrency();
-    const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
-    const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
-    const auto points = grid_points(d);
-    auto sets_of = [&](const std::vector<size_t>& pt) {
-      std::vector<Override> sets = d.set;
-      for (size_t a = 0; a < d.grid.size(); ++a)
-        sets.push_back({d.grid[a].path, d.grid[a].values[pt[a]]});
-      sets.push_back({d.seed_key, std::to_string(d.seed)});
-      return sets;
-    };
-    // every value of every axis checked by the engine before anything is written or run: a bad
-    // one is named at its line of the sweep file
-    for (size_t a = 0; a < d.grid.size(); ++a)
-      for (size_t v = 0; v < d.grid[a].values.size(); ++v) {
-        std::vector<size_t> pt(d.grid.size(), 0);
-        pt[a] = v;
-        if (v > 0 || a == 0) check_size(engine, case_path, sets_of(pt));
-      }
-    fs::create_directories(out + "/inputs");
-    if (rank == 0) {
-      fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
-      fs::copy_file(cmd.study_file, out + "/inputs/study.yaml",
-                    fs::copy_options::overwrite_existing);
-    }
-    if (cmd.dry_run) {
-      if (rank != 0) return 0;
-      std::printf("sweep %s: %zu points x %d seed(s) = %zu runs, case %s\n", d.file.c_str(),
-                  points.size(), d.seeds, points.size() * static_cast<size_t>(d.seeds),
-                  case_path.c_str());
-      std::vector<CaseSize> sizes;
-      for (const auto& pt : points) sizes.push_back(check_size(engine, case_path, sets_of(pt)));
-      std::printf("timed sample: the first point for %.0f s of wall time...\n",
-                  cmd.sample_seconds);
-      std::fflush(stdout);
-      const double pps = timed_sample(engine, expand_case(engine, case_path, sets_of(points[0])),
-                                      out + "/dry-run-sample", cmd.sample_seconds);
-      std::printf("  %.4g particle-steps per second on one thread\n\n", pps);
-      double total = 0.0;
-      for (size_t q = 0; q < points.size(); ++q) {
-        std::string line;
+  return guarded(
+      cmd,
+      [&]() -> int {
+        const std::string base_dir = fs::path(cmd.study_file).parent_path().empty()
+                                         ? "."
+                                         : fs::path(cmd.study_file).parent_path().string();
+        d = parse_sweep(root, cmd.study_file, base_dir);
+        const std::string out = cmd.out_dir.empty() ? "out/study" : cmd.out_dir;
+        const std::string case_path =
+            fs::path(d.case_path).is_absolute()
+                ? d.case_path
+                : (fs::path(d.base_dir) / d.case_path).lexically_normal().string();
+        if (!fs::exists(case_path))
+          throw InputError(d.file, root["case"].Mark().line + 1, "case",
+                           "no such file: " + case_path);
+        const unsigned hw = std::thread::hardware_concurrency();
+        const int workers = cmd.workers > 0 ? cmd.workers : static_cast<int>(hw > 0 ? hw : 1);
+        const std::string engine = cmd.engine.empty() ? self_executable() : cmd.engine;
+        const auto points = grid_points(d);
+        auto sets_of = [&](const std::vector<size_t>& pt) {
+          std::vector<Override> sets = d.set;
+          for (size_t a = 0; a < d.grid.size(); ++a)
+            sets.push_back({d.grid[a].path, d.grid[a].values[pt[a]]});
+          sets.push_back({d.seed_key, std::to_string(d.seed)});
+          return sets;
+        };
+        // every value of every axis checked by the engine before anything is written or run: a bad
+        // one is named at its line of the sweep file
         for (size_t a = 0; a < d.grid.size(); ++a)
-          line += (a ? ", " : "") + d.grid[a].path + "=" + d.grid[a].values[points[q][a]];
-        const double t = pps > 0 ? static_cast<double>(sizes[q].particles) *
-                                       static_cast<double>(sizes[q].steps) / pps
-                                 : NAN;
-        total += t * d.seeds;
-        std::printf("  %s: %ld particles, %lld steps at most, %s a run\n", line.c_str(),
-                    sizes[q].particles, sizes[q].steps, duration(t).c_str());
-      }
-      std::printf(
-          "\nestimated cost: %.3g core-hours (%s of single-thread CPU time at most); %s of wall "
-          "time on %d worker(s) x %d rank(s)\n",
-          total / 3600.0, duration(total).c_str(), duration(total / (workers * ranks)).c_str(),
-          workers, ranks);
-      return 0;
-    }
-    ProcessOptions po;
-    po.engine = engine;
-    po.case_path = case_path;
-    po.out_dir = out;
-    po.workers = workers;
-    po.stop = cmd.stop;
-    po.live = isatty(2) && rank == 0;
-    po.quiet = cmd.quiet || rank != 0;
-    po.rank = rank;
-    po.nranks = ranks;
-    if (rank == 0)
-      std::fprintf(stderr, "sandglass study: %s: sweep of %zu points x %d seed(s), %d worker(s)%s, "
-                   "output in %s\n", d.file.c_str(), points.size(), d.seeds, workers,
-                   ranks > 1 ? fmt::format(" x {} MPI ranks", ranks).c_str() : "", out.c_str());
-    auto ex = make_process_executor(po);
-    const SweepResults r = run_sweep(d, *ex);
-    if (rank == 0) std::printf("%s", write_sweep_outputs(r, out, true).c_str());
-    return 0;
-  }, [&](const InputError& e) { return in_sweep_terms(d, e); });
+          for (size_t v = 0; v < d.grid[a].values.size(); ++v) {
+            std::vector<size_t> pt(d.grid.size(), 0);
+            pt[a] = v;
+            if (v > 0 || a == 0) check_size(engine, case_path, sets_of(pt));
+          }
+        fs::create_directories(out + "/inputs");
+        if (rank == 0) {
+          fs::copy_file(case_path, out + "/inputs/case.yaml", fs::copy_options::overwrite_existing);
+          fs::copy_file(cmd.study_file, out + "/inputs/study.yaml",
+                        fs::copy_options::overwrite_existing);
+        }
+        if (cmd.dry_run) {
+          if (rank != 0) return 0;
+          std::printf("sweep %s: %zu points x %d seed(s) = %zu runs, case %s\n", d.file.c_str(),
+                      points.size(), d.seeds, points.size() * static_cast<size_t>(d.seeds),
+                      case_path.c_str());
+          std::vector<CaseSize> sizes;
+          for (const auto& pt : points) sizes.push_back(check_size(engine, case_path, sets_of(pt)));
+          std::printf("timed sample: the first point for %.0f s of wall time...\n",
+                      cmd.sample_seconds);
+          std::fflush(stdout);
+          const double pps =
+              timed_sample(engine, expand_case(engine, case_path, sets_of(points[0])),
+                           out + "/dry-run-sample", cmd.sample_seconds);
+          std::printf("  %.4g particle-steps per second on one thread\n\n", pps);
+          double total = 0.0;
+          for (size_t q = 0; q < points.size(); ++q) {
+            std::string line;
+            for (size_t a = 0; a < d.grid.size(); ++a)
+              line += (a ? ", " : "") + d.grid[a].path + "=" + d.grid[a].values[points[q][a]];
+            const double t = pps > 0 ? static_cast<double>(sizes[q].particles) *
+                                           static_cast<double>(sizes[q].steps) / pps
+                                     : NAN;
+            total += t * d.seeds;
+            std::printf("  %s: %ld particles, %lld steps at most, %s a run\n", line.c_str(),
+                        sizes[q].particles, sizes[q].steps, duration(t).c_str());
+          }
+          std::printf(
+              "\nestimated cost: %.3g core-hours (%s of single-thread CPU time at most); %s of "
+              "wall "
+              "time on %d worker(s) x %d rank(s)\n",
+              total / 3600.0, duration(total).c_str(), duration(total / (workers * ranks)).c_str(),
+              workers, ranks);
+          return 0;
+        }
+        ProcessOptions po;
+        po.engine = engine;
+        po.case_path = case_path;
+        po.out_dir = out;
+        po.workers = workers;
+        po.stop = cmd.stop;
+        po.live = isatty(2) && rank == 0;
+        po.quiet = cmd.quiet || rank != 0;
+        po.rank = rank;
+        po.nranks = ranks;
+        if (rank == 0)
+          std::fprintf(stderr,
+                       "sandglass study: %s: sweep of %zu points x %d seed(s), %d worker(s)%s, "
+                       "output in %s\n",
+                       d.file.c_str(), points.size(), d.seeds, workers,
+                       ranks > 1 ? fmt::format(" x {} MPI ranks", ranks).c_str() : "", out.c_str());
+        auto ex = make_process_executor(po);
+        const SweepResults r = run_sweep(d, *ex);
+        if (rank == 0) std::printf("%s", write_sweep_outputs(r, out, true).c_str());
+        return 0;
+      },
+      [&](const InputError& e) { return in_sweep_terms(d, e); });
 }
 
 // The study kinds: `kind:` in a study file picks one (gravity when absent). A new kind is a
@@ -384,9 +415,8 @@ struct StudyKind {
   int (*command)(const StudyCommand& cmd, const YAML::Node& root, int rank, int ranks);
 };
 const StudyKind kKinds[] = {
-    {"gravity", [](const StudyCommand& c, const YAML::Node&, int rank, int ranks) {
-       return gravity_command(c, rank, ranks);
-     }},
+    {"gravity", [](const StudyCommand& c, const YAML::Node&, int rank,
+                   int ranks) { return gravity_command(c, rank, ranks); }},
     {"sweep", sweep_command},
 };
 
@@ -421,10 +451,10 @@ int study_command(const StudyCommand& cmd) {
       if (root.IsMap() && root["kind"]) {
         const YAML::Node k = root["kind"];
         std::string known;
-        for (const StudyKind& sk : kKinds) known += std::string(known.empty() ? "" : ", ") + sk.name;
+        for (const StudyKind& sk : kKinds)
+          known += std::string(known.empty() ? "" : ", ") + sk.name;
         if (!k.IsScalar())
-          throw InputError(cmd.study_file, k.Mark().line + 1, "kind",
-                           "expected one of: " + known);
+          throw InputError(cmd.study_file, k.Mark().line + 1, "kind", "expected one of: " + known);
         kind = k.Scalar();
         if (std::none_of(std::begin(kKinds), std::end(kKinds),
                          [&](const StudyKind& sk) { return kind == sk.name; }))

@@ -208,7 +208,13 @@ bool refresh_analysis(RunResult& r, bool& stale) {
     stale = true;
     return false;
   }
-  reanalyse_run(r.dir);
+  try {
+    reanalyse_run(r.dir);
+  } catch (const RunError&) {
+    // a checkpoint this engine cannot read (another format version, damaged): like none
+    stale = true;
+    return false;
+  }
   const std::optional<RunResult> fresh = read_finished_run(r.dir);
   if (!fresh) throw RunError(r.dir + "/summary.json: unreadable after its re-analysis");
   const bool reused = r.reused;
@@ -287,13 +293,15 @@ class ProcessExecutor final : public Executor {
     // identical requests (same key) run once: the first owner runs, the rest copy
     std::vector<std::string> keys(batch.size()), texts(batch.size());
     for (size_t i = 0; i < batch.size(); ++i) {
-      std::vector<Override> sets = opt_.base_sets;
+      const bool own = batch[i].case_path.empty();
+      const std::string& case_path = own ? opt_.case_path : batch[i].case_path;
+      std::vector<Override> sets = own ? opt_.base_sets : std::vector<Override>{};
       sets.insert(sets.end(), batch[i].sets.begin(), batch[i].sets.end());
-      std::string id;
+      std::string id = own ? "" : "case=" + case_path + "\n";
       for (const Override& o : sets) id += o.path + "=" + o.value + "\n";
       auto it = expanded_.find(id);
       if (it == expanded_.end()) {
-        const std::string text = expand_case(opt_.engine, opt_.case_path, sets);
+        const std::string text = expand_case(opt_.engine, case_path, sets);
         it = expanded_.emplace(id, std::make_pair(run_key(text), text)).first;
       }
       keys[i] = it->second.first;

@@ -26,6 +26,9 @@ struct RunRequest {
   std::string label;           // for progress and reports, e.g. "sweep G=0.17"
   double cost = 0.0;           // relative cost estimate (0: unknown): a batch starts the
                                // costliest runs first, so that a long one does not end it alone
+  // another scenario case than the executor's (the gravity study's static tests): its sets
+  // alone apply, not the study's own `set`, which belongs to the executor's case
+  std::string case_path = {};
 };
 
 struct RunResult {

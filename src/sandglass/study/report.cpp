@@ -279,6 +279,7 @@ std::string study_json(const StudyResults& r) {
       j(100.0 * (r.cf_centrifuge_rate - r.cf_uniform_rate) / r.cf_uniform_rate),
       j(r.cf_uniform_aor), j(r.cf_centrifuge_aor), q(r.cf_message));
   o += convergence_json(r);
+  o += laws_json(r.laws, d, r.statics_own);
   o += "  \"reductions\": [";
   for (size_t k = 0; k < d.reductions.size(); ++k) o += (k ? ", " : "") + q(d.reductions[k]);
   o += "],\n";
@@ -401,6 +402,35 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
          fmtv(L.val_aor)});
   }
   o += "</table>\n";
+  // where the fitted law's validation misses its level: the line's force against the level's
+  // calibrated one, so the reader sees which of the two the miss comes from
+  {
+    std::string why;
+    for (const LevelResult& L : r.levels) {
+      if (!std::isfinite(L.val_rate) || L.val_within || !r.force_fit.ok) continue;
+      const double F_line = r.force_fit.slope * L.G + r.force_fit.intercept;
+      const std::string F_cal =
+          std::isfinite(L.F) ? fmtv(L.F * 1e6, 3) + (std::isfinite(L.F_unc) && L.F_unc > 0
+                                                         ? " &plusmn; " + fmtv(L.F_unc * 1e6, 2)
+                                                         : std::string())
+                             : std::string("&ndash; (not calibrated)");
+      why += fmt::format(
+          "<li>G = {}: the validation's rate {} g/s against the target {} g/s ({:+.0f} %); the "
+          "line gives F = {} uN where this level's calibration found {} uN ({}){}.</li>\n",
+          fmtv(L.G), fmtv(L.val_rate, 3), fmtv(L.target, 3), 100.0 * (L.val_rate / L.target - 1.0),
+          fmtv(F_line * 1e6, 3), F_cal,
+          std::isfinite(L.F) && L.F > 0 ? fmt::format("{:+.0f} %", 100.0 * (F_line / L.F - 1.0))
+                                        : std::string("&ndash;"),
+          L.val_jammed ? "; the run jammed" : "");
+    }
+    if (!why.empty())
+      o += fmt::format(
+          "<p>Where the loop does not close: the fitted line (R^2 = {}) does not pass through "
+          "every level's calibrated force within what that level's rate can tell apart (where "
+          "the rate is steep in F, near jamming, a small miss in F is a large one in rate; where "
+          "a calibration stopped at max_runs its F is uncertain).</p>\n<ul>\n{}</ul>\n",
+          fmtv(r.force_fit.r2, 3), why);
+  }
   for (const LevelResult& L : r.levels)
     for (size_t s = 0; s < L.stages.size(); ++s)
       if (!L.stages[s].finder.message.empty())
@@ -459,6 +489,13 @@ std::string html(const StudyResults& r, const std::string& out, const ReportFile
         r.sweep_law.ok ? fmt::format("{:.4f}", r.sweep_law.beta) : std::string("&ndash;"),
         r.cal_law.ok ? fmt::format("{:.4f}", r.cal_law.beta) : std::string("&ndash;"));
   }
+  std::vector<double> own_aor;  // the sweep's: the case's own adhesion
+  for (const LevelResult& L : r.levels) own_aor.push_back(L.sweep_aor);
+  o += laws_html(r.laws, d, r.statics_own, own_aor,
+                 r.laws.empty() ? std::string()
+                                : img(out, "fig_laws.png",
+                                      "The rate ratio against G per law at its fitted value, "
+                                      "with the target"));
   o += "<h2>Inputs, assumptions and reductions</h2>\n<ul>\n";
   o += "<li>Study file: <code>" + h(d.file) + "</code>; scenario case: <code>" +
        h(d.case_path.empty() ? "built-in" : d.case_path) + "</code></li>\n";
@@ -518,6 +555,7 @@ ReportFiles write_report(const StudyResults& r, const std::string& out, bool fig
   write(out + "/results.csv", results_csv(r));
   write(out + "/levels.csv", levels_csv(r));
   write(out + "/study.json", study_json(r));
+  if (!r.laws.empty()) write(out + "/laws.csv", laws_csv(r.laws));
   ReportFiles rf;
   if (figures)
     rf = draw_figures(out, "plot_study.py");
@@ -558,6 +596,14 @@ std::string summary_text(const StudyResults& r, const std::string& out) {
     o += fmt::format("  centrifuge at {} G, r = {} m: v_m {} g/s against {} g/s uniform ({} %)\n",
                      v(r.cf_level), v(r.cf_radius), v(r.cf_centrifuge_rate), v(r.cf_uniform_rate),
                      v(100.0 * (r.cf_centrifuge_rate - r.cf_uniform_rate) / r.cf_uniform_rate, 3));
+  for (const LawFit& law : r.laws)
+    o += fmt::format(
+        "  law {}: {}: {} = {}{}, chi2/dof {} (dof {}), delta AIC {}, worst {} % at {} G{}\n",
+        law.rank > 0 ? std::to_string(law.rank) : "-", law.name, law.parameter, v(law.value),
+        std::isfinite(law.value_stderr) ? " +- " + v(law.value_stderr, 2) : "",
+        v(law.chi2_per_dof, 3), law.dof, v(law.delta_aic, 3),
+        v(100.0 * law.worst_level_deviation, 3), v(law.worst_level_G, 3),
+        law.message.empty() ? "" : " (" + law.message + ")");
   o += fmt::format("  {} runs ({} made, {} reused, {} failed), wall time {:.1f} s\n", r.runs.size(),
                    r.runs_made, r.runs_reused, r.runs_failed, r.wall_seconds);
   if (r.runs_reanalysed > 0)

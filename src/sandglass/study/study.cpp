@@ -8,8 +8,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "sandglass/contact/impact.hpp"
 #include "sandglass/core/sphere.hpp"
 #include "sandglass/io/overrides.hpp"
+#include "sandglass/io/units.hpp"
 #include "sandglass/version.hpp"
 
 namespace sg::study {
@@ -86,11 +88,16 @@ class Study {
     add_validation(reqs, recs);
     const size_t n_validation = reqs.size() - n_confirm;
     add_centrifuge(reqs, recs);
+    const size_t n_before_laws = reqs.size();
+    add_laws(reqs, recs);
     const std::vector<RunResult> res =
         reqs.empty() ? std::vector<RunResult>{} : run_batch(recs, reqs);
     take_confirmations(res, 0);
     take_validation(res, n_confirm, n_validation);
     take_centrifuge(res, n_confirm + n_validation);
+    take_laws(res, n_before_laws);
+    boundaries();
+    statics();
     eq5();
     r_.sweep_law = law([](const LevelResult& L) { return L.sweep_rate; });
     r_.cal_law = law([&](const LevelResult& L) {
@@ -479,6 +486,112 @@ class Study {
          cost});
   }
 
+  // every law's grid at every level (laws.hpp), after the rest of the last batch
+  void add_laws(std::vector<RunRequest>& reqs, std::vector<RunRecord>& recs) {
+    for (const LawDef& law : d_.laws) {
+      const std::vector<RunRequest> q = law_requests(d_, law);
+      for (size_t i = 0; i < q.size(); ++i) {
+        // (value j, level k, seed s at (j * levels + k) * seeds + s)
+        const size_t s = i % law.seeds, k = (i / law.seeds) % d_.levels.size();
+        const size_t j = i / (law.seeds * d_.levels.size());
+        reqs.push_back(q[i]);
+        recs.push_back({"law", d_.levels[k], static_cast<int>(s), -1, law.values[j], {}});
+      }
+    }
+  }
+
+  void take_laws(const std::vector<RunResult>& res, size_t at) {
+    for (const LawDef& law : d_.laws) {
+      const size_t n = law.values.size() * d_.levels.size() * static_cast<size_t>(law.seeds);
+      const std::vector<RunResult> mine(res.begin() + static_cast<std::ptrdiff_t>(at),
+                                        res.begin() + static_cast<std::ptrdiff_t>(at + n));
+      r_.laws.push_back(fit_law(d_, law, mine));
+      at += n;
+    }
+    rank_laws(r_.laws);
+  }
+
+  // A scalar of the case as run, read as a quantity of dimension dim (NaN where absent or bad).
+  double case_quantity(const std::string& path, Dim dim) const {
+    std::string why;
+    const auto q = parse_quantity(case_value(path), dim, why);
+    return q ? *q : nan();
+  }
+
+  // Each fitted overlap_history law's boundary speeds (LawFit::boundary_*): two of the smallest
+  // real beads of the case's first interaction's material, head-on (contact/impact.hpp).
+  void boundaries() {
+    const std::string mat = case_value("interactions[0].materials[0]");
+    const double E = case_quantity("materials." + mat + ".youngs_modulus", Dim::pressure);
+    const double nu = case_quantity("materials." + mat + ".poisson_ratio", Dim::none);
+    const double f_own = case_quantity("interactions[0].adhesion.fraction", Dim::none);
+    const double m = sg::sphere_mass(d_.density, 0.5 * d_.diameter);
+    for (size_t i = 0; i < d_.laws.size(); ++i) {
+      LawFit& f = r_.laws[i];
+      const YAML::Node b = YAML::Load(law_block_value(d_.laws[i], f.value));
+      if (!f.ok || !b["model"] || b["model"].Scalar() != "overlap_history") continue;
+      std::string why;
+      const auto number = [&](const char* key, Dim dim, double fallback) {
+        if (!b[key]) return fallback;
+        const auto q = parse_quantity(b[key].Scalar(), dim, why);
+        return q ? *q : nan();
+      };
+      contact::ImpactPair q;
+      q.E_star = E / (2.0 * (1.0 - nu * nu));
+      q.R_star = 0.25 * d_.diameter;
+      q.m_star = 0.5 * m;
+      q.kappa = number("coefficient", Dim::none, 0.0);
+      q.p = number("exponent", Dim::none, 1.0);
+      q.delta_adh = number("distance", Dim::length, 1e-8);
+      const double f_law = number("fraction", Dim::none, 0.0);
+      const bool earth = b["gravity"] && b["gravity"].Scalar() == "earth";
+      for (double G : d_.levels) {
+        q.F0 = f_law * (earth ? 1.0 : G) * kG0 * m;
+        const double own = f_own * G * kG0 * m;  // the case's own constant adhesion
+        const auto speed = [&](double F) {
+          return F <= q.F0 ? 0.0 : contact::memory_boundary_speed(q, F - q.F0);
+        };
+        f.boundary_G.push_back(G);
+        f.boundary_x10.push_back(std::isfinite(own) && own > 0.0 ? speed(10.0 * own) : nan());
+        f.boundary_eq4.push_back(speed(7.31e-6 * G + 0.09e-6));
+      }
+    }
+  }
+
+  // The static tests with the case's own adhesion and with every fitted law at its value, in
+  // one batch after the laws' fit.
+  void statics() {
+    if (d_.statics.empty()) return;
+    std::vector<RunRequest> reqs;
+    std::vector<RunRecord> recs;
+    for (const StaticTest& t : d_.statics) {
+      reqs.push_back(
+          {{}, fmt::format("static {} (the case's own adhesion)", t.name), 0.0, t.case_path});
+      recs.push_back({"static", nan(), 0, -1, nan(), {}});
+      for (size_t i = 0; i < d_.laws.size(); ++i) {
+        const LawFit& f = r_.laws[i];
+        if (!f.ok) continue;
+        reqs.push_back(
+            {{{t.block, law_block_value(d_.laws[i], f.value)}},
+             fmt::format("static {} ({} {}={})", t.name, f.name, f.parameter, num(f.value)),
+             0.0,
+             t.case_path});
+        recs.push_back({"static", nan(), 0, -1, f.value, {}});
+      }
+    }
+    const std::vector<RunResult> res = run_batch(recs, reqs);
+    const auto value = [&](const RunResult& x, const std::string& key) {
+      return x.ok() ? x.get(key).value_or(nan()) : nan();
+    };
+    size_t at = 0;
+    for (LawFit& f : r_.laws) f.statics.assign(d_.statics.size(), nan());
+    for (size_t t = 0; t < d_.statics.size(); ++t) {
+      r_.statics_own.push_back(value(res[at++], d_.statics[t].key));
+      for (LawFit& f : r_.laws)
+        if (f.ok) f.statics[t] = value(res[at++], d_.statics[t].key);
+    }
+  }
+
   // res[at], res[at + 1]: the uniform and the centrifuge run
   void take_centrifuge(const std::vector<RunResult>& res, size_t at) {
     if (!d_.centrifuge) return;
@@ -524,6 +637,7 @@ int expected_runs(const StudyDef& d) {
   for (const CalibrationStage& s : d.stages) n += L * std::min(s.max_runs, 6);
   if (d.validation) n += L;
   if (d.centrifuge) n += 1;
+  for (const LawDef& law : d.laws) n += static_cast<int>(law.values.size()) * L * law.seeds;
   return n;
 }
 

@@ -7,7 +7,9 @@
 //   3. F(G) = f_adh G g0 min(m1, m2) for the stated pair, the fit F = a G + b with R^2 (Eq. 4,
 //      Fig. 7), alpha and beta of Eq. 3 fitted to the simulated rates, Eq. 5 evaluated;
 //   4. validation: every level again with adhesion {model: linear_gravity, a, b} (no per-level
-//      tuning), and one level in uniform gravity and in the centrifuge frame.
+//      tuning), and one level in uniform gravity and in the centrifuge frame;
+//   5. `laws:` candidate adhesion laws, each run on a grid of its free parameter at every level
+//      and fitted to all levels' targets at once, ranked by AIC (laws.hpp).
 // Runs go through an Executor (executor.hpp); the study itself is deterministic given results.
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "sandglass/core/constants.hpp"
 #include "sandglass/study/executor.hpp"
 #include "sandglass/study/fit.hpp"
+#include "sandglass/study/laws.hpp"
 #include "sandglass/study/root_finder.hpp"
 #include "sandglass/study/study_file.hpp"
 
@@ -76,6 +79,9 @@ struct StudyResults {
   double cf_uniform_rate = 0.0, cf_centrifuge_rate = 0.0;
   double cf_uniform_aor = 0.0, cf_centrifuge_aor = 0.0;
   std::string cf_message;
+  std::vector<LawFit> laws;  // `laws:`, fitted across the levels and ranked (laws.hpp)
+  // `static:` each test's value with the case's own adhesion (NaN: failed); the laws' in LawFit
+  std::vector<double> statics_own;
   double wall_seconds = 0.0;
   int runs_made = 0, runs_reused = 0, runs_failed = 0;
   int runs_reanalysed = 0, runs_stale = 0;  // Executor::runs_reanalysed, runs_stale

@@ -123,10 +123,10 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
   StudyDef d;
   d.file = file;
   d.base_dir = base_dir;
-  rd.keys(
-      root, "",
-      {"kind", "name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep", "targets",
-       "calibration", "force", "validation", "centrifuge", "reductions", "jam", "convergence"});
+  rd.keys(root, "",
+          {"kind", "name", "case", "set", "levels", "level_key", "seed_key", "seed", "sweep",
+           "targets", "calibration", "force", "validation", "centrifuge", "reductions", "jam",
+           "convergence", "laws", "static"});
   d.lines["(top level)"] = std::max(1, Reader::line_of(root));
   if (root["name"]) d.name = rd.text(root["name"], "name");
   if (root["case"]) {
@@ -269,6 +269,66 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
     if (!r.IsSequence()) rd.fail(r, "reductions", "expected a list of sentences");
     for (const auto& e : r) d.reductions.push_back(rd.text(e, "reductions"));
   }
+  if (const YAML::Node l = root["laws"]) {
+    if (!l.IsSequence() || l.size() == 0) rd.fail(l, "laws", "expected a list of candidate laws");
+    for (size_t i = 0; i < l.size(); ++i) {
+      const YAML::Node e = l[i];
+      const std::string p = "laws[" + std::to_string(i) + "]";
+      rd.keys(e, p, {"name", "adhesion", "parameter", "values", "seeds", "block"});
+      LawDef law;
+      law.name = e["name"] ? rd.text(e["name"], p + ".name") : "law " + std::to_string(i + 1);
+      if (!e["adhesion"] || !e["adhesion"].IsMap() || !e["adhesion"]["model"])
+        rd.fail(e["adhesion"].IsDefined() ? e["adhesion"] : e, p + ".adhesion",
+                "expected the law's adhesion block, a mapping with its model");
+      law.parameter = rd.text(e["parameter"], p + ".parameter");
+      if (law.parameter == "model" || !valid_path(law.parameter) ||
+          law.parameter.find_first_of(".[") != std::string::npos)
+        rd.fail(e["parameter"], p + ".parameter",
+                "expected one key of the adhesion block (e.g. fraction, coefficient, b)");
+      if (e["adhesion"][law.parameter])
+        rd.fail(e["adhesion"][law.parameter], p + ".adhesion." + law.parameter,
+                "the free parameter takes its values from `values`: leave it out of the block");
+      law.adhesion = emit_value(e["adhesion"]);
+      law.values = rd.numbers(e["values"], p + ".values");
+      for (size_t k = 1; k < law.values.size(); ++k)
+        if (!(law.values[k] > law.values[k - 1]))
+          rd.fail(e["values"], p + ".values", "expected values in ascending order");
+      if (law.values.size() < 3)
+        rd.fail(e["values"], p + ".values",
+                "expected at least 3 values (the fit is a parabola through the best three)");
+      if (e["seeds"]) law.seeds = rd.integer(e["seeds"], p + ".seeds", 2, 100);
+      if (e["block"]) {
+        law.block = rd.text(e["block"], p + ".block");
+        if (!valid_path(law.block)) rd.fail(e["block"], p + ".block", "not a --set path");
+      }
+      d.lines[p + ".adhesion"] = Reader::line_of(e["adhesion"]);
+      d.laws.push_back(law);
+    }
+  }
+  if (const YAML::Node l = root["static"]) {
+    if (!l.IsSequence() || l.size() == 0)
+      rd.fail(l, "static", "expected a list of static tests (name, case, key)");
+    for (size_t i = 0; i < l.size(); ++i) {
+      const YAML::Node e = l[i];
+      const std::string p = "static[" + std::to_string(i) + "]";
+      rd.keys(e, p, {"name", "case", "key", "reference", "block"});
+      StaticTest t;
+      t.key = rd.text(e["key"], p + ".key");
+      t.name = e["name"] ? rd.text(e["name"], p + ".name") : t.key;
+      const std::filesystem::path c(rd.text(e["case"], p + ".case"));
+      t.case_path =
+          (c.is_absolute() ? c : std::filesystem::path(base_dir) / c).lexically_normal().string();
+      if (!std::filesystem::is_regular_file(t.case_path))
+        rd.fail(e["case"], p + ".case", "no such file: " + t.case_path);
+      if (e["reference"]) t.reference = rd.number(e["reference"], p + ".reference");
+      if (e["block"]) {
+        t.block = rd.text(e["block"], p + ".block");
+        if (!valid_path(t.block)) rd.fail(e["block"], p + ".block", "not a --set path");
+      }
+      d.lines[p + ".case"] = Reader::line_of(e["case"]);
+      d.statics.push_back(t);
+    }
+  }
   if (const YAML::Node c = root["convergence"]) {
     const std::filesystem::path p(rd.text(c, "convergence"));
     d.convergence_path =
@@ -389,6 +449,8 @@ InputError in_study_terms(const StudyDef& d, const InputError& e) {
     named.emplace_back("centrifuge.mode_key", d.mode_key);
     named.emplace_back("centrifuge.radius_key", d.radius_key);
   }
+  for (size_t k = 0; k < d.laws.size(); ++k)
+    named.emplace_back("laws[" + std::to_string(k) + "].adhesion", d.laws[k].block);
   return restate_override(d.file, d.lines, named, e);
 }
 

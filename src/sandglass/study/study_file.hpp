@@ -4,6 +4,7 @@
 // bad value throws InputError naming the file, line and key, like the case parser.
 #include <yaml-cpp/yaml.h>
 
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -31,6 +32,27 @@ struct CalibrationStage {
   int replicates = 2;  // seeds at an accepted value
   int max_seeds = 3;   // seeds at any one value
   bool log_space = true;
+};
+
+// One candidate adhesion law of `laws:` (study/laws.hpp): the adhesion block as run, with one
+// free parameter (a key of the block) given on a grid of values.
+struct LawDef {
+  std::string name;
+  std::string block = "interactions[0].adhesion";  // the --set path the block replaces
+  std::string adhesion;                            // the block, as YAML flow text
+  std::string parameter;                           // its free key
+  std::vector<double> values;                      // the grid, ascending
+  int seeds = 2;                                   // per value and level
+};
+
+// One static test of `static:`: another scenario case run with the case's own adhesion (Table 1)
+// and with each fitted law at its fitted value, its summary key compared.
+struct StaticTest {
+  std::string name;
+  std::string case_path;  // resolved against the study file's folder
+  std::string key;        // the summary key (bulk_density_g_per_cm3, residual_friction_angle_deg)
+  std::string block = "interactions[0].adhesion";  // the --set path a law's block replaces
+  double reference = std::numeric_limits<double>::quiet_NaN();  // a published value, if any
 };
 
 struct StudyDef {
@@ -74,6 +96,10 @@ struct StudyDef {
   std::string mode_key = "scenario.gravity_mode";
   std::string radius_key = "scenario.radius";
   std::vector<std::string> reductions;  // stated in the report
+  // `laws:` candidate adhesion laws, each fitted to every level's target at once (laws.hpp)
+  std::vector<LawDef> laws;
+  // `static:` scenario cases each fitted law is run on, unchanged (laws.hpp)
+  std::vector<StaticTest> statics;
   // `convergence: PATH`: the coarse-grain convergence study's numbers (scripts/convergence.py's
   // convergence.json), so that the report shows this study's k against the extrapolated k -> 1;
   // the built-in default study has the built-in copy. Empty text: no such section.

@@ -1,4 +1,4 @@
-# expect: 11: key 'interactions[0].adhesion.model': unknown adhesion model 'constnat' (none, constant, linear_gravity)
+# expect: 11: key 'interactions[0].adhesion.model': unknown adhesion model 'constnat' (none, constant, linear_gravity, overlap_history)
 time: {end: 1.0e-3, step: auto}
 gravity: [0, 0, -9.80665]
 materials:

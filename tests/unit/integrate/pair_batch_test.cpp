@@ -45,6 +45,9 @@ contact::PairParams params(RollingModel rolling, AdhesionModel adhesion) {
   p.a_adh = 3e-6;
   p.b_adh = 1e-7;
   p.m_ref_adh = 1e-5;
+  p.f_hist = 2.0;
+  p.kappa_hist = 0.02;  // the memory term at 1 % of R: ~1e-3 N, beside the Hertz force
+  p.p_hist = 1.0;
   return p;
 }
 
@@ -84,6 +87,8 @@ auto randomise_inputs(State& s, Workspace& ws, std::mt19937_64& rng) {
     h.m_roll = (1e-8 * std::pow(10.0, 2.5 * u01(rng))) * unit();
     h.is_sliding = m % 2;
     h.e_spring = 1e-9 * u01(rng);
+    // below and above the overlaps of the scene (up to 1 % of R)
+    h.delta_max = static_cast<float>(2e-5 * u01(rng));
   }
   // a slot for each wall entry (pairs lie in one block: none)
   ws.slot.assign(n_c, -1);
@@ -185,6 +190,7 @@ Seen check_batches(uint64_t seed) {
     expect_same(got.xi, h.xi, "xi", m);
     expect_same(got.m_roll, h.m_roll, "m_roll", m);
     EXPECT_EQ(got.is_sliding, h.is_sliding) << m;
+    EXPECT_EQ(got.delta_max, h.delta_max) << m;
     expect_same(got.e_spring, h.e_spring, "e_spring", m);
     expect_same(s.contacts.delta[m], c.delta, "delta", m);
     expect_same(s.contacts.F_normal[m], r.F_normal, "F_normal", m);
@@ -300,6 +306,7 @@ Seen check_plane_batches(uint64_t seed) {
     expect_same(got.xi, h.xi, "xi", m);
     expect_same(got.m_roll, h.m_roll, "m_roll", m);
     EXPECT_EQ(got.is_sliding, h.is_sliding) << m;
+    EXPECT_EQ(got.delta_max, h.delta_max) << m;
     expect_same(got.e_spring, h.e_spring, "e_spring", m);
     expect_same(s.contacts.delta[m], c.delta, "delta", m);
     expect_same(s.contacts.F_normal[m], r.F_normal, "F_normal", m);

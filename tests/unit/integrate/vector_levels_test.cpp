@@ -59,6 +59,9 @@ contact::PairParams params(RollingModel rolling, AdhesionModel adhesion) {
   p.a_adh = 3e-6;
   p.b_adh = 1e-7;
   p.m_ref_adh = 1e-5;
+  p.f_hist = 2.0;
+  p.kappa_hist = 0.02;  // the memory term at 1 % of R: ~1e-3 N, beside the Hertz force
+  p.p_hist = 1.5;
   return p;
 }
 
@@ -141,6 +144,8 @@ struct Scene {
       h.m_roll = (1e-8 * std::pow(10.0, 2.5 * u01(rng))) * unit();
       h.is_sliding = m % 2;
       h.e_spring = 1e-9 * u01(rng);
+      // below and above the overlaps of the scene (up to 1 % of R)
+      h.delta_max = static_cast<float>(2e-5 * u01(rng));
     }
     // a slot for every contact: the wall entries' shares are kept there
     ws.slot.resize(kContacts);
@@ -219,9 +224,10 @@ int count_differences(const Outcome& a, const Outcome& b, const std::string& wha
     xi_a.push_back(a.history[k].xi), xi_b.push_back(b.history[k].xi);
     m_a.push_back(a.history[k].m_roll), m_b.push_back(b.history[k].m_roll);
     e_a.push_back(a.history[k].e_spring), e_b.push_back(b.history[k].e_spring);
-    if (a.history[k].is_sliding != b.history[k].is_sliding || a.active[k] != b.active[k]) {
+    if (a.history[k].is_sliding != b.history[k].is_sliding || a.active[k] != b.active[k] ||
+        a.history[k].delta_max != b.history[k].delta_max) {
       ++n;
-      ADD_FAILURE() << what << ": sliding or active flag of contact " << k;
+      ADD_FAILURE() << what << ": sliding or active flag or delta_max of contact " << k;
     }
   }
   vec(xi_a, xi_b, "xi");

@@ -76,6 +76,34 @@ TEST(AdhesionCoarseGrain, LinearGravityScalesByMassOrAsAForce) {
   EXPECT_DOUBLE_EQ(pair_of(ns).b_adh, 8e-6);
 }
 
+// overlap_history, term by term: the constant term as the constant law; the memory term
+// kappa E* R* delta_max grows as k^2 by itself (R* and delta_max both k times larger under the
+// stress rule's similarity), so stress keeps kappa and bond takes k times it. Checked on the
+// force two coarse beads at k times the real overlap feel against two real ones.
+TEST(AdhesionCoarseGrain, OverlapHistoryScalesEachTermByItsOwnRule) {
+  const std::string block = "{model: overlap_history, fraction: 6, coefficient: 0.01";
+  const Case real = load_case_text(case_with(block + "}"), "c.yaml", ".");
+  const Case stress = load_case_text(
+      case_with(block + ", coarse_grain: 4, coarse_grain_rule: stress}", 4.0e-3), "c.yaml", ".");
+  const Case bond = load_case_text(
+      case_with(block + ", coarse_grain: 4, coarse_grain_rule: bond}", 4.0e-3), "c.yaml", ".");
+  EXPECT_DOUBLE_EQ(pair_of(stress).f_hist, 1.5);
+  EXPECT_EQ(pair_of(bond).f_hist, 6.0);
+  EXPECT_EQ(pair_of(stress).kappa_hist, 0.01);
+  EXPECT_DOUBLE_EQ(pair_of(bond).kappa_hist, 0.04);
+  const auto pull = [](const Case& c, double R, double delta_max) {
+    const contact::PairParams& p = pair_of(c);
+    const double m = 3827.0 * 4.0 / 3.0 * M_PI * R * R * R;
+    contact::ContactHistory h;
+    h.delta_max = static_cast<float>(delta_max);
+    return contact::OverlapHistoryAdhesion::force(
+        p, {0.5 * delta_max, p.delta_adh, p.g_adh, m, 0.5 * R, p.E_star}, h);
+  };
+  const double F_real = pull(real, 1.0e-3, 1.0e-6);
+  EXPECT_NEAR(pull(stress, 4.0e-3, 4.0e-6) / F_real, 16.0, 16.0 * 1e-6);  // (float delta_max)
+  EXPECT_NEAR(pull(bond, 4.0e-3, 4.0e-6) / F_real, 64.0, 64.0 * 1e-6);
+}
+
 TEST(AdhesionCoarseGrain, BadValuesNameTheKeyAndLine) {
   auto fails = [](const std::string& block, const std::string& key, const std::string& why) {
     try {

@@ -8,11 +8,13 @@
 //  - a corrupt, truncated, foreign-magic, other-version or missing checkpoint, and a checkpoint
 //    of another case, are refused with a message naming the file and the reason (RunError from
 //    resume_run, exit code 3 from the CLI); so is resuming a finished run.
+#include "sandglass/io/checkpoint.hpp"
+
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/types.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,7 +31,6 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
-#include "sandglass/io/checkpoint.hpp"
 #include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #ifdef _OPENMP
@@ -70,8 +71,8 @@ std::string compare_files(const fs::path& a, const fs::path& b) {
     const bool gb = static_cast<bool>(std::getline(ib, lb));
     if (!ga || !gb || la != lb)
       return "differ at line " + std::to_string(line) + " (" + std::to_string(x.size()) + " vs " +
-             std::to_string(y.size()) + " bytes):\n  " + a.string() + ": " +
-             (ga ? la : "<end>") + "\n  " + b.string() + ": " + (gb ? lb : "<end>");
+             std::to_string(y.size()) + " bytes):\n  " + a.string() + ": " + (ga ? la : "<end>") +
+             "\n  " + b.string() + ": " + (gb ? lb : "<end>");
   }
 }
 
@@ -216,9 +217,9 @@ class Checkpoints : public ::testing::Test {
     fall_case = root / "fall.yaml";
     spit(fall_case, kFall);
     reference = root / "reference";
-    reference_code = run_cli({"run", fall_case.string(), "--out", reference.string(),
-                              "--threads", "1", "--quiet"},
-                             root / "reference.log");
+    reference_code = run_cli(
+        {"run", fall_case.string(), "--out", reference.string(), "--threads", "1", "--quiet"},
+        root / "reference.log");
   }
   static void TearDownTestSuite() {
     std::error_code ec;
@@ -267,8 +268,7 @@ void interrupt_and_resume(const fs::path& fall_case, const fs::path& out, int si
   EXPECT_EQ(run_cli({"run", "--resume", out.string(), "--threads", "1", "--quiet"}, log2), 0)
       << slurp(log2);
   EXPECT_TRUE(contains(slurp(out / "summary.json"), "\"status\": \"completed\""));
-  EXPECT_TRUE(contains(slurp(out / "summary.json"),
-                       "\"steps\": " + std::to_string(expect_steps)))
+  EXPECT_TRUE(contains(slurp(out / "summary.json"), "\"steps\": " + std::to_string(expect_steps)))
       << slurp(out / "summary.json");
   for (const char* f : kCsv) EXPECT_FALSE(fs::exists(out / (std::string(f) + ".part"))) << f;
 }
@@ -286,8 +286,7 @@ void run_reference(const fs::path& root, const std::string& text, const std::str
 
 // root/NAME.yaml interrupted by SIGINT at its first checkpoint and resumed: every CSV and the final
 // checkpoint byte-identical to root/NAME_reference.
-void expect_resume_matches_reference(const fs::path& root, const std::string& name,
-                                     int64_t steps) {
+void expect_resume_matches_reference(const fs::path& root, const std::string& name, int64_t steps) {
   const fs::path ref = root / (name + "_reference"), out = root / (name + "_sigint");
   interrupt_and_resume(root / (name + ".yaml"), out, SIGINT, steps);
   for (const char* f : kCsv) EXPECT_EQ(compare_files(ref / f, out / f), "equal") << f;
@@ -312,16 +311,19 @@ TEST_F(Checkpoints, SigtermThenResumeIsBitIdentical) {
 // walls' positions, the servo's offset and rate are state too, and must survive a resume.
 const std::string kPress = [] {
   std::string t = kFall;
-  const std::string last_wall = "  - {type: plane, material: steel, point: [0, 7.5 mm, 0], normal: [0, -1, 0]}\n";
+  const std::string last_wall =
+      "  - {type: plane, material: steel, point: [0, 7.5 mm, 0], normal: [0, -1, 0]}\n";
   t.replace(t.find(last_wall), last_wall.size(),
             last_wall +
                 "  - type: plane\n    material: steel\n    point: [0, 0, 23 mm]\n"
                 "    normal: [0, 0, -1]\n    servo: {force: 0.03 N, max_speed: 0.2 m/s}\n");
-  const std::string side = "  - {type: plane, material: steel, point: [7.5 mm, 0, 0], normal: [-1, 0, 0]}\n";
-  t.replace(t.find(side), side.size(),
-            "  - type: plane\n    material: steel\n    point: [7.5 mm, 0, 0]\n    normal: [-1, 0, 0]\n"
-            "    motion:\n      - {type: hold, start: 0, end: 20 ms}\n"
-            "      - {type: translate, start: 20 ms, end: 80 ms, velocity: [-10 mm/s, 0, 0]}\n");
+  const std::string side =
+      "  - {type: plane, material: steel, point: [7.5 mm, 0, 0], normal: [-1, 0, 0]}\n";
+  t.replace(
+      t.find(side), side.size(),
+      "  - type: plane\n    material: steel\n    point: [7.5 mm, 0, 0]\n    normal: [-1, 0, 0]\n"
+      "    motion:\n      - {type: hold, start: 0, end: 20 ms}\n"
+      "      - {type: translate, start: 20 ms, end: 80 ms, velocity: [-10 mm/s, 0, 0]}\n");
   return t;
 }();
 
@@ -330,14 +332,30 @@ TEST_F(Checkpoints, MovingAndServoWallsResumeBitIdentical) {
   expect_resume_matches_reference(root, "press", 12000);
 }
 
+// The fall case with adhesion that remembers each contact's largest overlap (overlap_history):
+// ContactHistory::delta_max is state, and a resume that lost it would pull with less force.
+TEST_F(Checkpoints, OverlapHistoryAdhesionResumesBitIdentical) {
+  std::string t = kFall;
+  const std::string from = "adhesion: {model: constant, fraction: 0.02, distance: 10 um}";
+  ASSERT_NE(t.find(from), std::string::npos);
+  t.replace(t.find(from), from.size(),
+            "adhesion: {model: overlap_history, fraction: 0.02, coefficient: 0.002, "
+            "distance: 10 um}");
+  ASSERT_NO_FATAL_FAILURE(run_reference(root, t, "memory"));
+  expect_resume_matches_reference(root, "memory", 12000);
+}
+
 // The fall case over a slotted floor (two mesh boxes with a 3 mm gap) above a domain sink:
 // particles fall through and are removed, so the checkpoint holds a compacted state with its ids.
 TEST_F(Checkpoints, SinkRemovalsResumeBitIdentical) {
   std::string t = kFall;
-  const std::string floor = "  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}\n";
+  const std::string floor =
+      "  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}\n";
   t.replace(t.find(floor), floor.size(),
-            "  - {type: box, material: steel, min: [-7.5 mm, -7.5 mm, -1 mm], max: [-1.5 mm, 7.5 mm, 0]}\n"
-            "  - {type: box, material: steel, min: [1.5 mm, -7.5 mm, -1 mm], max: [7.5 mm, 7.5 mm, 0]}\n");
+            "  - {type: box, material: steel, min: [-7.5 mm, -7.5 mm, -1 mm], max: [-1.5 mm, 7.5 "
+            "mm, 0]}\n"
+            "  - {type: box, material: steel, min: [1.5 mm, -7.5 mm, -1 mm], max: [7.5 mm, 7.5 mm, "
+            "0]}\n");
   const std::string dom = "domain: {min: [-8 mm, -8 mm, -1 mm], max: [8 mm, 8 mm, 30 mm]}";
   t.replace(t.find(dom), dom.size(),
             "domain: {min: [-8 mm, -8 mm, -5 mm], max: [8 mm, 8 mm, 30 mm], outside: remove}");
@@ -357,10 +375,11 @@ TEST_F(Checkpoints, SortedParticlesResumeBitIdentical) {
     t.replace(t.find(from), from.size(), to);
   };
   swap("time: {end: 0.12, step: 1.0e-5}", "time: {end: 0.03, step: 1.0e-5}");
-  swap("    min: [-6.5 mm, -6.5 mm, 1 mm]\n    max: [6.5 mm, 6.5 mm, 22 mm]\n    spacing: 2.5 mm\n"
-       "    jitter: 0.2 mm\n    seed: 3\n    count: 200\n",
-       "    min: [-11 mm, -11 mm, 1 mm]\n    max: [11 mm, 11 mm, 36 mm]\n    spacing: 2.3 mm\n"
-       "    jitter: 0.1 mm\n    seed: 3\n    count: 1100\n");
+  swap(
+      "    min: [-6.5 mm, -6.5 mm, 1 mm]\n    max: [6.5 mm, 6.5 mm, 22 mm]\n    spacing: 2.5 mm\n"
+      "    jitter: 0.2 mm\n    seed: 3\n    count: 200\n",
+      "    min: [-11 mm, -11 mm, 1 mm]\n    max: [11 mm, 11 mm, 36 mm]\n    spacing: 2.3 mm\n"
+      "    jitter: 0.1 mm\n    seed: 3\n    count: 1100\n");
   for (const char* w : {"-7.5 mm, 0, 0]", "7.5 mm, 0, 0]", "0, -7.5 mm, 0]", "0, 7.5 mm, 0]"}) {
     std::string to = w;
     to.replace(to.find("7.5"), 3, "12");
@@ -373,7 +392,8 @@ TEST_F(Checkpoints, SortedParticlesResumeBitIdentical) {
   swap("checkpoint: {interval: 30 ms}", "checkpoint: {interval: 7.5 ms}");
   ASSERT_NO_FATAL_FAILURE(run_reference(root, t, "crowd"));
   const fs::path ref = root / "crowd_reference";
-  EXPECT_TRUE(contains(slurp(ref / "summary.json"), "\"n_particles\": 1100")) << slurp(ref / "summary.json");
+  EXPECT_TRUE(contains(slurp(ref / "summary.json"), "\"n_particles\": 1100"))
+      << slurp(ref / "summary.json");
   // the checkpoint's particles are not in id order: the sort ran
   const Checkpoint k = read_checkpoint((ref / kCheckpointFile).string());
   EXPECT_FALSE(std::is_sorted(k.state.particles.id.begin(), k.state.particles.id.end()));
@@ -402,9 +422,9 @@ TEST_F(Checkpoints, PourResumesBitIdentical) {
   spit(pour_case, t);
   const fs::path ref = root / "pour_reference";
   const fs::path log = root / "pour_reference.log";
-  ASSERT_EQ(run_cli({"run", pour_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
-                    log),
-            0)
+  ASSERT_EQ(
+      run_cli({"run", pour_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"}, log),
+      0)
       << slurp(log);
   const Checkpoint end = read_checkpoint((ref / kCheckpointFile).string());
   ASSERT_EQ(end.state.inserts.size(), 1u);
@@ -422,10 +442,11 @@ TEST_F(Checkpoints, PourResumesBitIdentical) {
 // the nearest image, so a resume needs no new state and stays bit-identical.
 TEST_F(Checkpoints, PeriodicResumesBitIdentical) {
   std::string t = kFall;
-  for (const char* side : {"  - {type: plane, material: steel, point: [-7.5 mm, 0, 0], normal: [1, 0, 0]}\n",
-                           "  - {type: plane, material: steel, point: [7.5 mm, 0, 0], normal: [-1, 0, 0]}\n",
-                           "  - {type: plane, material: steel, point: [0, -7.5 mm, 0], normal: [0, 1, 0]}\n",
-                           "  - {type: plane, material: steel, point: [0, 7.5 mm, 0], normal: [0, -1, 0]}\n"}) {
+  for (const char* side :
+       {"  - {type: plane, material: steel, point: [-7.5 mm, 0, 0], normal: [1, 0, 0]}\n",
+        "  - {type: plane, material: steel, point: [7.5 mm, 0, 0], normal: [-1, 0, 0]}\n",
+        "  - {type: plane, material: steel, point: [0, -7.5 mm, 0], normal: [0, 1, 0]}\n",
+        "  - {type: plane, material: steel, point: [0, 7.5 mm, 0], normal: [0, -1, 0]}\n"}) {
     const std::string w = side;
     t.erase(t.find(w), w.size());
   }
@@ -438,10 +459,10 @@ TEST_F(Checkpoints, PeriodicResumesBitIdentical) {
   spit(periodic_case, t);
   const fs::path ref = root / "periodic_reference";
   const fs::path log = root / "periodic_reference.log";
-  ASSERT_EQ(run_cli({"run", periodic_case.string(), "--out", ref.string(), "--threads", "1",
-                     "--quiet"},
-                    log),
-            0)
+  ASSERT_EQ(
+      run_cli({"run", periodic_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
+              log),
+      0)
       << slurp(log);
   const fs::path out = root / "periodic_sigint";
   interrupt_and_resume(periodic_case, out, SIGINT);
@@ -492,10 +513,10 @@ TEST_F(Checkpoints, PhasesAndProbesResumeBitIdentical) {
   spit(phased_case, kPhased);
   const fs::path ref = root / "phased_reference";
   const fs::path log = root / "phased_reference.log";
-  ASSERT_EQ(run_cli({"run", phased_case.string(), "--out", ref.string(), "--threads", "1",
-                     "--quiet"},
-                    log),
-            0)
+  ASSERT_EQ(
+      run_cli({"run", phased_case.string(), "--out", ref.string(), "--threads", "1", "--quiet"},
+              log),
+      0)
       << slurp(log);
   const std::string summary = slurp(ref / "summary.json");
   ASSERT_TRUE(contains(summary, "\"name\": \"squeeze\"")) << summary;
@@ -683,6 +704,23 @@ TEST_F(CheckpointRefusals, OtherFormatVersion) {
   expect_refused(dir, "", "version 99");
 }
 
+// Version 5 (before ContactHistory::delta_max) is still read, its padding bytes there zeroed:
+// a stored run made before version 6 resumes (or is re-analysed by a study) as it was.
+TEST_F(CheckpointRefusals, VersionFiveResumesWithoutContactMemory) {
+  const fs::path dir = variant("version5", [](std::string& b) {
+    const uint32_t v = 5;
+    b.replace(8, 4, std::string(reinterpret_cast<const char*>(&v), 4));
+  });
+  const Checkpoint c = read_checkpoint((dir / kCheckpointFile).string());
+  for (const contact::ContactHistory& h : c.state.contacts.history) EXPECT_EQ(h.delta_max, 0.0f);
+  RunOptions o;
+  o.threads = 1;
+  o.progress = false;
+  const RunSummary s = resume_run(dir.string(), small_case.string(), o);
+  EXPECT_EQ(s.status, "completed");
+  EXPECT_EQ(s.steps, 200);
+}
+
 TEST_F(CheckpointRefusals, MissingCheckpoint) {
   const fs::path dir = variant("missing", [](std::string&) {});
   fs::remove(dir / kCheckpointFile);
@@ -706,10 +744,10 @@ TEST_F(CheckpointRefusals, CheckpointOfAnotherCase) {
 TEST_F(CheckpointRefusals, FinishedRun) {
   const fs::path dir = root / "finished";
   const fs::path log = root / "finished.log";
-  ASSERT_EQ(run_cli({"run", small_case.string(), "--out", dir.string(), "--threads", "1",
-                     "--quiet"},
-                    log),
-            0)
+  ASSERT_EQ(
+      run_cli({"run", small_case.string(), "--out", dir.string(), "--threads", "1", "--quiet"},
+              log),
+      0)
       << slurp(log);
   ASSERT_TRUE(fs::exists(dir / kCheckpointFile));
   const std::string before = slurp(dir / "particles.csv");

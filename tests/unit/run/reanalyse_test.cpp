@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -150,6 +151,31 @@ TEST(Reanalyse, WithoutItsFinalStateAnOldRunIsReportedStale) {
   EXPECT_TRUE(stale);
   EXPECT_EQ(r->get("mass_flow_rate_g_per_s").value_or(NAN), rate);
   EXPECT_THROW(reanalyse_run(dir), RunError);
+}
+
+// A final state this engine cannot read (a checkpoint of a format version it does not know) is
+// as good as none: the run is reused as stale, and the study goes on.
+TEST(Reanalyse, WithAnUnreadableFinalStateAnOldRunIsReportedStale) {
+  const std::string dir = copy_of_run("unreadable_checkpoint");
+  RunSummary old = read_summary(dir);
+  std::erase_if(old.results, [](const auto& kv) { return kv.first == "analysis_version"; });
+  write_summary(dir, old);
+  std::string bytes;
+  {
+    std::ifstream in(dir + "/checkpoint.bin", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 12u);
+  const uint32_t v = 99;
+  bytes.replace(8, 4, std::string(reinterpret_cast<const char*>(&v), 4));
+  std::ofstream(dir + "/checkpoint.bin", std::ios::binary) << bytes;
+  std::optional<study::RunResult> r = study::read_finished_run(dir);
+  ASSERT_TRUE(r);
+  const double rate = r->get("mass_flow_rate_g_per_s").value_or(NAN);
+  bool stale = false;
+  EXPECT_FALSE(study::refresh_analysis(*r, stale));
+  EXPECT_TRUE(stale);
+  EXPECT_EQ(r->get("mass_flow_rate_g_per_s").value_or(NAN), rate);
 }
 
 }  // namespace

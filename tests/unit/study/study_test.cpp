@@ -3,6 +3,7 @@
 // in process, except where the process executor's reuse of runs is the point (the fake engine).
 #include "sandglass/study/study.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -16,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "sandglass/contact/impact.hpp"
 #include "sandglass/core/error.hpp"
 #include "sandglass/core/sphere.hpp"
 #include "sandglass/run/load_case.hpp"
@@ -38,6 +40,23 @@ class SyntheticExecutor : public Executor {
     std::vector<RunResult> out;
     batches.push_back(batch);
     for (const RunRequest& q : batch) {
+      if (!q.case_path.empty()) {  // a static test: its key grows with the adhesion's f
+        RunResult r;
+        double f = 0.015;
+        std::string id = q.case_path;
+        for (const Override& o : q.sets) {
+          id += o.path + "=" + o.value + ";";
+          const YAML::Node n = YAML::Load(o.value);
+          if (n.IsMap() && n["fraction"]) f = std::stod(n["fraction"].Scalar());
+          if (n.IsMap() && n["b"]) f = 1e6 * std::stod(n["b"].Scalar());
+        }
+        r.key = run_key(id);
+        r.status = "completed";
+        r.values["bulk_density_g_per_cm3"] = 2.1 - 0.01 * f;
+        statics_seen.push_back(q);
+        out.push_back(r);
+        continue;
+      }
       double G = 1.0, f = 0.015, la = NAN, lb = NAN, mref = 0.0;
       int seed = 1;
       bool centrifuge = false;
@@ -55,6 +74,7 @@ class SyntheticExecutor : public Executor {
           if (n["a"]) la = std::stod(n["a"].Scalar());
           if (n["b"]) lb = std::stod(n["b"].Scalar());
           if (n["reference_mass"]) mref = std::stod(n["reference_mass"].Scalar());
+          if (n["fraction"]) f = std::stod(n["fraction"].Scalar());
         }
       }
       RunResult r;
@@ -83,9 +103,10 @@ class SyntheticExecutor : public Executor {
   }
   int runs_made() const override { return runs_; }
   double fail_at = 0.0;
-  double jam_factor = 0.0;       // > 0: runs jam above jam_factor f*(G)
-  double adhesion_factor = 0.0;  // > 0: the summaries state this coarse-graining factor
-  std::vector<Override> seen;    // every set of every request
+  double jam_factor = 0.0;               // > 0: runs jam above jam_factor f*(G)
+  double adhesion_factor = 0.0;          // > 0: the summaries state this coarse-graining factor
+  std::vector<Override> seen;            // every set of every request
+  std::vector<RunRequest> statics_seen;  // every static test's request
   std::vector<std::vector<RunRequest>> batches;  // every batch, in order
 
  private:
@@ -560,7 +581,8 @@ TEST(StudyFile, ShippedSweepsLoadWithTheirGrids) {
   };
   const std::string adhesion = "interactions[0].adhesion";
   const std::vector<Preset> presets = {
-      {"convergence.yaml", {{"scenario.coarse_grain", 3}, {"scenario.g_level", 2}, {adhesion, 5}},
+      {"convergence.yaml",
+       {{"scenario.coarse_grain", 3}, {"scenario.g_level", 2}, {adhesion, 5}},
        30},
       {"convergence-cluster.yaml",
        {{"scenario.coarse_grain", 5}, {"scenario.g_level", 2}, {adhesion, 5}},
@@ -616,6 +638,279 @@ TEST(StudyFile, ShippedSweepsLoadWithTheirGrids) {
     for (size_t v = 0; v < small.grid[a].values.size(); ++v)
       EXPECT_EQ(small.grid[a].values[v], cluster.grid[a].values[v]) << small.grid[a].path;
   }
+}
+
+// ---------------------------------------------------------------- laws fitted across the levels
+
+// The synthetic hourglass's rate ratio v(G) / v(1 G) is the target's exactly when the force is
+// its own F = a G + b: a law {linear_gravity, a: 7.31 uN} with b free on a grid must find
+// b = 0.09 uN. A constant law with the local g (one f for all levels) cannot: its ratio does not
+// depend on f at all (v ~ f^-0.3 at every level), and it misses the 0.063 G target by
+// ((a + b / G) / (a + b))^0.3 - 1 = 5 %. 1 % seed noise, 3 seeds a point.
+StudyDef laws_study() {
+  return load_study_text(
+      "targets: {mode: ratio}\n"
+      "calibration:\n  - {tolerance: 0.05, max_runs: 2, replicates: 1}\n"
+      "validation: false\ncentrifuge: false\n"
+      "laws:\n"
+      "  - name: linear, b free\n"
+      "    adhesion: {model: linear_gravity, a: 7.31e-6}\n"
+      "    parameter: b\n"
+      "    values: [0.0, 0.05e-6, 0.1e-6, 0.15e-6, 0.2e-6]\n"
+      "    seeds: 3\n"
+      "  - name: constant, local g\n"
+      "    adhesion: {model: constant, gravity: case}\n"
+      "    parameter: fraction\n"
+      "    values: [0.5, 1.0, 2.0]\n"
+      "    seeds: 3\n",
+      "laws.yaml", ".");
+}
+
+TEST(StudyLaws, FitsTheParameterAcrossAllLevelsAndRanksByAic) {
+  test::SyntheticHourglass s;
+  s.noise = 0.01;
+  SyntheticExecutor ex(s);
+  const StudyResults r = run_study(laws_study(), ex);
+  ASSERT_EQ(r.laws.size(), 2u);
+  const LawFit& lin = r.laws[0];
+  const LawFit& con = r.laws[1];
+  ASSERT_TRUE(lin.ok) << lin.message;
+  std::printf(
+      "[ measured ] linear: b = %.4g +- %.2g uN (truth %.4g), chi2/dof %.3g; constant: "
+      "chi2/dof %.3g, worst %.2f %% at %g G; delta AIC %.1f\n",
+      lin.value * 1e6, lin.value_stderr * 1e6, s.b * 1e6, lin.chi2_per_dof, con.chi2_per_dof,
+      100.0 * con.worst_level_deviation, con.worst_level_G, con.delta_aic);
+  EXPECT_FALSE(lin.at_edge);
+  ASSERT_TRUE(std::isfinite(lin.value_stderr));
+  // b within 3 standard errors of the synthetic truth, and the error small enough to mean it
+  // (the 0.063 G ratio moves by 0.3 / (a G + b) ~ 0.55 per uN against ~0.8 % of seed error)
+  EXPECT_NEAR(lin.value, s.b, 3.0 * lin.value_stderr);
+  EXPECT_LT(lin.value_stderr, 0.05e-6);
+  EXPECT_EQ(lin.dof, 4);  // 5 fitted levels (1 G is the ratio's anchor), 1 parameter
+  EXPECT_EQ(lin.G.size(), 5u);
+  EXPECT_LT(lin.worst_level_deviation, 0.03);
+  EXPECT_EQ(lin.runs, 5 * 6 * 3);
+  // chi^2 per degree of freedom of order 1 at the truth (noise only)
+  EXPECT_LT(lin.chi2_per_dof, 5.0);
+  // the constant law misses: 5 % at 0.063 G against ~1 % errors
+  ASSERT_TRUE(con.ok) << con.message;
+  EXPECT_GT(con.chi2_per_dof, 10.0);
+  EXPECT_NEAR(con.worst_level_G, 0.063, 1e-12);
+  EXPECT_NEAR(con.worst_level_deviation, std::pow((s.a + s.b / 0.063) / (s.a + s.b), 0.3) - 1.0,
+              0.02);
+  EXPECT_EQ(lin.rank, 1);
+  EXPECT_EQ(con.rank, 2);
+  EXPECT_EQ(lin.delta_aic, 0.0);
+  EXPECT_GT(con.delta_aic, 10.0);
+  // every law run carried its block with the value
+  int law_runs = 0;
+  for (const RunRecord& rr : r.runs) law_runs += rr.phase == "law";
+  EXPECT_EQ(law_runs, 5 * 6 * 3 + 3 * 6 * 3);
+}
+
+// A value at which a level jams is no candidate; with the best value jammed the fit stays on the
+// values that flowed. Jams above 1.5 f*(G): of the constant law's fractions only the smallest
+// flows at every level.
+TEST(StudyLaws, AJammedValueIsNoCandidate) {
+  test::SyntheticHourglass s;
+  s.noise = 0.01;
+  SyntheticExecutor ex(s);
+  ex.jam_factor = 1.5;
+  StudyDef d = laws_study();
+  d.laws.erase(d.laws.begin());
+  const double f1 = s.f_star(1.0);  // 0.16 at k = 6
+  d.laws[0].values = {0.5 * f1, 3.0 * f1, 6.0 * f1};
+  const StudyResults r = run_study(d, ex);
+  ASSERT_EQ(r.laws.size(), 1u);
+  const LawFit& f = r.laws[0];
+  EXPECT_TRUE(std::isfinite(f.grid[0].chi2));
+  EXPECT_FALSE(std::isfinite(f.grid[1].chi2));
+  EXPECT_FALSE(std::isfinite(f.grid[2].chi2));
+  EXPECT_NE(f.grid[1].why.find("jammed"), std::string::npos) << f.grid[1].why;
+  ASSERT_TRUE(f.ok);
+  EXPECT_EQ(f.value, 0.5 * f1);
+  EXPECT_TRUE(f.at_edge);
+  EXPECT_FALSE(std::isfinite(f.value_stderr));
+}
+
+TEST(StudyLaws, ReportAndStudyJsonCarryTheTable) {
+  test::SyntheticHourglass s;
+  s.noise = 0.01;
+  SyntheticExecutor ex(s);
+  const StudyResults r = run_study(laws_study(), ex);
+  const fs::path out = fs::temp_directory_path() / ("sg_laws_report_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  write_report(r, out.string(), false);
+  const YAML::Node j = YAML::LoadFile((out / "study.json").string());
+  ASSERT_TRUE(j["laws"].IsSequence());
+  ASSERT_EQ(j["laws"].size(), 2u);
+  const YAML::Node a = j["laws"][0];
+  EXPECT_EQ(a["name"].as<std::string>(), "linear, b free");
+  EXPECT_EQ(a["parameter"].as<std::string>(), "b");
+  // (study.json's numbers carry 10 significant digits)
+  EXPECT_NEAR(a["value"].as<double>(), r.laws[0].value, 1e-9 * std::fabs(r.laws[0].value));
+  for (const char* k : {"value_stderr", "chi2_per_dof", "aic", "worst_level_deviation"})
+    EXPECT_TRUE(std::isfinite(a[k].as<double>())) << k;
+  EXPECT_EQ(a["rank"].as<int>(), 1);
+  EXPECT_EQ(a["levels"].size(), 5u);
+  EXPECT_EQ(a["grid"].size(), 5u);
+  // laws.csv: a row per law, value and level
+  std::ifstream csv(out / "laws.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 1 + (5 + 3) * 6);
+  std::ifstream html(out / "report.html");
+  std::stringstream ss;
+  ss << html.rdbuf();
+  EXPECT_NE(ss.str().find("Adhesion laws fitted across the levels"), std::string::npos);
+  fs::remove_all(out);
+}
+
+// Each fitted law runs the static tests unchanged at its fitted value, beside the case's own
+// adhesion; the static case gets the law's block and none of the study's own `set`.
+TEST(StudyLaws, StaticTestsRunEachLawAtItsFittedValue) {
+  test::SyntheticHourglass s;
+  s.noise = 0.01;
+  SyntheticExecutor ex(s);
+  StudyDef d = laws_study();
+  d.set.push_back({"scenario.mass", "1 g"});
+  StaticTest t;
+  t.name = "minimum bulk density";
+  t.case_path =
+      std::string(SANDGLASS_SOURCE_DIR) + "/examples/min_bulk_density/min_bulk_density.yaml";
+  t.key = "bulk_density_g_per_cm3";
+  t.reference = 2.116;
+  d.statics.push_back(t);
+  const StudyResults r = run_study(d, ex);
+  ASSERT_EQ(ex.statics_seen.size(), 3u);  // the case's own and the two laws
+  EXPECT_TRUE(ex.statics_seen[0].sets.empty());
+  for (const RunRequest& q : ex.statics_seen) EXPECT_EQ(q.case_path, t.case_path);
+  ASSERT_EQ(ex.statics_seen[1].sets.size(), 1u);
+  EXPECT_EQ(ex.statics_seen[1].sets[0].path, "interactions[0].adhesion");
+  EXPECT_EQ(ex.statics_seen[1].sets[0].value, law_block_value(d.laws[0], r.laws[0].value));
+  ASSERT_EQ(r.statics_own.size(), 1u);
+  EXPECT_NEAR(r.statics_own[0], 2.1 - 0.01 * 0.015, 1e-12);
+  ASSERT_EQ(r.laws[0].statics.size(), 1u);
+  EXPECT_NEAR(r.laws[0].statics[0], 2.1 - 0.01 * 1e6 * r.laws[0].value, 1e-9);
+  // every level's AoR at the fitted value (the synthetic hourglass: 24 + 2 G)
+  ASSERT_EQ(r.laws[0].aor.size(), 6u);
+  for (size_t k = 0; k < 6; ++k)
+    EXPECT_NEAR(r.laws[0].aor[k], 24.0 + 2.0 * r.laws[0].aor_G[k], 1e-9);
+  const fs::path out = fs::temp_directory_path() / ("sg_laws_static_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  write_report(r, out.string(), false);
+  const YAML::Node j = YAML::LoadFile((out / "study.json").string());
+  EXPECT_NEAR(j["laws"][0]["static"]["bulk_density_g_per_cm3"].as<double>(), r.laws[0].statics[0],
+              1e-8);
+  EXPECT_EQ(j["static_tests"][0]["key"].as<std::string>(), "bulk_density_g_per_cm3");
+  EXPECT_NEAR(j["static_tests"][0]["reference"].as<double>(), 2.116, 1e-12);
+  EXPECT_EQ(j["laws"][0]["aor_deg"].size(), 6u);
+  fs::remove_all(out);
+}
+
+// A level whose validation misses: the report says where the line's force stands against the
+// level's calibrated one (the loop does not close, and why).
+TEST(StudyReport, SaysWhereTheLoopDoesNotClose) {
+  test::SyntheticHourglass s;
+  SyntheticExecutor ex(s);
+  StudyResults r = run_study(tight_study(), ex);
+  ASSERT_TRUE(r.force_fit.ok);
+  LevelResult& L = r.levels.front();
+  L.val_rate = 0.5 * L.target;
+  L.val_within = false;
+  const fs::path out = fs::temp_directory_path() / ("sg_loop_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  write_report(r, out.string(), false);
+  std::ifstream html(out / "report.html");
+  std::stringstream ss;
+  ss << html.rdbuf();
+  const std::string page = ss.str();
+  EXPECT_NE(page.find("Where the loop does not close"), std::string::npos);
+  const double F_line = r.force_fit.slope * L.G + r.force_fit.intercept;
+  EXPECT_NE(page.find(fmt::format("G = {:.4g}: the validation", L.G)), std::string::npos);
+  EXPECT_NE(page.find(fmt::format("the line gives F = {:.3g} uN", F_line * 1e6)), std::string::npos)
+      << page.substr(page.find("Where the loop"), 600);
+  EXPECT_NE(page.find("(-50 %)"), std::string::npos);
+  // the other levels closed: one item
+  const size_t first = page.find("the validation's rate");
+  EXPECT_EQ(page.find("the validation's rate", first + 1), std::string::npos);
+  fs::remove_all(out);
+}
+
+// An overlap_history law's boundary speeds: for two of the smallest real beads of the case's
+// material, the closing speed whose impact gives the Eq. 4 force (contact/impact.hpp).
+TEST(StudyLaws, AMemoryLawStatesItsBoundarySpeeds) {
+  test::SyntheticHourglass s;
+  s.noise = 0.01;
+  SyntheticExecutor ex(s);
+  StudyDef d = laws_study();
+  d.laws.erase(d.laws.begin());
+  d.laws[0].name = "memory";
+  d.laws[0].adhesion = "{model: overlap_history, fraction: 0.015, gravity: case}";
+  d.laws[0].parameter = "coefficient";
+  d.laws[0].values = {0.005, 0.01, 0.02};
+  d.case_text =
+      "materials:\n  alumina: {density: 3827 kg/m^3, youngs_modulus: 20 MPa, poisson_ratio: 0.3}\n"
+      "interactions:\n  - {materials: [alumina, alumina], adhesion: {model: constant, fraction: "
+      "0.015, distance: 10 nm}}\n";
+  const StudyResults r = run_study(d, ex);
+  const LawFit& f = r.laws[0];
+  ASSERT_TRUE(f.ok) << f.message;
+  ASSERT_EQ(f.boundary_G.size(), 6u);
+  const double m = sg::sphere_mass(3827.0, 111e-6);
+  contact::ImpactPair q;
+  q.E_star = 20e6 / (2.0 * 0.91);
+  q.R_star = 55.5e-6;
+  q.m_star = 0.5 * m;
+  q.kappa = f.value;
+  q.delta_adh = 1e-8;
+  for (size_t k = 0; k < 6; ++k) {
+    const double G = f.boundary_G[k];
+    q.F0 = 0.015 * G * kG0 * m;
+    const double want = contact::memory_boundary_speed(q, 7.31e-6 * G + 0.09e-6 - q.F0);
+    EXPECT_NEAR(f.boundary_eq4[k], want, 1e-9 * want) << G;
+    EXPECT_GT(f.boundary_eq4[k], 0.0);
+    EXPECT_TRUE(std::isfinite(f.boundary_x10[k]));
+  }
+  // the Eq. 4 force grows with G: so does the speed that reaches it
+  EXPECT_GT(f.boundary_eq4.back(), f.boundary_eq4.front());
+}
+
+TEST(StudyFile, LawsAreReadOrRefused) {
+  const auto refused = [](const std::string& laws, const std::string& key) {
+    try {
+      load_study_text("laws:\n" + laws, "s.yaml", ".");
+      ADD_FAILURE() << "accepted: " << laws;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+    }
+  };
+  refused("  - {adhesion: {model: constant}, parameter: fraction, values: [1, 2]}\n",
+          "laws[0].values");
+  refused("  - {adhesion: {model: constant}, parameter: fraction, values: [3, 2, 1]}\n",
+          "laws[0].values");
+  refused(
+      "  - {adhesion: {model: constant, fraction: 1}, parameter: fraction, values: [1, 2, 3]}\n",
+      "laws[0].adhesion.fraction");
+  refused("  - {adhesion: {fraction: 1}, parameter: coefficient, values: [1, 2, 3]}\n",
+          "laws[0].adhesion");
+  refused("  - {adhesion: {model: constant}, parameter: a.b, values: [1, 2, 3]}\n",
+          "laws[0].parameter");
+  refused("  - {adhesion: {model: constant}, parameter: fraction, values: [1, 2, 3], seeds: 1}\n",
+          "laws[0].seeds");
+  refused("  - {adhesion: {model: constant}, parameter: fraction, values: [1, 2, 3], seed: 2}\n",
+          "laws[0].seed");
+  const StudyDef d = load_study_text(
+      "laws:\n  - {name: memory, adhesion: {model: overlap_history, fraction: 0.015}, "
+      "parameter: coefficient, values: [0.001, 0.01, 0.1]}\n",
+      "s.yaml", ".");
+  ASSERT_EQ(d.laws.size(), 1u);
+  EXPECT_EQ(d.laws[0].name, "memory");
+  EXPECT_EQ(d.laws[0].seeds, 2);
+  EXPECT_EQ(d.laws[0].block, "interactions[0].adhesion");
+  EXPECT_EQ(law_block_value(d.laws[0], 0.01),
+            "{model: overlap_history, fraction: 0.015, coefficient: 0.01}");
 }
 
 TEST(StudyFile, BadKeysNameFileLineAndKey) {

@@ -1,0 +1,243 @@
+#include "sandglass/study/laws.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sg::study {
+namespace {
+
+double nan() {
+  return std::numeric_limits<double>::quiet_NaN();
+}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string num(double v) {
+  return fmt::format("{}", v);
+}
+
+bool is_one(double G) {
+  return std::fabs(G - 1.0) <= 1e-9;
+}
+
+bool log_grid(const LawDef& law) {
+  return std::all_of(law.values.begin(), law.values.end(), [](double v) { return v > 0.0; });
+}
+
+// The fit coordinate of a value: ln theta on a positive grid, theta otherwise.
+double coord(const LawDef& law, double v) {
+  return log_grid(law) ? std::log(v) : v;
+}
+double uncoord(const LawDef& law, double u) {
+  return log_grid(law) ? std::exp(u) : u;
+}
+
+// Mean and standard error of the seeds that flowed at one level and value.
+LawLevel level_stats(const StudyDef& d, double G, const RunResult* runs, int seeds) {
+  LawLevel L;
+  L.G = G;
+  double sum = 0.0, sum2 = 0.0, aor = 0.0;
+  int n_aor = 0;
+  for (int s = 0; s < seeds; ++s) {
+    const RunResult& r = runs[s];
+    if (!r.ok()) {
+      ++L.failed;
+      continue;
+    }
+    const auto j = d.jam_key.empty() ? std::nullopt : r.get(d.jam_key);
+    if (j && *j < d.jam_below) {
+      ++L.jammed;
+      continue;
+    }
+    const auto v = r.get(d.rate_key);
+    if (!v || !std::isfinite(*v)) {
+      ++L.failed;
+      continue;
+    }
+    sum += *v;
+    sum2 += *v * *v;
+    ++L.n;
+    if (const auto a = r.get(d.aor_key); a && std::isfinite(*a)) {
+      aor += *a;
+      ++n_aor;
+    }
+  }
+  L.aor = n_aor > 0 ? aor / n_aor : nan();
+  L.rate = L.n > 0 ? sum / L.n : nan();
+  const double var = L.n > 1 ? std::max(0.0, (sum2 - sum * sum / L.n) / (L.n - 1)) : nan();
+  L.rate_se = L.n > 1 ? std::sqrt(var / L.n) : nan();
+  return L;
+}
+
+// The matched quantity of every level at one grid point, its target and chi^2.
+void score(const StudyDef& d, LawGridPoint& p) {
+  const LawLevel* one = nullptr;
+  for (const LawLevel& L : p.levels)
+    if (is_one(L.G)) one = &L;
+  p.chi2 = 0.0;
+  for (LawLevel& L : p.levels) {
+    if (L.jammed > 0 || L.failed > 0 || L.n == 0) {
+      p.chi2 = kInf;
+      if (p.why.empty())
+        p.why = fmt::format("G = {}: {} of {} seeds {}", num(L.G), L.jammed + L.failed,
+                            L.jammed + L.failed + L.n, L.jammed > 0 ? "jammed" : "failed");
+    }
+  }
+  for (LawLevel& L : p.levels) {
+    if (d.ratio_targets) {
+      const bool ok1 = one && one->n > 0;
+      L.q = ok1 ? L.rate / one->rate : nan();
+      // the 1 G level's seed error enters every ratio (in quadrature; the correlation between
+      // levels it makes is left out of chi^2)
+      L.q_se = ok1 ? L.q * std::hypot(L.rate_se / L.rate, one->rate_se / one->rate) : nan();
+      L.target = is_one(L.G) ? nan() : d.target_ratio(L.G);
+    } else {
+      L.q = L.rate;
+      L.q_se = std::hypot(L.rate_se, d.target_rate_uncertainty(L.G));
+      L.target = d.target_rate(L.G);
+    }
+    if (!std::isfinite(L.target) || !std::isfinite(p.chi2)) continue;
+    if (!(std::isfinite(L.q_se) && L.q_se > 0.0)) {
+      p.chi2 = kInf;
+      if (p.why.empty()) p.why = fmt::format("G = {}: no standard error (one seed)", num(L.G));
+      continue;
+    }
+    const double z = (L.q - L.target) / L.q_se;
+    p.chi2 += z * z;
+  }
+  if (!one && d.ratio_targets && p.why.empty()) {
+    p.chi2 = kInf;
+    p.why = "ratio targets need the 1 G level";
+  }
+}
+
+}  // namespace
+
+std::string law_block_value(const LawDef& law, double value) {
+  YAML::Node block = YAML::Load(law.adhesion);
+  block[law.parameter] = fmt::format("{}", value);
+  return yaml_value_text(block);
+}
+
+std::vector<RunRequest> law_requests(const StudyDef& d, const LawDef& law) {
+  std::vector<RunRequest> out;
+  for (double v : law.values)
+    for (double G : d.levels)
+      for (int s = 0; s < law.seeds; ++s) {
+        std::vector<Override> sets{{d.level_key, num(G)},
+                                   {d.seed_key, std::to_string(d.seed + s)},
+                                   {law.block, law_block_value(law, v)}};
+        out.push_back(
+            {sets,
+             fmt::format("law {} {}={} G={} seed {}", law.name, law.parameter, num(v), num(G), s),
+             1.0 / std::sqrt(G)});
+      }
+  return out;
+}
+
+LawFit fit_law(const StudyDef& d, const LawDef& law, const std::vector<RunResult>& runs) {
+  LawFit f;
+  f.name = law.name;
+  f.parameter = law.parameter;
+  f.runs = static_cast<int>(runs.size());
+  const int nl = static_cast<int>(d.levels.size());
+  for (size_t j = 0; j < law.values.size(); ++j) {
+    LawGridPoint p;
+    p.value = law.values[j];
+    for (int k = 0; k < nl; ++k)
+      p.levels.push_back(level_stats(
+          d, d.levels[k], &runs[(j * nl + k) * static_cast<size_t>(law.seeds)], law.seeds));
+    score(d, p);
+    f.grid.push_back(p);
+  }
+  int fitted = 0;
+  for (double G : d.levels) fitted += d.ratio_targets && is_one(G) ? 0 : 1;
+  f.dof = fitted - 1;
+  // the grid's best point
+  int best = -1;
+  for (size_t j = 0; j < f.grid.size(); ++j)
+    if (std::isfinite(f.grid[j].chi2) && (best < 0 || f.grid[j].chi2 < f.grid[best].chi2))
+      best = static_cast<int>(j);
+  if (best < 0) {
+    f.message = "no value without a jam or failure: " +
+                (f.grid.empty() ? std::string("no values") : f.grid.front().why);
+    f.chi2 = f.chi2_per_dof = f.aic = f.value = f.value_stderr = nan();
+    return f;
+  }
+  f.ok = true;
+  const int n = static_cast<int>(f.grid.size());
+  const bool interior = best > 0 && best < n - 1 && std::isfinite(f.grid[best - 1].chi2) &&
+                        std::isfinite(f.grid[best + 1].chi2);
+  double u = coord(law, f.grid[best].value);
+  f.chi2 = f.grid[best].chi2;
+  f.value_stderr = nan();
+  if (interior) {
+    // the parabola chi^2 = A (u - u0)^2 + c through the three points
+    const double u0 = coord(law, f.grid[best - 1].value), u1 = u,
+                 u2 = coord(law, f.grid[best + 1].value);
+    const double c0 = f.grid[best - 1].chi2, c1 = f.grid[best].chi2, c2 = f.grid[best + 1].chi2;
+    const double d01 = (c1 - c0) / (u1 - u0), d12 = (c2 - c1) / (u2 - u1);
+    const double A = (d12 - d01) / (u2 - u0);
+    if (A > 0.0) {
+      const double B = d01 - A * (u0 + u1);  // chi^2 = A u^2 + B u + C
+      const double um = std::clamp(-B / (2.0 * A), u0, u2);
+      const double C = c1 - A * u1 * u1 - B * u1;
+      u = um;
+      f.chi2 = std::max(0.0, A * um * um + B * um + C);
+      const double su = 1.0 / std::sqrt(A);  // chi^2 rises by 1
+      const double v = uncoord(law, um);
+      f.value_stderr = log_grid(law) ? v * su : su;
+    }
+  } else {
+    f.at_edge = best == 0 || best == n - 1;
+    f.message = f.at_edge ? "the smallest chi^2 is at the end of the values: widen them"
+                          : "a neighbour of the smallest chi^2 jammed or failed: no standard error";
+  }
+  f.value = interior ? uncoord(law, u) : f.grid[best].value;
+  f.chi2_per_dof = f.dof > 0 ? f.chi2 / f.dof : nan();
+  f.aic = f.chi2 + 2.0;
+  // the levels at the fitted value: linear in the coordinate between the neighbouring grid points
+  int lo = best, hi = best;
+  if (u < coord(law, f.grid[best].value) && best > 0 && std::isfinite(f.grid[best - 1].chi2))
+    lo = best - 1;
+  if (u > coord(law, f.grid[best].value) && best < n - 1 && std::isfinite(f.grid[best + 1].chi2))
+    hi = best + 1;
+  const double ulo = coord(law, f.grid[lo].value), uhi = coord(law, f.grid[hi].value);
+  const double w = hi == lo ? 0.0 : (u - ulo) / (uhi - ulo);
+  for (int k = 0; k < nl; ++k) {
+    const LawLevel& a = f.grid[lo].levels[k];
+    const LawLevel& b = f.grid[hi].levels[k];
+    f.aor_G.push_back(a.G);
+    f.aor.push_back(a.aor + w * (b.aor - a.aor));
+    if (!std::isfinite(a.target)) continue;
+    const double q = a.q + w * (b.q - a.q), se = a.q_se + w * (b.q_se - a.q_se);
+    f.G.push_back(a.G);
+    f.q.push_back(q);
+    f.q_se.push_back(se);
+    f.target.push_back(a.target);
+    const double dev = std::fabs(q / a.target - 1.0);
+    if (dev >= f.worst_level_deviation) {
+      f.worst_level_deviation = dev;
+      f.worst_level_G = a.G;
+    }
+  }
+  return f;
+}
+
+void rank_laws(std::vector<LawFit>& laws) {
+  std::vector<size_t> order;
+  for (size_t i = 0; i < laws.size(); ++i) order.push_back(i);
+  const auto key = [&](size_t i) { return laws[i].ok ? laws[i].aic : kInf; };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  const double best = order.empty() ? nan() : key(order.front());
+  for (size_t r = 0; r < order.size(); ++r) {
+    LawFit& f = laws[order[r]];
+    f.rank = f.ok ? static_cast<int>(r) + 1 : 0;
+    f.delta_aic = f.ok ? f.aic - best : nan();
+  }
+}
+
+}  // namespace sg::study
