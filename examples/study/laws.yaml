@@ -24,23 +24,24 @@ laws:
     adhesion: {model: constant, gravity: case, distance: 10 nm, coarse_grain_rule: stress}
     parameter: fraction
     values: [10, 20, 34, 60]
-  # a force independent of G (van der Waals; Takase et al. 2025): F = f g0 m, 0.2 to 2 uN
+  # a force independent of G (van der Waals; Takase et al. 2025): F = f g0 m, 0.2 to 0.8 uN (at
+  # k = 6 the hourglass jams at 0.063 G by f = 5, 1.1 uN: docs/convergence.md)
   - name: constant, g0 (G-independent)
     adhesion: {model: constant, gravity: earth, distance: 10 nm, coarse_grain_rule: stress}
     parameter: fraction
-    values: [1, 2.56, 5, 10]
+    values: [1, 1.8, 2.56, 3.6]
   # Eq. 4's form with the reference's slope: F = 7.31 uN G + b on the real pair
   - name: linear_gravity, a = 7.31 uN
     adhesion: {model: linear_gravity, a: 7.31e-6, reference_mass: 2.1924e-8, distance: 10 nm,
                coarse_grain_rule: stress}
     parameter: b
-    values: [0.09e-6, 0.5e-6, 1.0e-6, 2.0e-6]
+    values: [0.09e-6, 0.3e-6, 0.5e-6, 0.75e-6]
   # memory: Table 1's static f = 0.015 plus kappa E* R* delta_max (p = 1)
   - name: overlap_history, f = 0.015
     adhesion: {model: overlap_history, fraction: 0.015, gravity: case, distance: 10 nm,
                coarse_grain_rule: stress}
     parameter: coefficient
-    values: [0.003, 0.01, 0.03, 0.1]
+    values: [0.001, 0.002, 0.004, 0.007]
 # each fitted law, unchanged, on the static tests (the reference: 2.116 g/cm3; the direct shear's
 # residual friction angle of Table 1's calibration)
 static:
