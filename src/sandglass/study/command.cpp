@@ -225,6 +225,23 @@ int guarded(const StudyCommand& cmd, Body body, Restate restate) {
 }
 
 // The gravity study (kind: gravity, the default): the reference's Section 4.
+// The executor's options for a study command's runs on this rank (both kinds).
+ProcessOptions process_options(const StudyCommand& cmd, const std::string& engine,
+                               const std::string& case_path, const std::string& out, int workers,
+                               int rank, int ranks) {
+  ProcessOptions po;
+  po.engine = engine;
+  po.case_path = case_path;
+  po.out_dir = out;
+  po.workers = workers;
+  po.stop = cmd.stop;
+  po.live = isatty(2) && rank == 0;
+  po.quiet = cmd.quiet || rank != 0;
+  po.rank = rank;
+  po.nranks = ranks;
+  return po;
+}
+
 int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
   StudyDef d;  // outside the body: an engine's error about an override is restated in its terms
   return guarded(
@@ -276,17 +293,8 @@ int gravity_command(const StudyCommand& cmd, int rank, int ranks) {
         if (cmd.dry_run)
           return rank == 0 ? dry_run(d, engine, case_path, out, workers, ranks, cmd.sample_seconds)
                            : 0;
-        ProcessOptions po;
-        po.engine = engine;
-        po.case_path = case_path;
+        ProcessOptions po = process_options(cmd, engine, case_path, out, workers, rank, ranks);
         po.base_sets = d.set;
-        po.out_dir = out;
-        po.workers = workers;
-        po.stop = cmd.stop;
-        po.live = isatty(2) && rank == 0;
-        po.quiet = cmd.quiet || rank != 0;
-        po.rank = rank;
-        po.nranks = ranks;
         if (rank == 0)
           std::fprintf(stderr, "sandglass study: %s: %zu levels, %d worker(s)%s, output in %s\n",
                        d.file.c_str(), d.levels.size(), workers,
@@ -384,16 +392,7 @@ int sweep_command(const StudyCommand& cmd, const YAML::Node& root, int rank, int
               workers, ranks);
           return 0;
         }
-        ProcessOptions po;
-        po.engine = engine;
-        po.case_path = case_path;
-        po.out_dir = out;
-        po.workers = workers;
-        po.stop = cmd.stop;
-        po.live = isatty(2) && rank == 0;
-        po.quiet = cmd.quiet || rank != 0;
-        po.rank = rank;
-        po.nranks = ranks;
+        ProcessOptions po = process_options(cmd, engine, case_path, out, workers, rank, ranks);
         if (rank == 0)
           std::fprintf(stderr,
                        "sandglass study: %s: sweep of %zu points x %d seed(s), %d worker(s)%s, "
