@@ -3,9 +3,10 @@
 study wrote: DIR/study.json (the fit of each law, its static results, its boundary speeds) and
 DIR/laws.csv (every value and level of each law's grid).
 
-Usage: scripts/laws_table.py DIR [--out FILE] [--title TEXT]
+Usage: scripts/laws_table.py DIR [--out FILE] [--title TEXT] [--note TEXT]
   DIR     a study's output folder, or a copy of its study.json and laws.csv (docs/data/laws)
   --out   the markdown file to write (default: standard output)
+  --note  a paragraph put after the source line (how to rerun, say)
 
 Every number comes from those two files; nothing is typed in. Exit 2 when DIR has no laws."""
 
@@ -172,6 +173,7 @@ def main(argv):
     ap.add_argument("dir")
     ap.add_argument("--out")
     ap.add_argument("--title", default="Adhesion laws fitted across the gravity levels")
+    ap.add_argument("--note", default="")
     a = ap.parse_args(argv)
     with open(os.path.join(a.dir, "study.json")) as f:
         study = json.load(f)
@@ -189,11 +191,13 @@ def main(argv):
              f"`laws.csv`: the study \"{study.get('name', '')}\" (engine {study.get('version', '?')}), "
              f"coarse grain k = {num(k)}, targets `{study.get('targets', {}).get('mode', '?')}` "
              f"(q = {quantity}); {len(laws)} laws, {total_runs} law runs, "
-             f"{study.get('runs', '?')} runs in all.", "",
-             "Each law's one free parameter ran on a grid, at every level with replicate seeds; "
-             "the fitted value minimises χ² over every level at once (docs/study.md, `laws:`). "
-             "A value at which any level jammed is no candidate.", "",
-             "## The fit", ""]
+             f"{study.get('runs', '?')} runs in all.", ""]
+    if a.note:
+        lines += [a.note, ""]
+    lines += ["Each law's one free parameter ran on a grid, at every level with replicate seeds; "
+              "the fitted value minimises χ² over every level at once (docs/study.md, `laws:`). "
+              "A value at which any level jammed is no candidate.", "",
+              "## The fit", ""]
     lines += fit_table(laws)
     notes = [f"- {L['name']}: {L['message']}" for L in laws if L.get("message")]
     if notes:
