@@ -4,7 +4,9 @@
 # v(G) / v(1 G), at the same parameter value at every level, against the experiment's
 # G^(0.0836 + 0.5). Every adhesion is stated for the real beads (222 um pair) and scaled to the
 # coarse ones by the stress rule. No per-level calibration: each law has one free parameter on a
-# grid of 4 values, 2 seeds a point: 4 x 6 x 2 = 48 runs a law, about 14 core-minutes at k = 6.
+# grid of 4 or 5 values, 2 seeds a point: 4 x 6 x 2 = 48 runs a law (60 with 5 values), about
+# 15 to 20 core-minutes at k = 6; the static tests add about an hour (10 runs, the direct shear
+# 9 minutes each).
 #   build/release/sandglass study examples/study/laws.yaml --out out/laws --workers 2
 name: Adhesion laws across the gravity levels, reduced hourglass (k = 6, stress rule)
 case: hourglass.yaml
@@ -41,7 +43,7 @@ laws:
     adhesion: {model: overlap_history, fraction: 0.015, gravity: case, distance: 10 nm,
                coarse_grain_rule: stress}
     parameter: coefficient
-    values: [0.001, 0.002, 0.004, 0.007]
+    values: [0.001, 0.002, 0.003, 0.004, 0.007]
 # each fitted law, unchanged, on the static tests (the reference: 2.116 g/cm3; the direct shear's
 # residual friction angle of Table 1's calibration)
 static:
