@@ -129,20 +129,20 @@ def grid_tables(laws, grid):
 def static_table(laws, tests, levels):
     if not tests and not any(L.get("aor_deg") for L in laws):
         return []
-    head = "| law | angle of repose over the levels (deg) | " + " | ".join(
-        f"{t['name']} (`{t['key']}`)" for t in tests) + " |"
+    head = "| law | angle of repose over the levels (deg) |" + "".join(
+        f" {t['name']} (`{t['key']}`) |" for t in tests)
     out = [head, "|" + "---|" * (2 + len(tests))]
     own = [lv.get("sweep_aor_deg") for lv in levels]
     own = [a for a in own if a is not None and math.isfinite(a)]
     own_aor = f"{num(min(own))} to {num(max(own))}" if own else "–"
-    out.append("| the case's own adhesion | " + own_aor + " | " + " | ".join(
-        num(t["case_own_adhesion"]) for t in tests) + " |")
+    out.append("| the case's own adhesion | " + own_aor + " |" + "".join(
+        f" {num(t['case_own_adhesion'])} |" for t in tests))
     for L in laws:
         aor = [a["aor_deg"] for a in L.get("aor_deg", []) if a["aor_deg"] is not None
                and math.isfinite(a["aor_deg"])]
         aor_text = f"{num(min(aor))} to {num(max(aor))}" if aor else "–"
-        out.append(f"| {L['name']} | {aor_text} | " + " | ".join(
-            num(L.get("static", {}).get(t["key"])) for t in tests) + " |")
+        out.append(f"| {L['name']} | {aor_text} |" + "".join(
+            f" {num(L.get('static', {}).get(t['key']))} |" for t in tests))
     refs = [f"{t['name']}: {num(t['reference'])}" for t in tests
             if t.get("reference") is not None and math.isfinite(t["reference"])]
     if refs:
