@@ -88,6 +88,30 @@ def level_table(laws, quantity):
     return out
 
 
+def scatter_table(laws):
+    """The seeds' relative scatter per law and level, pooled over the law's grid (study.json's
+    seed_scatter; absent in a study.json of an engine before it)."""
+    have = [L for L in laws if L.get("seed_scatter")]
+    if not have:
+        return []
+    gs = sorted({s["g"] for L in have for s in L["seed_scatter"]})
+    out = ["The seeds' relative scatter (sd / mean of the rate) at each level, pooled over each "
+           "law's grid values that flowed there (degrees of freedom in brackets); every value's "
+           "standard error at a level is its rate × this / √seeds.", "",
+           "| law | " + " | ".join(f"{num(g)} G" for g in gs) + " |",
+           "|" + "---|" * (len(gs) + 1)]
+    for L in have:
+        by_g = {s["g"]: s for s in L["seed_scatter"]}
+        cells = []
+        for g in gs:
+            s = by_g.get(g)
+            cv = None if s is None else s.get("cv")
+            cells.append("–" if cv is None or not math.isfinite(cv)
+                         else f"{100 * cv:.1f} % ({s['dof']})")
+        out.append(f"| {L['name']} | " + " | ".join(cells) + " |")
+    return out
+
+
 def grid_tables(laws, grid):
     out = []
     for L in laws:
@@ -98,8 +122,8 @@ def grid_tables(laws, grid):
         gs = sorted({g for v in values for g in rows[v]})
         chi2 = {p["value"]: p for p in L["grid"]}
         out += [f"**{L['name']}** (`{L['parameter']}`): the quantity per level at each value "
-                "(mean ± standard error over the seeds that flowed; `jam n/N` where n of N "
-                "seeds jammed), and the value's χ².", "",
+                "(mean over the seeds that flowed ± its standard error from the pooled "
+                "scatter; `jam n/N` where n of N seeds jammed), and the value's χ².", "",
                 "| value | " + " | ".join(f"{num(g)} G" for g in gs) + " | χ² |",
                 "|" + "---|" * (len(gs) + 2)]
         for v in values:
@@ -204,6 +228,9 @@ def main(argv):
         lines += [""] + notes
     lines += ["", "## Every level at the fitted value", ""]
     lines += level_table(laws, quantity)
+    sc = scatter_table(laws)
+    if sc:
+        lines += ["", "## The seeds' scatter", ""] + sc
     lines += ["", "## Every value of every grid", ""]
     lines += grid_tables(laws, grid)
     tests = study.get("static_tests") or []

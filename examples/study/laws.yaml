@@ -5,9 +5,8 @@
 # G^(0.0836 + 0.5). Every adhesion is stated for the real beads (222 um pair) and scaled to the
 # coarse ones by the stress rule. No per-level calibration: each law has one free parameter on a
 # grid of 4 or 5 values, 2 seeds a point: 4 x 6 x 2 = 48 runs a law (60 with 5 values), about
-# 15 to 20 core-minutes at k = 6 on an idle core; the 10 static runs add about 15 core-minutes as
-# they run today (the study runs only the direct shear's first sub-run, its preparation: a known
-# defect, docs/laws.md).
+# 15 to 20 core-minutes at k = 6 on an idle core; the 10 static runs add about 30 core-minutes
+# (the direct shear runs whole: 2 preparations and 6 shears, about 4 core-minutes each time).
 #   build/release/sandglass study examples/study/laws.yaml --out out/laws --workers 2
 name: Adhesion laws across the gravity levels, reduced hourglass (k = 6, stress rule)
 case: hourglass.yaml

@@ -64,6 +64,7 @@ def test_two_laws_ranked_with_their_numbers_and_jams(tmp_path):
             [{"value": 20.0, "chi2": 14.0, "why": ""}, {"value": 34.0, "chi2": 12.0, "why": ""}],
             {"bulk_density_g_per_cm3": 2.175}, [(0.063, 21.0), (1.0, 23.0)])
     a["grid"][2]["chi2"] = None  # json.dump writes no inf; the engine writes null
+    a["seed_scatter"] = [{"g": 0.063, "cv": 0.034, "dof": 3}, {"g": 1.0, "cv": None, "dof": 0}]
     write_study(tmp_path, [b, a])
     write_csv(tmp_path, [
         ["memory", 1, "coefficient", 0.002, 0.0042, 0.063, 3.1, 0.05, 2, 0, 0, 0.75, 0.02, 0.8],
@@ -89,6 +90,9 @@ def test_two_laws_ranked_with_their_numbers_and_jams(tmp_path):
     assert "| memory | 24.5 to 27.5 | 2.2 |" in text
     assert "minimum bulk density: 2.12" in text
     assert "| 0.063 | 0.031 | 0 |" in text
+    # the pooled seed scatter per level (a law without it has no row; null is a dash)
+    assert "| memory | 3.4 % (3) | – |" in text
+    assert "| constant | " not in text.split("## The seeds' scatter")[1].split("##")[0]
 
 
 def test_a_study_without_laws_is_refused(tmp_path):

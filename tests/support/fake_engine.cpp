@@ -4,6 +4,9 @@
 //   FAKE_ENGINE_LOG       append one line per run ("run KEYDIR rank") to this file
 //   FAKE_ENGINE_SLEEP_MS  sleep this long in each run (to kill a study mid-way)
 //   FAKE_ENGINE_FAIL_G    a level whose runs fail (exit 3, status failed)
+// A case file holding "type: fake_multi" stands for a multi-run scenario (direct_shear): `expand`
+// prints two documents, `run` refuses a file of several (as the engine does) and runs the case
+// file itself whole (`run CASE [--set P=V]... --out DIR`, logged as "whole DIR").
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -108,6 +111,32 @@ int run(const std::string& case_path, const std::string& dir, bool resumed) {
   return 0;
 }
 
+// A multi-run case run whole: its summary's residual_friction_angle_deg is 20 + 100 f, f the
+// fraction of an adhesion block among the sets, or 1e6 b of a linear_gravity one (0.015 without).
+int run_whole(const std::vector<std::string>& sets, const std::string& dir) {
+  double f = 0.015;
+  std::smatch m;
+  for (const std::string& v : sets)
+    if (std::regex_search(v, m, std::regex(R"(fraction: ([^,}]+))"))) f = std::stod(m[1]);
+    else if (std::regex_search(v, m, std::regex(R"(b: ([^,}]+))"))) f = 1e6 * std::stod(m[1]);
+  if (const char* log = std::getenv("FAKE_ENGINE_LOG")) {
+    const std::string l = "whole " + dir + " -\n";
+    const int fd = open(log, O_WRONLY | O_APPEND | O_CREAT, 0644);
+    if (fd >= 0) {
+      if (write(fd, l.data(), l.size()) < 0) std::perror("log");
+      close(fd);
+    }
+  }
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "{\n  \"status\": \"completed\",\n  \"message\": \"\",\n  \"wall_seconds\": "
+                "0.01,\n  \"residual_friction_angle_deg\": %.17g,\n  \"scenario\": "
+                "\"fake_multi\"\n}\n",
+                20.0 + 100.0 * f);
+  write_file(dir + "/summary.json", buf);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -128,7 +157,9 @@ int main(int argc, char** argv) {
       out += "# set " + a[k + 1] + "\n";
       ++k;
     }
-    if (a[0] == "expand")
+    if (a[0] == "expand" && out.find("type: fake_multi") != std::string::npos)
+      std::cout << "# sub-run one\n---\n" << out << "# sub-run two\n---\n" << out;
+    else if (a[0] == "expand")
       std::cout << out;
     else if (json)  // as check_case_json writes it
       std::cout << "{\"case\": \"" << a[1]
@@ -141,7 +172,22 @@ int main(int argc, char** argv) {
   }
   if (a[0] == "run" && a.size() >= 3 && a[1] == "--resume")
     return run(a[2] + "/case.yaml", a[2], true);
-  if (a[0] == "run" && a.size() >= 4 && a[2] == "--out") return run(a[1], a[3], false);
+  if (a[0] == "run" && a.size() >= 4 && a[1] != "--resume") {
+    const std::string text = slurp(a[1]);
+    std::vector<std::string> sets;
+    std::string dir;
+    for (size_t k = 2; k + 1 < a.size(); ++k) {
+      if (a[k] == "--set") sets.push_back(a[++k]);
+      else if (a[k] == "--out") dir = a[++k];
+    }
+    if (text.find("---\n") != std::string::npos) {  // a stream of documents: refused
+      std::fprintf(stderr, "error: %s:2: key '(file)': a case file is one YAML document\n",
+                   a[1].c_str());
+      return 2;
+    }
+    if (text.find("type: fake_multi") != std::string::npos) return run_whole(sets, dir);
+    if (a[2] == "--out") return run(a[1], a[3], false);
+  }
   std::fprintf(stderr, "fake_engine: unknown command\n");
   return 1;
 }

@@ -1,5 +1,6 @@
 #include "sandglass/io/case_file.hpp"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -137,11 +138,34 @@ std::string emit_case_yaml(const YAML::Node& root) {
 }
 
 YAML::Node load_yaml(const std::string& text, const std::string& name) {
+  std::vector<YAML::Node> docs;
   try {
-    return YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(name, e.mark.line + 1, "(syntax)", e.msg);
   }
+  if (docs.size() > 1) {
+    // a stream (what `sandglass expand` prints for a multi-run scenario): running only its first
+    // document would quietly drop the rest
+    std::vector<int> markers;  // the lines of the "---" that open documents
+    int line = 1;
+    for (size_t at = 0; at < text.size(); ++line) {
+      if (text.compare(at, 3, "---") == 0) markers.push_back(line);
+      const size_t nl = text.find('\n', at);
+      if (nl == std::string::npos) break;
+      at = nl + 1;
+    }
+    // the first document opens without a "---" when there is one marker fewer than documents
+    const size_t second = markers.size() >= docs.size() ? 1 : 0;
+    line = second < markers.size() ? markers[second] : 0;
+    throw InputError(name, line, "(file)",
+                     fmt::format("a case file is one YAML document; this one holds {} (the "
+                                 "sub-cases `sandglass expand` prints for a multi-run scenario): "
+                                 "run the scenario's own case file, or each sub-case from a file "
+                                 "of its own",
+                                 docs.size()));
+  }
+  return docs.empty() ? YAML::Node() : docs.front();
 }
 
 CaseTree read_case_tree(const std::string& text, const std::string& name,

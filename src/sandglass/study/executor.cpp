@@ -292,6 +292,7 @@ class ProcessExecutor final : public Executor {
     std::vector<std::pair<size_t, RunResult>> mine;
     // identical requests (same key) run once: the first owner runs, the rest copy
     std::vector<std::string> keys(batch.size()), texts(batch.size());
+    std::vector<std::vector<std::string>> wholes(batch.size());
     for (size_t i = 0; i < batch.size(); ++i) {
       const bool own = batch[i].case_path.empty();
       const std::string& case_path = own ? opt_.case_path : batch[i].case_path;
@@ -301,11 +302,23 @@ class ProcessExecutor final : public Executor {
       for (const Override& o : sets) id += o.path + "=" + o.value + "\n";
       auto it = expanded_.find(id);
       if (it == expanded_.end()) {
-        const std::string text = expand_case(opt_.engine, case_path, sets);
-        it = expanded_.emplace(id, std::make_pair(run_key(text), text)).first;
+        Expanded e;
+        e.text = expand_case(opt_.engine, case_path, sets);
+        if (YAML::LoadAll(e.text).size() > 1) {
+          // a multi-run scenario (direct_shear): its expansion is a stream of sub-cases, which
+          // `run` refuses; the run is the case file itself with its overrides, run whole, and
+          // its case.yaml the stream for the record
+          e.whole = cli_args(opt_.engine, "run", case_path, sets);
+          e.text = "# a multi-run case: its sub-cases as `sandglass expand` prints them. It runs "
+                   "whole, as\n#   sandglass run " +
+                   case_path + (sets.empty() ? "" : " --set ...") + " --out DIR\n" + e.text;
+        }
+        e.key = run_key(e.text);
+        it = expanded_.emplace(id, std::move(e)).first;
       }
-      keys[i] = it->second.first;
-      texts[i] = it->second.second;
+      keys[i] = it->second.key;
+      texts[i] = it->second.text;
+      wholes[i] = it->second.whole;
     }
     // costliest first (stable: equal or unknown costs keep the batch's order), the same order on
     // every rank
@@ -321,7 +334,7 @@ class ProcessExecutor final : public Executor {
       if (static_cast<int>(distinct++ % static_cast<size_t>(opt_.nranks)) == opt_.rank)
         todo.push_back(i);
     }
-    run_local(batch, keys, texts, todo, mine);
+    run_local(batch, keys, texts, wholes, todo, mine);
     std::vector<RunResult> first(batch.size());
     if (opt_.nranks > 1) {
       for (const std::string& s : allgather_strings(serialize(mine))) deserialize(s, first);
@@ -345,12 +358,14 @@ class ProcessExecutor final : public Executor {
     std::string key, dir, label;
     pid_t pid = -1;
     bool resumed = false;
+    std::vector<std::string> whole;  // a multi-run case: `run CASE --set ...` (no --out yet)
     std::chrono::steady_clock::time_point start;
   };
 
   void run_local(const std::vector<RunRequest>& batch, const std::vector<std::string>& keys,
-                 const std::vector<std::string>& texts, const std::vector<size_t>& todo,
-                 std::vector<std::pair<size_t, RunResult>>& mine) {
+                 const std::vector<std::string>& texts,
+                 const std::vector<std::vector<std::string>>& wholes,
+                 const std::vector<size_t>& todo, std::vector<std::pair<size_t, RunResult>>& mine) {
     std::vector<Job> queue;
     for (size_t i : todo) {
       const std::string dir = opt_.out_dir + "/runs/" + keys[i];
@@ -372,6 +387,7 @@ class ProcessExecutor final : public Executor {
       j.key = keys[i];
       j.dir = dir;
       j.label = batch[i].label;
+      j.whole = wholes[i];
       queue.push_back(j);
     }
     size_t next = 0;
@@ -449,9 +465,13 @@ class ProcessExecutor final : public Executor {
   }
 
   void launch(Job& j) {
-    const bool resume = fs::exists(j.dir + "/checkpoint.bin");
+    // (a multi-run case keeps no checkpoint of its own: a stopped one starts again)
+    const bool resume = j.whole.empty() && fs::exists(j.dir + "/checkpoint.bin");
     std::vector<std::string> args;
-    if (resume)
+    if (!j.whole.empty()) {
+      args = j.whole;
+      args.insert(args.end(), {"--out", j.dir, "--threads", "1", "--quiet"});
+    } else if (resume)
       args = {opt_.engine, "run", "--resume", j.dir, "--threads", "1", "--quiet"};
     else
       args = {opt_.engine, "run",    j.dir + "/case.yaml", "--out", j.dir, "--threads",
@@ -494,7 +514,11 @@ class ProcessExecutor final : public Executor {
   }
 
   ProcessOptions opt_;
-  std::map<std::string, std::pair<std::string, std::string>> expanded_;  // sets -> key, text
+  struct Expanded {
+    std::string key, text;
+    std::vector<std::string> whole;  // a multi-run case's `run` (Job::whole), empty otherwise
+  };
+  std::map<std::string, Expanded> expanded_;  // by case and sets
   int expected_total_ = 0, done_ = 0, made_ = 0, reused_ = 0, reanalysed_ = 0, stale_ = 0;
   double wall_sum_ = 0.0;
   long ticks_ = 0;

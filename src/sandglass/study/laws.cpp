@@ -68,8 +68,31 @@ LawLevel level_stats(const StudyDef& d, double G, const RunResult* runs, int see
   L.aor = n_aor > 0 ? aor / n_aor : nan();
   L.rate = L.n > 0 ? sum / L.n : nan();
   const double var = L.n > 1 ? std::max(0.0, (sum2 - sum * sum / L.n) / (L.n - 1)) : nan();
+  L.rate_sd = L.n > 1 ? std::sqrt(var) : nan();
   L.rate_se = L.n > 1 ? std::sqrt(var / L.n) : nan();
   return L;
+}
+
+// The seeds' relative scatter at level k, pooled over the law's grid points that flowed there:
+// cv^2 = sum (n - 1) (sd / mean)^2 / sum (n - 1); every point's rate_se becomes rate cv / sqrt(n).
+// Two seeds alone give one degree of freedom, an error that can be near zero by chance (and a
+// chi^2 that jumps from one grid point to the next); the pool gives one per point.
+void pool_seed_scatter(LawFit& f, size_t k) {
+  double num2 = 0.0;
+  int dof = 0;
+  for (const LawGridPoint& p : f.grid) {
+    const LawLevel& L = p.levels[k];
+    if (L.jammed > 0 || L.failed > 0 || L.n < 2 || !(L.rate > 0.0)) continue;
+    num2 += (L.n - 1) * (L.rate_sd / L.rate) * (L.rate_sd / L.rate);
+    dof += L.n - 1;
+  }
+  const double cv = dof > 0 ? std::sqrt(num2 / dof) : nan();
+  f.seed_cv.push_back(cv);
+  f.seed_cv_dof.push_back(dof);
+  for (LawGridPoint& p : f.grid) {
+    LawLevel& L = p.levels[k];
+    if (dof > 0 && L.n > 0) L.rate_se = L.rate * cv / std::sqrt(static_cast<double>(L.n));
+  }
 }
 
 // The matched quantity of every level at one grid point, its target and chi^2.
@@ -102,7 +125,8 @@ void score(const StudyDef& d, LawGridPoint& p) {
     if (!std::isfinite(L.target) || !std::isfinite(p.chi2)) continue;
     if (!(std::isfinite(L.q_se) && L.q_se > 0.0)) {
       p.chi2 = kInf;
-      if (p.why.empty()) p.why = fmt::format("G = {}: no standard error (one seed)", num(L.G));
+      if (p.why.empty())
+        p.why = fmt::format("G = {}: no standard error (one seed at every value)", num(L.G));
       continue;
     }
     const double z = (L.q - L.target) / L.q_se;
@@ -150,9 +174,10 @@ LawFit fit_law(const StudyDef& d, const LawDef& law, const std::vector<RunResult
     for (int k = 0; k < nl; ++k)
       p.levels.push_back(level_stats(
           d, d.levels[k], &runs[(j * nl + k) * static_cast<size_t>(law.seeds)], law.seeds));
-    score(d, p);
     f.grid.push_back(p);
   }
+  for (size_t k = 0; k < static_cast<size_t>(nl); ++k) pool_seed_scatter(f, k);
+  for (LawGridPoint& p : f.grid) score(d, p);
   int fitted = 0;
   for (double G : d.levels) fitted += d.ratio_targets && is_one(G) ? 0 : 1;
   f.dof = fitted - 1;

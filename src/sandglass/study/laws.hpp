@@ -5,7 +5,9 @@
 // prediction of the matched quantity (the rate ratio v(G) / v(1 G) with ratio targets, the rate
 // itself with absolute ones) is compared with the target at every fitted level:
 //   chi^2(theta) = sum over levels of ((q(G; theta) - q_target(G)) / se_q(G))^2,
-// se_q from the seeds (and, for a ratio, the 1 G level's, in quadrature). The fitted theta is the
+// se_q from the seeds (and, for a ratio, the 1 G level's, in quadrature), their relative scatter
+// pooled per level over the law's grid (two seeds alone give one degree of freedom, an error near
+// zero by chance; the pool keeps chi^2 smooth along the grid). The fitted theta is the
 // minimum of a parabola through the grid's smallest chi^2 and its two neighbours (in ln theta
 // when every value is > 0), its standard error where chi^2 rises by 1; the laws are ranked by
 // AIC = chi^2 + 2 k (k = 1 free parameter each). A value at which any level jams is no candidate
@@ -21,7 +23,9 @@ namespace sg::study {
 // One level at one value of the law's parameter.
 struct LawLevel {
   double G = 0.0;
-  double rate = 0.0, rate_se = 0.0;  // mean over the seeds that flowed, its standard error
+  // mean over the seeds that flowed, their standard deviation, and the mean's standard error
+  // from the law's pooled scatter at this level (LawFit::seed_cv)
+  double rate = 0.0, rate_sd = 0.0, rate_se = 0.0;
   int n = 0, jammed = 0, failed = 0;
   double q = 0.0, q_se = 0.0;  // the matched quantity and its standard error
   double target = 0.0;         // its target (NaN: the level is not fitted, the 1 G anchor)
@@ -38,6 +42,10 @@ struct LawGridPoint {
 struct LawFit {
   std::string name, parameter;
   std::vector<LawGridPoint> grid;
+  // per level (StudyDef::levels' order): the seeds' relative scatter sd / mean, pooled over the
+  // grid points that flowed there, and its degrees of freedom (sum of n - 1)
+  std::vector<double> seed_cv;
+  std::vector<int> seed_cv_dof;
   bool ok = false;            // a finite chi^2 at some value
   bool at_edge = false;       // the smallest chi^2 is at the grid's end: no standard error
   double value = 0.0;         // fitted parameter

@@ -53,6 +53,10 @@ std::string laws_json(const std::vector<LawFit>& laws, const StudyDef& d,
       o += fmt::format("{}{{\"g\": {}, \"q\": {}, \"q_stderr\": {}, \"target\": {}}}",
                        k ? ", " : "", json_number(f.G[k]), json_number(f.q[k]),
                        json_number(f.q_se[k]), json_number(f.target[k]));
+    o += "],\n     \"seed_scatter\": [";
+    for (size_t k = 0; k < f.seed_cv.size() && k < d.levels.size(); ++k)
+      o += fmt::format("{}{{\"g\": {}, \"cv\": {}, \"dof\": {}}}", k ? ", " : "",
+                       json_number(d.levels[k]), json_number(f.seed_cv[k]), f.seed_cv_dof[k]);
     o += "],\n     \"aor_deg\": [";
     for (size_t k = 0; k < f.aor_G.size(); ++k)
       o += fmt::format("{}{{\"g\": {}, \"aor_deg\": {}}}", k ? ", " : "", json_number(f.aor_G[k]),
@@ -78,14 +82,15 @@ std::string laws_json(const std::vector<LawFit>& laws, const StudyDef& d,
 
 std::string laws_csv(const std::vector<LawFit>& laws) {
   std::string o =
-      "law,rank,parameter,value,fitted,g,rate_g_per_s,rate_stderr,n,jammed,failed,q,q_stderr,"
-      "target\n";
+      "law,rank,parameter,value,fitted,g,rate_g_per_s,rate_sd,rate_stderr,n,jammed,failed,q,"
+      "q_stderr,target\n";
   for (const LawFit& f : laws)
     for (const LawGridPoint& p : f.grid)
       for (const LawLevel& L : p.levels)
-        o += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_quote(f.name), f.rank,
-                         csv_quote(f.parameter), json_number(p.value), json_number(f.value),
-                         json_number(L.G), json_number(L.rate), json_number(L.rate_se), L.n,
+        o += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_quote(f.name),
+                         f.rank, csv_quote(f.parameter), json_number(p.value), json_number(f.value),
+                         json_number(L.G), json_number(L.rate), json_number(L.rate_sd),
+                         json_number(L.rate_se), L.n,
                          L.jammed, L.failed, json_number(L.q), json_number(L.q_se),
                          json_number(L.target));
   return o;
@@ -99,7 +104,8 @@ std::string laws_html(const std::vector<LawFit>& laws, const StudyDef& d,
   o += fmt::format(
       "<p>Each candidate law ran on a grid of its free parameter at every level; its parameter is "
       "fitted to every level's target at once: chi^2 = sum over the levels of ((q - "
-      "target) / se)^2 with q = {} and se from the seeds, the minimum of a parabola through the "
+      "target) / se)^2 with q = {} and se from the seeds (their relative scatter pooled per level "
+      "over the law's grid), the minimum of a parabola through the "
       "grid's best three values, the standard error where chi^2 rises by 1. Ranked by AIC = "
       "chi^2 + 2 k (k = 1 parameter). A value at which a level jammed is no candidate.</p>\n",
       d.ratio_targets ? "v(G) / v(1 G) (ratio targets)" : "the mass flow rate");

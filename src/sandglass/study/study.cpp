@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "sandglass/contact/impact.hpp"
+#include "sandglass/core/error.hpp"
 #include "sandglass/core/sphere.hpp"
 #include "sandglass/io/overrides.hpp"
 #include "sandglass/io/units.hpp"
@@ -580,15 +581,27 @@ class Study {
       }
     }
     const std::vector<RunResult> res = run_batch(recs, reqs);
-    const auto value = [&](const RunResult& x, const std::string& key) {
-      return x.ok() ? x.get(key).value_or(nan()) : nan();
-    };
     size_t at = 0;
+    // a failed run's value is NaN; a completed run without the key is a wrong key (or a scenario
+    // that did not run whole): an error, never a quiet blank in the table
+    const auto value = [&](size_t t) {
+      const RunResult& x = res[at++];
+      if (!x.ok()) return nan();
+      if (const auto v = x.get(d_.statics[t].key)) return *v;
+      std::string keys;
+      for (const auto& [k, v] : x.values) keys += (keys.empty() ? "" : ", ") + k;
+      const std::string p = fmt::format("static[{}].key", t);
+      const auto line = d_.lines.find(p);
+      throw InputError(d_.file, line == d_.lines.end() ? 0 : line->second, p,
+                       fmt::format("the run {} completed without '{}' in its summary.json; its "
+                                   "numbers are: {}",
+                                   x.dir, d_.statics[t].key, keys));
+    };
     for (LawFit& f : r_.laws) f.statics.assign(d_.statics.size(), nan());
     for (size_t t = 0; t < d_.statics.size(); ++t) {
-      r_.statics_own.push_back(value(res[at++], d_.statics[t].key));
+      r_.statics_own.push_back(value(t));
       for (LawFit& f : r_.laws)
-        if (f.ok) f.statics[t] = value(res[at++], d_.statics[t].key);
+        if (f.ok) f.statics[t] = value(t);
     }
   }
 

@@ -326,6 +326,7 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
         if (!valid_path(t.block)) rd.fail(e["block"], p + ".block", "not a --set path");
       }
       d.lines[p + ".case"] = Reader::line_of(e["case"]);
+      d.lines[p + ".key"] = Reader::line_of(e["key"]);
       d.statics.push_back(t);
     }
   }

@@ -203,6 +203,58 @@ TEST(StudyProcess, BadSetInTheStudyFileIsAnInputError) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A static test on a multi-run scenario (direct_shear): its expansion is a stream of sub-cases,
+// which `run` refuses (it used to run the first, the preparation, and the study's table had no
+// residual friction angle). The study runs the case file whole, with the law's block as a --set;
+// a completed run without the key is an error at the study file's line of the key.
+TEST(StudyProcess, AMultiRunStaticTestRunsWholeAndAMissingKeyIsAnError) {
+  Fixture fx("multi");
+  std::ofstream(fx.dir + "/multi.yaml") << "scenario: {type: fake_multi}\n";
+  const auto study = [&](const std::string& key) {
+    std::ofstream(fx.dir + "/study.yaml")
+        << "name: static\ncase: case.yaml\nlevels: [0.5, 1.0]\ncalibration: []\n"
+           "validation: false\ncentrifuge: false\n"
+           "laws:\n  - name: linear\n    adhesion: {model: linear_gravity, a: 7.31e-6}\n"
+           "    parameter: b\n    values: [0.05e-6, 0.1e-6, 0.15e-6]\n"
+           "static:\n  - name: shear\n    case: multi.yaml\n    key: "
+        << key << "\n";
+  };
+  study("residual_friction_angle_deg");
+  const std::string out = fx.dir + "/s";
+  ASSERT_EQ(std::system(fx.cmd(out, "").c_str()), 0) << slurp(out + ".stderr");
+  const std::string log = slurp(out + ".log");
+  int whole = 0;
+  for (size_t at = 0; (at = log.find("whole ", at)) != std::string::npos; ++at) ++whole;
+  EXPECT_EQ(whole, 2) << log;  // the case's own adhesion and the law at its fitted value
+  const YAML::Node j = YAML::LoadFile(out + "/study.json");
+  ASSERT_TRUE(j["laws"][0]["ok"].as<bool>()) << j["laws"][0]["message"].as<std::string>();
+  // the fake's angle is 20 + 100 f: f = 0.015 (the case's own), 1e6 b for the law
+  EXPECT_NEAR(j["static_tests"][0]["case_own_adhesion"].as<double>(), 21.5, 1e-9);
+  EXPECT_NEAR(j["laws"][0]["static"]["residual_friction_angle_deg"].as<double>(),
+              20.0 + 1e8 * j["laws"][0]["value"].as<double>(), 1e-6);
+  // each run directory's case.yaml is the stream, for the record, and says how it ran
+  int streams = 0;
+  for (const auto& e : fs::directory_iterator(out + "/runs")) {
+    const std::string c = slurp((e.path() / "case.yaml").string());
+    if (c.find("type: fake_multi") == std::string::npos) continue;
+    ++streams;
+    EXPECT_EQ(c.rfind("# a multi-run case", 0), 0u) << c;
+    EXPECT_NE(c.find("# sub-run two"), std::string::npos) << c;
+  }
+  EXPECT_EQ(streams, 2);
+  // again: reused, nothing runs
+  ASSERT_EQ(std::system(fx.cmd(out, "").c_str()), 0) << slurp(out + ".stderr");
+  EXPECT_EQ(slurp(out + ".log"), log);
+  // a key the scenario does not give: exit 2 at the key's line, naming what the run gave
+  study("residual_friction_angle");
+  const int rc = std::system(fx.cmd(out, "").c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  const std::string err = slurp(out + ".stderr");
+  EXPECT_NE(err.find("study.yaml:15: key 'static[0].key': the run "), std::string::npos) << err;
+  EXPECT_NE(err.find("without 'residual_friction_angle'"), std::string::npos) << err;
+  EXPECT_NE(err.find("residual_friction_angle_deg"), std::string::npos) << err;
+}
+
 TEST(StudyProcess, MpiRanksShareTheRunsAndAgreeWithOneProcess) {
 #ifndef SANDGLASS_TEST_MPI
   GTEST_SKIP() << "built without MPI (install libopenmpi-dev and reconfigure)";

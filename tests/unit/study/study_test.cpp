@@ -733,6 +733,47 @@ TEST(StudyLaws, AJammedValueIsNoCandidate) {
   EXPECT_FALSE(std::isfinite(f.value_stderr));
 }
 
+// The seeds' relative scatter is pooled per level over the law's grid: two seeds a point give one
+// degree of freedom each, and a point whose two seeds agree by chance had a zero error (an
+// infinite or huge chi^2) before. Seeds at r (1 + e) and r (1 - e) have sd / mean = e sqrt(2): with
+// e = 1 %, 0 and 3 % at the three values the pool is cv^2 = 2 (e1^2 + e2^2 + e3^2) / 3 on 3 degrees
+// of freedom, and every point's standard error r cv / sqrt(2).
+TEST(StudyLaws, SeedScatterIsPooledOverTheGrid) {
+  StudyDef d = laws_study();
+  LawDef law = d.laws[1];  // constant, fraction 0.5, 1, 2
+  law.seeds = 2;
+  const std::vector<double> e = {0.01, 0.0, 0.03};
+  std::vector<RunResult> runs;
+  for (size_t j = 0; j < law.values.size(); ++j)
+    for (double G : d.levels)
+      for (int s = 0; s < law.seeds; ++s) {
+        RunResult r;
+        r.status = "completed";
+        r.values["mass_flow_rate_g_per_s"] = std::pow(G, 0.58) * (1.0 + (s ? -e[j] : e[j]));
+        r.values["discharged_fraction"] = 1.0;
+        runs.push_back(r);
+      }
+  const LawFit f = fit_law(d, law, runs);
+  const double cv = std::sqrt(2.0 * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) / 3.0);
+  ASSERT_EQ(f.seed_cv.size(), d.levels.size());
+  for (size_t k = 0; k < d.levels.size(); ++k) {
+    EXPECT_NEAR(f.seed_cv[k], cv, 1e-12 * cv);
+    EXPECT_EQ(f.seed_cv_dof[k], 3);
+  }
+  for (const LawGridPoint& p : f.grid) {
+    EXPECT_TRUE(std::isfinite(p.chi2)) << p.value << ": " << p.why;
+    for (const LawLevel& L : p.levels) {
+      EXPECT_NEAR(L.rate, std::pow(L.G, 0.58), 1e-12);
+      EXPECT_NEAR(L.rate_se, L.rate * cv / std::sqrt(2.0), 1e-12 * L.rate);
+    }
+  }
+  // the middle point's own scatter is zero; its error is the pool's all the same
+  EXPECT_EQ(f.grid[1].levels[0].rate_sd, 0.0);
+  // the same rates at every value: the same chi^2 along the grid
+  EXPECT_NEAR(f.grid[0].chi2, f.grid[1].chi2, 1e-9 * f.grid[0].chi2);
+  EXPECT_NEAR(f.grid[2].chi2, f.grid[1].chi2, 1e-9 * f.grid[0].chi2);
+}
+
 TEST(StudyLaws, ReportAndStudyJsonCarryTheTable) {
   test::SyntheticHourglass s;
   s.noise = 0.01;
@@ -754,6 +795,9 @@ TEST(StudyLaws, ReportAndStudyJsonCarryTheTable) {
   EXPECT_EQ(a["rank"].as<int>(), 1);
   EXPECT_EQ(a["levels"].size(), 5u);
   EXPECT_EQ(a["grid"].size(), 5u);
+  ASSERT_EQ(a["seed_scatter"].size(), 6u);  // every level's pooled scatter
+  EXPECT_NEAR(a["seed_scatter"][0]["cv"].as<double>(), r.laws[0].seed_cv[0], 1e-9);
+  EXPECT_EQ(a["seed_scatter"][0]["dof"].as<int>(), 10);  // 5 values, 3 seeds: 5 x 2
   // laws.csv: a row per law, value and level
   std::ifstream csv(out / "laws.csv");
   int lines = 0;
