@@ -138,6 +138,68 @@ void score(const StudyDef& d, LawGridPoint& p) {
   }
 }
 
+// A polynomial of degree 0 to 2 in u fitted by weighted least squares to points (u, y, se): its
+// coefficients (in t = (u - u0) / h, centred and scaled for conditioning) and their covariance,
+// for y and its standard error anywhere between the points.
+struct Surface {
+  int deg = 0;
+  double u0 = 0.0, h = 1.0;
+  double c[3] = {0.0, 0.0, 0.0};
+  double cov[3][3] = {};
+  double at(double u) const {
+    const double t = (u - u0) / h;
+    return c[0] + t * (c[1] + t * c[2]);
+  }
+  double se(double u) const {
+    const double t = (u - u0) / h, x[3] = {1.0, t, t * t};
+    double v = 0.0;
+    for (int i = 0; i <= deg; ++i)
+      for (int j = 0; j <= deg; ++j) v += x[i] * cov[i][j] * x[j];
+    return std::sqrt(std::max(0.0, v));
+  }
+};
+
+Surface fit_surface(const std::vector<double>& u, const std::vector<double>& y,
+                    const std::vector<double>& se, int deg) {
+  Surface s;
+  s.deg = deg;
+  s.u0 = 0.5 * (u.front() + u.back());
+  s.h = u.size() > 1 && u.back() > u.front() ? 0.5 * (u.back() - u.front()) : 1.0;
+  const int m = deg + 1;
+  double a[3][6] = {};  // [X^T W X | I], reduced to [I | (X^T W X)^-1]
+  double rhs[3] = {};
+  for (size_t j = 0; j < u.size(); ++j) {
+    const double t = (u[j] - s.u0) / s.h, x[3] = {1.0, t, t * t};
+    const double w = 1.0 / (se[j] * se[j]);
+    for (int p = 0; p < m; ++p) {
+      rhs[p] += w * x[p] * y[j];
+      for (int q = 0; q < m; ++q) a[p][q] += w * x[p] * x[q];
+    }
+  }
+  for (int p = 0; p < m; ++p) a[p][m + p] = 1.0;
+  for (int p = 0; p < m; ++p) {  // Gauss-Jordan (the matrix is symmetric positive definite)
+    const double piv = a[p][p];
+    if (!(std::fabs(piv) > 0.0)) {
+      for (double& v : s.c) v = nan();
+      return s;
+    }
+    for (int q = 0; q < 2 * m; ++q) a[p][q] /= piv;
+    for (int r = 0; r < m; ++r) {
+      if (r == p) continue;
+      const double f = a[r][p];
+      for (int q = 0; q < 2 * m; ++q) a[r][q] -= f * a[p][q];
+    }
+  }
+  for (int p = 0; p < m; ++p) {
+    s.c[p] = 0.0;
+    for (int q = 0; q < m; ++q) {
+      s.cov[p][q] = a[p][m + q];
+      s.c[p] += a[p][m + q] * rhs[q];
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string law_block_value(const LawDef& law, double value) {
@@ -181,7 +243,7 @@ LawFit fit_law(const StudyDef& d, const LawDef& law, const std::vector<RunResult
   int fitted = 0;
   for (double G : d.levels) fitted += d.ratio_targets && is_one(G) ? 0 : 1;
   f.dof = fitted - 1;
-  // the grid's best point
+  // the grid's best point, and the run of candidates around it (no jam or failure between)
   int best = -1;
   for (size_t j = 0; j < f.grid.size(); ++j)
     if (std::isfinite(f.grid[j].chi2) && (best < 0 || f.grid[j].chi2 < f.grid[best].chi2))
@@ -194,59 +256,148 @@ LawFit fit_law(const StudyDef& d, const LawDef& law, const std::vector<RunResult
   }
   f.ok = true;
   const int n = static_cast<int>(f.grid.size());
-  const bool interior = best > 0 && best < n - 1 && std::isfinite(f.grid[best - 1].chi2) &&
-                        std::isfinite(f.grid[best + 1].chi2);
+  int lo = best, hi = best;
+  while (lo > 0 && std::isfinite(f.grid[lo - 1].chi2)) --lo;
+  while (hi < n - 1 && std::isfinite(f.grid[hi + 1].chi2)) ++hi;
+  std::vector<double> us;
+  for (int j = lo; j <= hi; ++j) us.push_back(coord(law, f.grid[j].value));
+  f.surface_points = hi - lo + 1;
+  f.surface_degree = f.surface_points >= 4 ? 2 : f.surface_points >= 2 ? 1 : 0;
+  // every level's rate as a polynomial in the coordinate through the run's points
+  std::vector<Surface> rate(nl);
+  int one = -1;
+  double lack = 0.0;
+  int lack_dof = 0;
+  for (int k = 0; k < nl; ++k) {
+    if (is_one(d.levels[k])) one = k;
+    std::vector<double> y, se;
+    for (int j = lo; j <= hi; ++j) {
+      y.push_back(f.grid[j].levels[k].rate);
+      se.push_back(f.grid[j].levels[k].rate_se);
+    }
+    rate[k] = fit_surface(us, y, se, f.surface_degree);
+    for (size_t j = 0; j < us.size(); ++j) {
+      const double z = (y[j] - rate[k].at(us[j])) / se[j];
+      lack += z * z;
+    }
+    lack_dof += static_cast<int>(us.size()) - f.surface_degree - 1;
+  }
+  f.surface_chi2_per_dof = lack_dof > 0 ? lack / lack_dof : nan();
+  // the matched quantity of level k at coordinate u, its standard error and target
+  const auto quantity = [&](int k, double u, double& q, double& se) {
+    const double v = rate[k].at(u), sv = rate[k].se(u);
+    if (d.ratio_targets) {
+      const double v1 = one >= 0 ? rate[one].at(u) : nan(), s1 = one >= 0 ? rate[one].se(u) : nan();
+      q = v / v1;
+      se = std::fabs(q) * std::hypot(sv / v, s1 / v1);
+    } else {
+      q = v;
+      se = std::hypot(sv, d.target_rate_uncertainty(d.levels[k]));
+    }
+  };
+  const auto chi2_at = [&](double u) {
+    double c = 0.0;
+    for (int k = 0; k < nl; ++k) {
+      const double t = f.grid[best].levels[k].target;
+      if (!std::isfinite(t)) continue;
+      double q = 0.0, se = 0.0;
+      quantity(k, u, q, se);
+      const double z = (q - t) / se;
+      c += z * z;
+    }
+    return std::isfinite(c) ? c : kInf;
+  };
   double u = coord(law, f.grid[best].value);
   f.chi2 = f.grid[best].chi2;
   f.value_stderr = nan();
-  if (interior) {
-    // the parabola chi^2 = A (u - u0)^2 + c through the three points
-    const double u0 = coord(law, f.grid[best - 1].value), u1 = u,
-                 u2 = coord(law, f.grid[best + 1].value);
-    const double c0 = f.grid[best - 1].chi2, c1 = f.grid[best].chi2, c2 = f.grid[best + 1].chi2;
-    const double d01 = (c1 - c0) / (u1 - u0), d12 = (c2 - c1) / (u2 - u1);
-    const double A = (d12 - d01) / (u2 - u0);
-    if (A > 0.0) {
-      const double B = d01 - A * (u0 + u1);  // chi^2 = A u^2 + B u + C
-      const double um = std::clamp(-B / (2.0 * A), u0, u2);
-      const double C = c1 - A * u1 * u1 - B * u1;
-      u = um;
-      f.chi2 = std::max(0.0, A * um * um + B * um + C);
-      const double su = 1.0 / std::sqrt(A);  // chi^2 rises by 1
-      const double v = uncoord(law, um);
-      f.value_stderr = log_grid(law) ? v * su : su;
+  bool at_run_end = true;
+  if (f.surface_degree > 0) {
+    // the minimum of chi^2(u) over the run's span: a scan, then a parabola through the best three
+    const double ua = us.front(), ub = us.back();
+    constexpr int kSteps = 800;
+    const double h = (ub - ua) / kSteps;
+    int im = 0;
+    double cm = kInf;
+    for (int i = 0; i <= kSteps; ++i)
+      if (const double c = chi2_at(ua + i * h); c < cm) {
+        cm = c;
+        im = i;
+      }
+    u = ua + im * h;
+    at_run_end = im == 0 || im == kSteps;
+    if (!at_run_end) {
+      const double c0 = chi2_at(u - h), c2 = chi2_at(u + h);
+      const double den = c0 - 2.0 * cm + c2;
+      if (den > 0.0) u -= 0.5 * h * (c2 - c0) / den;
     }
-  } else {
-    f.at_edge = best == 0 || best == n - 1;
-    f.message = f.at_edge ? "the smallest chi^2 is at the end of the values: widen them"
-                          : "a neighbour of the smallest chi^2 jammed or failed: no standard error";
+    f.chi2 = chi2_at(u);
+    if (!at_run_end) {
+      // where chi^2 rises by 1 on each side (bisection after the scan brackets it)
+      const double target = f.chi2 + 1.0;
+      const auto crossing = [&](double from, double to) {
+        const double step = (to - from) / kSteps;
+        double a = from;
+        for (int i = 1; i <= kSteps; ++i) {
+          const double x = from + i * step;
+          if (chi2_at(x) >= target) {
+            double b = x;
+            for (int it = 0; it < 60; ++it) {
+              const double m = 0.5 * (a + b);
+              (chi2_at(m) >= target ? b : a) = m;
+            }
+            return std::fabs(0.5 * (a + b) - from);
+          }
+          a = x;
+        }
+        return nan();
+      };
+      const double dl = crossing(u, ua), dr = crossing(u, ub);
+      const double su = std::isfinite(dl) && std::isfinite(dr) ? 0.5 * (dl + dr)
+                        : std::isfinite(dl)                    ? dl
+                                                               : dr;
+      if (std::isfinite(su)) f.value_stderr = log_grid(law) ? uncoord(law, u) * su : su;
+    }
   }
-  f.value = interior ? uncoord(law, u) : f.grid[best].value;
+  if (at_run_end) {
+    const bool at_lo = f.surface_degree == 0 || u <= us.front();
+    const int end = at_lo ? lo : hi;
+    f.at_edge = end == 0 || end == n - 1;
+    f.message = f.at_edge ? "the smallest chi^2 is at the end of the values: widen them"
+                          : "the smallest chi^2 is at the last value before a jam or failure: no "
+                            "standard error";
+  } else if (!std::isfinite(f.value_stderr)) {
+    f.message = "chi^2 does not rise by 1 within the values: no standard error";
+  }
+  f.value = f.surface_degree > 0 ? uncoord(law, u) : f.grid[best].value;
   f.chi2_per_dof = f.dof > 0 ? f.chi2 / f.dof : nan();
   f.aic = f.chi2 + 2.0;
-  // the levels at the fitted value: linear in the coordinate between the neighbouring grid points
-  int lo = best, hi = best;
-  if (u < coord(law, f.grid[best].value) && best > 0 && std::isfinite(f.grid[best - 1].chi2))
-    lo = best - 1;
-  if (u > coord(law, f.grid[best].value) && best < n - 1 && std::isfinite(f.grid[best + 1].chi2))
-    hi = best + 1;
-  const double ulo = coord(law, f.grid[lo].value), uhi = coord(law, f.grid[hi].value);
-  const double w = hi == lo ? 0.0 : (u - ulo) / (uhi - ulo);
+  // the angle of repose at the fitted value: linear in the coordinate between grid neighbours
+  int a0 = lo, a1 = lo;
+  for (int j = lo; j < hi; ++j)
+    if (u >= us[j - lo] && u <= us[j + 1 - lo]) {
+      a0 = j;
+      a1 = j + 1;
+      break;
+    }
+  if (f.surface_degree > 0 && u >= us.back()) a0 = a1 = hi;
+  const double w = a0 == a1 ? 0.0 : (u - us[a0 - lo]) / (us[a1 - lo] - us[a0 - lo]);
   for (int k = 0; k < nl; ++k) {
-    const LawLevel& a = f.grid[lo].levels[k];
-    const LawLevel& b = f.grid[hi].levels[k];
-    f.aor_G.push_back(a.G);
-    f.aor.push_back(a.aor + w * (b.aor - a.aor));
-    if (!std::isfinite(a.target)) continue;
-    const double q = a.q + w * (b.q - a.q), se = a.q_se + w * (b.q_se - a.q_se);
-    f.G.push_back(a.G);
+    const LawLevel& A = f.grid[a0].levels[k];
+    const LawLevel& B = f.grid[a1].levels[k];
+    f.aor_G.push_back(A.G);
+    f.aor.push_back(A.aor + w * (B.aor - A.aor));
+    const double t = f.grid[best].levels[k].target;
+    if (!std::isfinite(t)) continue;
+    double q = f.grid[best].levels[k].q, se = f.grid[best].levels[k].q_se;
+    if (f.surface_degree > 0) quantity(k, u, q, se);
+    f.G.push_back(A.G);
     f.q.push_back(q);
     f.q_se.push_back(se);
-    f.target.push_back(a.target);
-    const double dev = std::fabs(q / a.target - 1.0);
+    f.target.push_back(t);
+    const double dev = std::fabs(q / t - 1.0);
     if (dev >= f.worst_level_deviation) {
       f.worst_level_deviation = dev;
-      f.worst_level_G = a.G;
+      f.worst_level_G = A.G;
     }
   }
   return f;

@@ -7,10 +7,13 @@
 //   chi^2(theta) = sum over levels of ((q(G; theta) - q_target(G)) / se_q(G))^2,
 // se_q from the seeds (and, for a ratio, the 1 G level's, in quadrature), their relative scatter
 // pooled per level over the law's grid (two seeds alone give one degree of freedom, an error near
-// zero by chance; the pool keeps chi^2 smooth along the grid). The fitted theta is the
-// minimum of a parabola through the grid's smallest chi^2 and its two neighbours (in ln theta
-// when every value is > 0), its standard error where chi^2 rises by 1; the laws are ranked by
-// AIC = chi^2 + 2 k (k = 1 free parameter each). A value at which any level jams is no candidate
+// zero by chance). q(G; theta) between the grid's values is a response surface: at every level
+// the rate is fitted by weighted least squares as a polynomial in the coordinate u (ln theta when
+// every value is > 0, theta otherwise) through the run of grid values around the smallest grid
+// chi^2 that flowed at every level (a line through 2 or 3 values, a parabola through 4 or more),
+// so that every seed at every value informs the fit, not the best three's chi^2 alone. The fitted
+// theta minimises chi^2(u) over that run, its standard error where chi^2 rises by 1; the laws are
+// ranked by AIC = chi^2 + 2 k (k = 1 free parameter each). A value at which any level jams is no candidate
 // (its chi^2 is infinite): a jam is its own outcome, never a slow rate.
 #include <string>
 #include <vector>
@@ -51,8 +54,13 @@ struct LawFit {
   double value = 0.0;         // fitted parameter
   double value_stderr = 0.0;  // NaN at the edge
   double chi2 = 0.0, chi2_per_dof = 0.0, aic = 0.0, delta_aic = 0.0;
+  // the response surface: the grid values it runs through, its degree (0: one value alone, no
+  // surface), and the rates' scatter about it per degree of freedom (about 1 when the polynomial
+  // and the pooled errors hold; NaN without degrees of freedom)
+  int surface_points = 0, surface_degree = 0;
+  double surface_chi2_per_dof = 0.0;
   int dof = 0, rank = 0, runs = 0;
-  // at the fitted value (interpolated between the grid's neighbours): per fitted level
+  // at the fitted value (from the response surface): per fitted level
   std::vector<double> G, q, q_se, target;
   double worst_level_deviation = 0.0;  // max |q / target - 1|
   double worst_level_G = 0.0;

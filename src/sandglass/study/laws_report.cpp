@@ -41,12 +41,14 @@ std::string laws_json(const std::vector<LawFit>& laws, const StudyDef& d,
         "{{\"name\": {}, \"parameter\": {}, \"value\": {}, \"value_stderr\": {}, \"at_edge\": {}, "
         "\"ok\": {}, \"chi2\": {}, \"dof\": {}, \"chi2_per_dof\": {}, \"aic\": {}, "
         "\"delta_aic\": {}, \"rank\": {}, \"worst_level_deviation\": {}, \"worst_level_g\": {}, "
-        "\"runs\": {}, \"quantity\": {}, \"message\": {},\n     \"levels\": [",
+        "\"runs\": {}, \"surface_points\": {}, \"surface_degree\": {}, "
+        "\"surface_chi2_per_dof\": {}, \"quantity\": {}, \"message\": {},\n     \"levels\": [",
         json_string(f.name), json_string(f.parameter), json_number(f.value),
         json_number(f.value_stderr), f.at_edge ? "true" : "false", f.ok ? "true" : "false",
         json_number(f.chi2), f.dof, json_number(f.chi2_per_dof), json_number(f.aic),
         json_number(f.delta_aic), f.rank, json_number(f.worst_level_deviation),
-        json_number(f.worst_level_G), f.runs,
+        json_number(f.worst_level_G), f.runs, f.surface_points, f.surface_degree,
+        json_number(f.surface_chi2_per_dof),
         json_string(d.ratio_targets ? "v(G) / v(1 G)" : "mass flow rate (g/s)"),
         json_string(f.message));
     for (size_t k = 0; k < f.G.size(); ++k)
@@ -105,9 +107,11 @@ std::string laws_html(const std::vector<LawFit>& laws, const StudyDef& d,
       "<p>Each candidate law ran on a grid of its free parameter at every level; its parameter is "
       "fitted to every level's target at once: chi^2 = sum over the levels of ((q - "
       "target) / se)^2 with q = {} and se from the seeds (their relative scatter pooled per level "
-      "over the law's grid), the minimum of a parabola through the "
-      "grid's best three values, the standard error where chi^2 rises by 1. Ranked by AIC = "
-      "chi^2 + 2 k (k = 1 parameter). A value at which a level jammed is no candidate.</p>\n",
+      "over the law's grid); between the values every level's rate is a polynomial in the "
+      "parameter (in its logarithm on a positive grid) fitted by weighted least squares through "
+      "the values that flowed around the best one (a line through 2 or 3, a parabola through 4 "
+      "or more), chi^2 is minimised on it, the standard error where chi^2 rises by 1. Ranked by "
+      "AIC = chi^2 + 2 k (k = 1 parameter). A value at which a level jammed is no candidate.</p>\n",
       d.ratio_targets ? "v(G) / v(1 G) (ratio targets)" : "the mass flow rate");
   o += "<table>\n";
   o += cell_row({"rank", "law", "parameter", "fitted", "chi^2 / dof", "AIC", "&Delta;AIC",

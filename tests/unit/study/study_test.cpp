@@ -774,6 +774,54 @@ TEST(StudyLaws, SeedScatterIsPooledOverTheGrid) {
   EXPECT_NEAR(f.grid[2].chi2, f.grid[1].chi2, 1e-9 * f.grid[0].chi2);
 }
 
+// Between the grid's values q comes from a response surface through every value that flowed:
+// rates whose ratio is exactly target (1 + c (ln theta - ln theta*)) at every level put the
+// fitted theta at theta* = 1.3, between the grid's values 1 and 2 (the best three's chi^2
+// parabola did not: it saw three noisy points, not the twelve that carry the law), with chi^2 0
+// and no scatter about the surface. The ±2 % seeds give the errors.
+TEST(StudyLaws, TheResponseSurfaceFindsTheMinimumBetweenTheValues) {
+  StudyDef d = laws_study();
+  LawDef law = d.laws[1];
+  law.values = {0.5, 1.0, 2.0, 4.0};
+  law.seeds = 2;
+  const double star = 1.3, c = 0.2;
+  std::vector<RunResult> runs;
+  for (double v : law.values)
+    for (double G : d.levels)
+      for (int s = 0; s < law.seeds; ++s) {
+        const double ratio = std::fabs(G - 1.0) < 1e-12
+                                 ? 1.0
+                                 : d.target_ratio(G) * (1.0 + c * std::log(v / star));
+        RunResult r;
+        r.status = "completed";
+        r.values["mass_flow_rate_g_per_s"] = 15.0 * ratio * (s ? 0.98 : 1.02);
+        r.values["discharged_fraction"] = 1.0;
+        runs.push_back(r);
+      }
+  const LawFit f = fit_law(d, law, runs);
+  ASSERT_TRUE(f.ok) << f.message;
+  EXPECT_EQ(f.surface_points, 4);
+  EXPECT_EQ(f.surface_degree, 2);
+  EXPECT_FALSE(f.at_edge);
+  EXPECT_NEAR(f.value, star, 1e-4 * star);
+  EXPECT_NEAR(f.chi2, 0.0, 1e-6);
+  EXPECT_NEAR(f.surface_chi2_per_dof, 0.0, 1e-12);
+  // the error: chi^2 = sum_k (c (u - u*) / (se_q / q))^2 rises by 1 at |u - u*| ~ se / (c sqrt 5)
+  ASSERT_TRUE(std::isfinite(f.value_stderr));
+  EXPECT_GT(f.value_stderr, 0.0);
+  EXPECT_LT(f.value_stderr, 0.5 * star);
+  ASSERT_EQ(f.q.size(), 5u);
+  for (size_t k = 0; k < f.q.size(); ++k) EXPECT_NEAR(f.q[k] / f.target[k], 1.0, 1e-6);
+  EXPECT_LT(f.worst_level_deviation, 1e-6);
+  // a jam at 4: the surface runs through the three values that flowed, a line
+  for (size_t k = 0; k < 2 * d.levels.size(); ++k)
+    runs[3 * d.levels.size() * 2 + k].values["discharged_fraction"] = 0.3;
+  const LawFit g = fit_law(d, law, runs);
+  EXPECT_EQ(g.surface_points, 3);
+  EXPECT_EQ(g.surface_degree, 1);
+  EXPECT_NEAR(g.value, star, 1e-4 * star);
+}
+
 TEST(StudyLaws, ReportAndStudyJsonCarryTheTable) {
   test::SyntheticHourglass s;
   s.noise = 0.01;
