@@ -54,9 +54,23 @@ def read_grid(path):
     return grid
 
 
+def surface(L):
+    """The response surface a law's fit ran on: its shape, values and scatter about it."""
+    deg, n = L.get("surface_degree"), L.get("surface_points")
+    if deg is None or n is None:
+        return "–"
+    if deg == 0:
+        return "none (1 value)"
+    shape = "line" if deg == 1 else "parabola"
+    sc = L.get("surface_chi2_per_dof")
+    tail = "" if sc is None or not math.isfinite(sc) else f", scatter χ²/dof {num(sc)}"
+    return f"{shape} through {n}{tail}"
+
+
 def fit_table(laws):
-    out = ["| rank | law | parameter | fitted | χ²/dof | AIC | ΔAIC | worst level | runs |",
-           "|---|---|---|---|---|---|---|---|---|"]
+    out = ["| rank | law | parameter | fitted | χ²/dof | AIC | ΔAIC | worst level | surface "
+           "| runs |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for L in sorted(laws, key=lambda L: (L["rank"] if L["rank"] > 0 else 1e9)):
         fitted = "no fit" if not L["ok"] else pm(L["value"], L["value_stderr"])
         if L["ok"] and L["at_edge"]:
@@ -65,7 +79,7 @@ def fit_table(laws):
                  f"{100 * L['worst_level_deviation']:.1f} % at {num(L['worst_level_g'])} G")
         out.append(f"| {L['rank'] if L['rank'] > 0 else '–'} | {L['name']} | `{L['parameter']}` | "
                    f"{fitted} | {num(L['chi2_per_dof'])} | {num(L['aic'])} | "
-                   f"{num(L['delta_aic'])} | {worst} | {L['runs']} |")
+                   f"{num(L['delta_aic'])} | {worst} | {surface(L)} | {L['runs']} |")
     return out
 
 

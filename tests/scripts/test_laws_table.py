@@ -64,6 +64,7 @@ def test_two_laws_ranked_with_their_numbers_and_jams(tmp_path):
             [{"value": 20.0, "chi2": 14.0, "why": ""}, {"value": 34.0, "chi2": 12.0, "why": ""}],
             {"bulk_density_g_per_cm3": 2.175}, [(0.063, 21.0), (1.0, 23.0)])
     a["grid"][2]["chi2"] = None  # json.dump writes no inf; the engine writes null
+    a.update(surface_points=3, surface_degree=1, surface_chi2_per_dof=1.25)
     a["seed_scatter"] = [{"g": 0.063, "cv": 0.034, "dof": 3}, {"g": 1.0, "cv": None, "dof": 0}]
     write_study(tmp_path, [b, a])
     write_csv(tmp_path, [
@@ -80,6 +81,8 @@ def test_two_laws_ranked_with_their_numbers_and_jams(tmp_path):
             line.startswith("| 2 |")]
     assert rows[0].startswith("| 1 | memory |") and "0.0042 ± 0.0007" in rows[0]
     assert "| 3.5 | 5.5 |" in rows[0] and "12.5 % at 0.063 G" in rows[0]
+    assert "| line through 3, scatter χ²/dof 1.25 | 24 |" in rows[0]
+    assert "| 12.5 % at 0.063 G | – | 24 |" in rows[1]  # a study.json without the surface
     assert rows[1].startswith("| 2 | constant |") and "34 ± 5" in rows[1]
     assert "coarse grain k = 6" in text and "48 law runs" in text
     # the grid: the jammed value is a jam, the anchor its rate, a flowing value its ratio
