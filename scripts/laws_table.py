@@ -89,8 +89,8 @@ def level_table(laws, quantity):
         return ["No law has a finite χ² at any value of its grid."]
     gs = sorted({lv["g"] for L in fitted for lv in L["levels"]})
     head = "| G | target | " + " | ".join(L["name"] for L in fitted) + " |"
-    out = [f"{quantity} at each law's fitted value (interpolated between its grid's "
-           "neighbours), ± its standard error:", "", head,
+    out = [f"{quantity} at each law's fitted value (from its response surface through the "
+           "values that flowed), ± its standard error:", "", head,
            "|" + "---|" * (2 + len(fitted))]
     for g in gs:
         target = next((lv["target"] for L in fitted for lv in L["levels"] if lv["g"] == g), None)

@@ -2,9 +2,10 @@
 # ranking and fitted values hold as k shrinks (docs/convergence.md: the cohesionless response is
 # converged at k = 6, the cohesive one grows as k shrinks; at 0.55 uN the rate at 0.063 G falls
 # by 9 % at k = 6, 14 % at k = 4, 17 % at k = 3). The same laws and targets, grids moved down
-# where k = 6 jammed or fitted at the grid's end. 17 values x 6 levels x 2 seeds = 204 runs at
-# about 55 s (1 G) to 85 s (0.063 G) each on an idle core (docs/data/convergence): about 4
-# core-hours. It resumes where it stopped: run it in the background over several sessions and keep
+# where k = 6 jammed or fitted at the grid's end. 17 values x 6 levels x 4 seeds = 408 runs at
+# about 55 s (1 G) to 85 s (0.063 G) each on an idle core (docs/data/convergence): about 7.5
+# core-hours (4 seeds as laws.yaml: at 2 the ranking at k = 6 turned on how the errors were
+# estimated, docs/laws.md). It resumes where it stopped: run it in the background over several sessions and keep
 # the finished runs (scripts/keep-runs.sh out/laws-k4 docs/data/laws-k4).
 #   build/release/sandglass study examples/study/laws-k4.yaml --out out/laws-k4 --workers 2
 name: Adhesion laws across the gravity levels, reduced hourglass (k = 4, stress rule)
@@ -26,24 +27,28 @@ laws:
     adhesion: {model: constant, gravity: case, distance: 10 nm, coarse_grain_rule: stress}
     parameter: fraction
     values: [2, 5, 10, 20]
+    seeds: 4
   # a force independent of G (van der Waals; Takase et al. 2025): F = f g0 m, 0.2 to 0.8 uN (at
   # k = 6 the hourglass jams at 0.063 G by f = 5, 1.1 uN: docs/convergence.md)
   - name: constant, g0 (G-independent)
     adhesion: {model: constant, gravity: earth, distance: 10 nm, coarse_grain_rule: stress}
     parameter: fraction
     values: [0.5, 1, 1.8, 2.56, 3.6]
+    seeds: 4
   # Eq. 4's form with the reference's slope: F = 7.31 uN G + b on the real pair
   - name: linear_gravity, a = 7.31 uN
     adhesion: {model: linear_gravity, a: 7.31e-6, reference_mass: 2.1924e-8, distance: 10 nm,
                coarse_grain_rule: stress}
     parameter: b
     values: [0.09e-6, 0.2e-6, 0.35e-6, 0.5e-6]
+    seeds: 4
   # memory: Table 1's static f = 0.015 plus kappa E* R* delta_max (p = 1)
   - name: overlap_history, f = 0.015
     adhesion: {model: overlap_history, fraction: 0.015, gravity: case, distance: 10 nm,
                coarse_grain_rule: stress}
     parameter: coefficient
     values: [0.0005, 0.001, 0.002, 0.003]
+    seeds: 4
 # each fitted law, unchanged, on the static tests (the reference: 2.116 g/cm3; the direct shear's
 # residual friction angle of Table 1's calibration); `set:` is the hourglass's, not theirs
 static:
@@ -56,5 +61,5 @@ static:
     key: residual_friction_angle_deg
 reductions:
   - "Coarse grain k = 4 (3256 beads), the stress rule for every adhesion (the real beads' force times k^2); the default study's vessel (8 mm throat, 6.5 mm slab). docs/convergence.md: at k = 4 the cohesive response is still not converged (it grows from k = 6 to 4 to 3)."
-  - "One free parameter per law on a grid of 4 or 5 values, 2 seeds a point; the fitted value is the parabola's minimum through the best three."
+  - "One free parameter per law on a grid of 4 or 5 values, 4 seeds a point; the fitted value minimises chi^2 on the response surface through the values that flowed."
   - "The static tests are the examples' own cases (the direct shear at k = 6, as the reference calibrated it), not run at k = 4."

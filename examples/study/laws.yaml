@@ -62,4 +62,4 @@ static:
     key: residual_friction_angle_deg
 reductions:
   - "Coarse grain k = 6 (965 beads), the stress rule for every adhesion (the real beads' force times k^2); the default study's vessel (8 mm throat, 6.5 mm slab). docs/convergence.md: the cohesionless response is converged at k = 6, the cohesive one is not (it grows as k shrinks)."
-  - "One free parameter per law on a grid of 4 or 5 values, 4 seeds a point; the fitted value is the parabola's minimum through the best three."
+  - "One free parameter per law on a grid of 4 or 5 values, 4 seeds a point; the fitted value minimises chi^2 on the response surface through the values that flowed."
