@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "sandglass/core/error.hpp"
 #include "sandglass/io/case_sections.hpp"
@@ -138,34 +140,51 @@ std::string emit_case_yaml(const YAML::Node& root) {
 }
 
 YAML::Node load_yaml(const std::string& text, const std::string& name) {
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(name, e.mark.line + 1, "(syntax)", e.msg);
   }
-  if (docs.size() > 1) {
-    // a stream (what `sandglass expand` prints for a multi-run scenario): running only its first
-    // document would quietly drop the rest
-    std::vector<int> markers;  // the lines of the "---" that open documents
-    int line = 1;
-    for (size_t at = 0; at < text.size(); ++line) {
-      if (text.compare(at, 3, "---") == 0) markers.push_back(line);
-      const size_t nl = text.find('\n', at);
-      if (nl == std::string::npos) break;
-      at = nl + 1;
+  // A stream of documents (what `sandglass expand` prints for a multi-run scenario): running only
+  // the first would quietly drop the rest. Counted from the text, not by YAML::LoadAll, which can
+  // loop on malformed bytes after the first document (found by fuzz/case_file_fuzz): a document
+  // starts at a "---" at a line's start once anything came before it, or at content after "...".
+  int docs = 1, second = 0, line = 0;
+  bool started = false, ended = false;
+  for (size_t at = 0; at <= text.size();) {
+    ++line;
+    const size_t nl = std::min(text.find('\n', at), text.size());
+    std::string_view l(text.data() + at, nl - at);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    const auto marker = [&](std::string_view m) {
+      return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    };
+    const size_t first = l.find_first_not_of(" \t");
+    const bool blank = first == std::string_view::npos || l[first] == '#';
+    if (marker("---") || (ended && !blank)) {
+      if (started) {
+        ++docs;
+        if (second == 0) second = line;
+      }
+      started = true;
+      ended = false;
+    } else if (marker("...")) {
+      ended = true;
+    } else if (!blank && !(l[0] == '%' && !started)) {
+      started = true;
     }
-    // the first document opens without a "---" when there is one marker fewer than documents
-    const size_t second = markers.size() >= docs.size() ? 1 : 0;
-    line = second < markers.size() ? markers[second] : 0;
-    throw InputError(name, line, "(file)",
+    if (nl >= text.size()) break;
+    at = nl + 1;
+  }
+  if (docs > 1)
+    throw InputError(name, second, "(file)",
                      fmt::format("a case file is one YAML document; this one holds {} (the "
                                  "sub-cases `sandglass expand` prints for a multi-run scenario): "
                                  "run the scenario's own case file, or each sub-case from a file "
                                  "of its own",
-                                 docs.size()));
-  }
-  return docs.empty() ? YAML::Node() : docs.front();
+                                 docs));
+  return root;
 }
 
 CaseTree read_case_tree(const std::string& text, const std::string& name,
