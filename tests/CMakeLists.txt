@@ -24,6 +24,7 @@ sandglass_test(unit_tests unit
   unit/neighbor/mesh_grid_test.cpp
   unit/neighbor/particle_order_test.cpp
   unit/core/aligned_test.cpp
+  unit/core/least_squares_test.cpp
   unit/core/simd_test.cpp
   unit/integrate/determinism_test.cpp
   unit/integrate/pair_batch_test.cpp

@@ -29,7 +29,7 @@
 #include <limits>
 #include <vector>
 
-#include "sandglass/core/line_fit.hpp"
+#include "sandglass/core/least_squares.hpp"
 #include "sandglass/core/vec3.hpp"
 #include "sandglass/geometry/primitives.hpp"
 

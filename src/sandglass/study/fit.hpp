@@ -4,7 +4,7 @@
 // fitted as a line in log-log coordinates.
 #include <vector>
 
-#include "sandglass/core/line_fit.hpp"
+#include "sandglass/core/least_squares.hpp"
 
 namespace sg::study {
 

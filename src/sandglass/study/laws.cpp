@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sandglass/core/least_squares.hpp"
+
 namespace sg::study {
 namespace {
 
@@ -138,68 +140,6 @@ void score(const StudyDef& d, LawGridPoint& p) {
   }
 }
 
-// A polynomial of degree 0 to 2 in u fitted by weighted least squares to points (u, y, se): its
-// coefficients (in t = (u - u0) / h, centred and scaled for conditioning) and their covariance,
-// for y and its standard error anywhere between the points.
-struct Surface {
-  int deg = 0;
-  double u0 = 0.0, h = 1.0;
-  double c[3] = {0.0, 0.0, 0.0};
-  double cov[3][3] = {};
-  double at(double u) const {
-    const double t = (u - u0) / h;
-    return c[0] + t * (c[1] + t * c[2]);
-  }
-  double se(double u) const {
-    const double t = (u - u0) / h, x[3] = {1.0, t, t * t};
-    double v = 0.0;
-    for (int i = 0; i <= deg; ++i)
-      for (int j = 0; j <= deg; ++j) v += x[i] * cov[i][j] * x[j];
-    return std::sqrt(std::max(0.0, v));
-  }
-};
-
-Surface fit_surface(const std::vector<double>& u, const std::vector<double>& y,
-                    const std::vector<double>& se, int deg) {
-  Surface s;
-  s.deg = deg;
-  s.u0 = 0.5 * (u.front() + u.back());
-  s.h = u.size() > 1 && u.back() > u.front() ? 0.5 * (u.back() - u.front()) : 1.0;
-  const int m = deg + 1;
-  double a[3][6] = {};  // [X^T W X | I], reduced to [I | (X^T W X)^-1]
-  double rhs[3] = {};
-  for (size_t j = 0; j < u.size(); ++j) {
-    const double t = (u[j] - s.u0) / s.h, x[3] = {1.0, t, t * t};
-    const double w = 1.0 / (se[j] * se[j]);
-    for (int p = 0; p < m; ++p) {
-      rhs[p] += w * x[p] * y[j];
-      for (int q = 0; q < m; ++q) a[p][q] += w * x[p] * x[q];
-    }
-  }
-  for (int p = 0; p < m; ++p) a[p][m + p] = 1.0;
-  for (int p = 0; p < m; ++p) {  // Gauss-Jordan (the matrix is symmetric positive definite)
-    const double piv = a[p][p];
-    if (!(std::fabs(piv) > 0.0)) {
-      for (double& v : s.c) v = nan();
-      return s;
-    }
-    for (int q = 0; q < 2 * m; ++q) a[p][q] /= piv;
-    for (int r = 0; r < m; ++r) {
-      if (r == p) continue;
-      const double f = a[r][p];
-      for (int q = 0; q < 2 * m; ++q) a[r][q] -= f * a[p][q];
-    }
-  }
-  for (int p = 0; p < m; ++p) {
-    s.c[p] = 0.0;
-    for (int q = 0; q < m; ++q) {
-      s.cov[p][q] = a[p][m + q];
-      s.c[p] += a[p][m + q] * rhs[q];
-    }
-  }
-  return s;
-}
-
 }  // namespace
 
 std::string law_block_value(const LawDef& law, double value) {
@@ -264,22 +204,20 @@ LawFit fit_law(const StudyDef& d, const LawDef& law, const std::vector<RunResult
   f.surface_points = hi - lo + 1;
   f.surface_degree = f.surface_points >= 4 ? 2 : f.surface_points >= 2 ? 1 : 0;
   // every level's rate as a polynomial in the coordinate through the run's points
-  std::vector<Surface> rate(nl);
+  std::vector<PolyFit> rate(nl);
   int one = -1;
   double lack = 0.0;
   int lack_dof = 0;
   for (int k = 0; k < nl; ++k) {
     if (is_one(d.levels[k])) one = k;
-    std::vector<double> y, se;
+    std::vector<double> y, w;
     for (int j = lo; j <= hi; ++j) {
-      y.push_back(f.grid[j].levels[k].rate);
-      se.push_back(f.grid[j].levels[k].rate_se);
+      const LawLevel& L = f.grid[j].levels[k];
+      y.push_back(L.rate);
+      w.push_back(1.0 / (L.rate_se * L.rate_se));
     }
-    rate[k] = fit_surface(us, y, se, f.surface_degree);
-    for (size_t j = 0; j < us.size(); ++j) {
-      const double z = (y[j] - rate[k].at(us[j])) / se[j];
-      lack += z * z;
-    }
+    rate[k] = fit_poly(us, y, w, f.surface_degree);
+    lack += rate[k].chi2;
     lack_dof += static_cast<int>(us.size()) - f.surface_degree - 1;
   }
   f.surface_chi2_per_dof = lack_dof > 0 ? lack / lack_dof : nan();

@@ -295,7 +295,8 @@ StudyDef parse(const YAML::Node& root, const std::string& file, const std::strin
           rd.fail(e["values"], p + ".values", "expected values in ascending order");
       if (law.values.size() < 3)
         rd.fail(e["values"], p + ".values",
-                "expected at least 3 values (the fit is a parabola through the best three)");
+                "expected at least 3 values (a minimum of chi^2 inside the grid needs a value "
+                "on each side of it)");
       if (e["seeds"]) law.seeds = rd.integer(e["seeds"], p + ".seeds", 2, 100);
       if (e["block"]) {
         law.block = rd.text(e["block"], p + ".block");

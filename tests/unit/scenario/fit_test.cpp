@@ -1,4 +1,4 @@
-// The analyses' fits on synthetic data with exact answers: least-squares lines, the heap's flank
+// The analyses' fits on synthetic data with exact answers: the heap's flank
 // lines (angle of repose, Fig. 4b of the reference), and Eq. 2 of the reference with the steady
 // 20-80 % rate on synthetic discharge curves.
 #include "sandglass/scenario/fit.hpp"
@@ -15,21 +15,6 @@ namespace sg::scenario {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-TEST(FitLine, ExactLineAndKnownR2) {
-  const LineFit f = fit_line({-1.0, 0.0, 2.0, 5.0}, {-1.0, 2.0, 8.0, 17.0});  // y = 2 + 3x
-  EXPECT_NEAR(f.slope, 3.0, 1e-12);
-  EXPECT_NEAR(f.intercept, 2.0, 1e-12);
-  EXPECT_NEAR(f.r2, 1.0, 1e-12);
-  EXPECT_EQ(f.n, 4u);
-  // x = 0 1 2, y = 0 2 1: slope 1/2, intercept 1/2, residuals -1/2 1 -1/2, R^2 = 1 - 1.5/2
-  const LineFit g = fit_line({0.0, 1.0, 2.0}, {0.0, 2.0, 1.0});
-  EXPECT_NEAR(g.slope, 0.5, 1e-12);
-  EXPECT_NEAR(g.intercept, 0.5, 1e-12);
-  EXPECT_NEAR(g.r2, 0.25, 1e-12);
-  EXPECT_TRUE(std::isnan(fit_line({1.0}, {1.0}).slope));
-  EXPECT_TRUE(std::isnan(fit_line({1.0, 1.0}, {1.0, 2.0}).slope));
-}
 
 // A heap with flanks of 25 (left) and 35 degrees (right), apex at x = 2 mm, z = 10 mm: one
 // surface particle top per bin centre and buried ones below, which must not count.

@@ -28,23 +28,6 @@ HeapFit side_fit(const std::vector<Vec3>& centres, const std::vector<double>& ra
   return fit_heap(x, top, def);
 }
 
-TEST(LineFit, ExactLineAndR2) {
-  const std::vector<double> x = {0, 1, 2, 3, 4};
-  std::vector<double> y;
-  for (double v : x) y.push_back(2.5 - 0.75 * v);
-  const LineFit f = fit_line(x, y);
-  ASSERT_TRUE(std::isfinite(f.slope));
-  EXPECT_NEAR(f.slope, -0.75, 1e-14);
-  EXPECT_NEAR(f.intercept, 2.5, 1e-14);
-  EXPECT_NEAR(f.r2, 1.0, 1e-14);
-  // symmetric noise about a line leaves the slope; r2 drops below 1 by the known amount
-  const LineFit g = fit_line({0, 0, 1, 1}, {1, -1, 2, 0});  // y = x +- 1
-  EXPECT_NEAR(g.slope, 1.0, 1e-14);
-  EXPECT_NEAR(g.intercept, 0.0, 1e-14);
-  EXPECT_NEAR(g.r2, 1.0 / 5.0, 1e-14);        // syy = 5, sse = 4
-  EXPECT_TRUE(std::isnan(fit_line({1, 1}, {0, 2}).slope));  // no spread in x
-}
-
 // A heap of spheres: a column of spheres stacked under every surface point of a triangular
 // profile with flank angles aL and aR (apex at x = xa, height ha); the surface is the top sphere.
 struct SyntheticHeap {

@@ -1,4 +1,4 @@
-// Fits of the study on data with exact answers: a line with R^2 = 1, the paper's Eq. 4 from the
+// Fits of the study on data with exact answers: the paper's Eq. 4 from the
 // forces its a and b imply, Eq. 3 from its own rates, Eq. 5 reducing to a G on the law.
 #include "sandglass/study/fit.hpp"
 
@@ -15,37 +15,6 @@ namespace sg::study {
 namespace {
 
 const std::vector<double> kLevels{0.063, 0.17, 0.38, 0.50, 0.75, 1.0};
-
-TEST(StudyFit, LineThroughExactPoints) {
-  const std::vector<double> x{0.0, 1.0, 2.0, 5.0};
-  std::vector<double> y;
-  for (double v : x) y.push_back(3.0 * v - 2.0);
-  const LineFit f = fit_line(x, y);
-  ASSERT_TRUE(f.ok);
-  EXPECT_NEAR(f.slope, 3.0, 1e-12);  // exact data: rounding only
-  EXPECT_NEAR(f.intercept, -2.0, 1e-12);
-  EXPECT_NEAR(f.r2, 1.0, 1e-12);
-  EXPECT_NEAR(f.slope_se, 0.0, 1e-7);
-}
-
-TEST(StudyFit, LineR2AndStandardErrorsOfKnownScatter) {
-  // y = x + e with e = +1, -1, -1, +1 at x = 0..3; e is orthogonal to 1 and to x, so the fit is
-  // slope 1, intercept 0, with SS_res = 4 and SS_tot = 9
-  const std::vector<double> x{0, 1, 2, 3}, y{1, 0, 1, 4};
-  const LineFit f = fit_line(x, y);
-  ASSERT_TRUE(f.ok);
-  EXPECT_NEAR(f.slope, 1.0, 1e-12);
-  EXPECT_NEAR(f.intercept, 0.0, 1e-12);
-  EXPECT_NEAR(f.r2, 1.0 - 4.0 / 9.0, 1e-12);
-  // s^2 = 4 / 2 = 2; Sxx = 5: se(a) = sqrt(2/5); se(b) = sqrt(2 (1/4 + 2.25/5))
-  EXPECT_NEAR(f.slope_se, std::sqrt(0.4), 1e-12);
-  EXPECT_NEAR(f.intercept_se, std::sqrt(2.0 * (0.25 + 0.45)), 1e-12);
-}
-
-TEST(StudyFit, TooFewPointsIsNotOk) {
-  EXPECT_FALSE(fit_line({1.0}, {2.0}).ok);
-  EXPECT_FALSE(fit_line({1.0, 1.0}, {2.0, 3.0}).ok);
-}
 
 TEST(StudyFit, PaperForcesGiveThePapersAandB) {
   // the calibrated fractions the paper's Eq. 4 implies at coarse grain 6, back to forces
