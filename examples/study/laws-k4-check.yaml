@@ -1,0 +1,52 @@
+# A cheaper check of laws-k4.yaml: does the ranking of the k = 6 laws study (docs/laws.md) hold at
+# k = 4? The full k = 4 study is about 15 core-hours (its runs took 77 s at 1 G to 140-235 s at
+# 0.063 G each, docs/data/laws-k4), more than one session has. This one keeps the same laws, the
+# same targets and a subset of the same values and levels: three levels spread in ln G (0.063,
+# 0.38, 1) and the three values of each grid nearest the k = 6 optimum, 4 seeds a point. Its runs
+# are the full study's own runs (a run's key is its case text), so nothing it runs is lost to the
+# full study: keep them in docs/data/laws-k4 with scripts/keep-runs.sh. With 2 ratios and one
+# parameter each law has 1 degree of freedom: a check of the order, not the deliverable.
+# overlap_history, last at k = 6 by delta AIC 140 (chi^2/dof 53.6), is left out to fit one session:
+# about 100 runs, 3.5 core-hours.
+#   mkdir -p out/laws-k4-check && cp -r docs/data/laws-k4/runs out/laws-k4-check/
+#   build/release/sandglass study examples/study/laws-k4-check.yaml --out out/laws-k4-check --workers 2
+name: Adhesion laws across the gravity levels, reduced hourglass (k = 4, stress rule), three levels
+set: {scenario.coarse_grain: 4}
+case: hourglass.yaml
+levels: [0.063, 0.38, 1.0]
+sweep: {seeds: 2}
+targets:
+  mode: ratio
+  law: {alpha: 15.41, beta: 0.0836}
+calibration: []
+validation: false
+centrifuge: false
+laws:
+  - name: constant, local g (Eq. 1)
+    adhesion: {model: constant, gravity: case, distance: 10 nm, coarse_grain_rule: stress}
+    parameter: fraction
+    values: [5, 10, 20]
+    seeds: 4
+  - name: linear_gravity, a = 7.31 uN
+    adhesion: {model: linear_gravity, a: 7.31e-6, reference_mass: 2.1924e-8, distance: 10 nm,
+               coarse_grain_rule: stress}
+    parameter: b
+    values: [0.2e-6, 0.35e-6, 0.5e-6]
+    seeds: 4
+  - name: constant, g0 (G-independent)
+    adhesion: {model: constant, gravity: earth, distance: 10 nm, coarse_grain_rule: stress}
+    parameter: fraction
+    values: [1.8, 2.56, 3.6]
+    seeds: 4
+static:
+  - name: minimum bulk density
+    case: ../min_bulk_density/min_bulk_density.yaml
+    key: bulk_density_g_per_cm3
+    reference: 2.116
+  - name: direct shear, residual friction angle
+    case: ../direct_shear/direct_shear.yaml
+    key: residual_friction_angle_deg
+reductions:
+  - "Coarse grain k = 4 (3256 beads), the stress rule for every adhesion (the real beads' force times k^2); the default study's vessel (8 mm throat, 6.5 mm slab). docs/convergence.md: at k = 4 the cohesive response is still not converged (it grows from k = 6 to 4 to 3)."
+  - "Three levels of six (0.063, 0.38, 1 G) and 3 values of three of laws-k4.yaml's grids (overlap_history, last at k = 6, left out), 4 seeds a point: 1 degree of freedom per law, a check of the k = 6 order."
+  - "The static tests are the examples' own cases (the direct shear at k = 6, as the reference calibrated it), not run at k = 4."
