@@ -211,6 +211,21 @@ std::unique_ptr<Simulation> Simulation::resume(const std::string& dir, const std
   // the phases that started: their wall motion, with the same start times
   for (size_t q = 0; q < k.phases.spans.size(); ++q)
     resolve_phase_motion(c, static_cast<int>(q), k.phases.spans[q].start_s);
+  // the earlier segments' cost: the summary an interrupted segment wrote at this checkpoint's step
+  // (a kill -9 leaves none that matches: that time is unknown and left out)
+  double before_s = 0.0, before_ps = 0.0;
+  if (std::filesystem::exists(dir + "/summary.json")) {
+    try {
+      const RunSummary prev = read_summary(dir);
+      if (prev.status == "interrupted" && prev.steps == k.state.step &&
+          std::isfinite(prev.wall_seconds) && std::isfinite(prev.particle_steps_per_second)) {
+        before_s = prev.wall_seconds;
+        before_ps = prev.particle_steps_per_second * prev.wall_seconds;
+      }
+    } catch (const std::exception&) {
+      // an unreadable summary is rewritten at the end; only its cost is lost
+    }
+  }
   c.state = std::move(k.state);
   RunOptions o = options;
   o.out_dir = dir;
@@ -224,6 +239,8 @@ std::unique_ptr<Simulation> Simulation::resume(const std::string& dir, const std
   build_gather_index(c.state, ws);
   restore_mesh_candidates(c.model, c.state, ws);
   s->pr_ = std::move(k.phases);
+  s->seconds_before_ = before_s;
+  s->particle_steps_before_ = before_ps;
   return s;
 }
 
@@ -337,7 +354,9 @@ void Simulation::close(const char* status, const std::string& message) {
     summary_.warnings.push_back(w);
     std::fprintf(stderr, "sandglass: warning: %s\n", w.c_str());
   }
-  fill_summary(summary_, model, state, seconds_, particle_steps_);
+  // the whole run's cost, over the segments a resume joined
+  fill_summary(summary_, model, state, seconds_before_ + seconds_,
+               particle_steps_before_ + particle_steps_);
   summary_.status = status;
   summary_.message = message;
   summary_.n_rebuilds = ws_.n_rebuilds;

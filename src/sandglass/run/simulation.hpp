@@ -101,6 +101,9 @@ class Simulation {
   double last_print_ = -1.0;
   int64_t step0_ = 0;
   double particle_steps_ = 0.0;
+  // a resumed run's earlier segments: their wall time and particle-steps, from the summary.json
+  // the last one wrote when a signal stopped it at the checkpoint's step (0 when none did)
+  double seconds_before_ = 0.0, particle_steps_before_ = 0.0;
   std::vector<WallLoad> loads_;
   bool have_loads_ = false;
   std::vector<probe::Row> rows_;

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "sandglass/core/error.hpp"
+#include "sandglass/io/output.hpp"
 #include "sandglass/run/load_case.hpp"
 #include "sandglass/run/runner.hpp"
 #ifdef _OPENMP
@@ -245,8 +246,9 @@ void expect_only_part_files(const fs::path& dir) {
   }
 }
 
+// first: the interrupted segment's summary, when asked for
 void interrupt_and_resume(const fs::path& fall_case, const fs::path& out, int sig,
-                          int64_t expect_steps = 12000) {
+                          int64_t expect_steps = 12000, RunSummary* first = nullptr) {
   const fs::path log = out.string() + ".log";
   const pid_t pid = spawn_cli(
       {"run", fall_case.string(), "--out", out.string(), "--threads", "1", "--quiet"}, log);
@@ -263,6 +265,7 @@ void interrupt_and_resume(const fs::path& fall_case, const fs::path& out, int si
   const Checkpoint k = read_checkpoint((out / kCheckpointFile).string());
   EXPECT_GT(k.state.step, 0);
   EXPECT_LT(k.state.step, expect_steps);
+  if (first) *first = read_summary(out.string());
 
   const fs::path log2 = out.string() + ".resume.log";
   EXPECT_EQ(run_cli({"run", "--resume", out.string(), "--threads", "1", "--quiet"}, log2), 0)
@@ -295,8 +298,18 @@ void expect_resume_matches_reference(const fs::path& root, const std::string& na
 
 TEST_F(Checkpoints, SigintThenResumeIsBitIdentical) {
   const fs::path out = root / "sigint";
-  interrupt_and_resume(fall_case, out, SIGINT);
+  RunSummary first;
+  interrupt_and_resume(fall_case, out, SIGINT, 12000, &first);
   expect_same_as_reference(out);
+  // the summary's cost is the whole run's, over both segments: the wall time includes the
+  // interrupted one's, and the particle-steps are every step's (the case neither pours nor
+  // removes: particles x steps; the summary keeps 6 digits)
+  const RunSummary whole = read_summary(out.string());
+  EXPECT_GT(first.wall_seconds, 0.0);
+  EXPECT_GT(whole.wall_seconds, first.wall_seconds);
+  EXPECT_NEAR(whole.particle_steps_per_second * whole.wall_seconds /
+                  (static_cast<double>(whole.n_particles) * static_cast<double>(whole.steps)),
+              1.0, 2e-5);
   // the final checkpoints hold the same state too
   EXPECT_EQ(compare_files(reference / kCheckpointFile, out / kCheckpointFile), "equal");
 }
