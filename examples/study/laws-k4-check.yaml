@@ -6,8 +6,9 @@
 # are the full study's own runs (a run's key is its case text), so nothing it runs is lost to the
 # full study: keep them in docs/data/laws-k4 with scripts/keep-runs.sh. With 2 ratios and one
 # parameter each law has 1 degree of freedom: a check of the order, not the deliverable.
-# overlap_history, last at k = 6 by delta AIC 140 (chi^2/dof 53.6), is left out to fit one session:
-# about 100 runs, 3.5 core-hours.
+# Only the two laws ranked first at k = 6 (by delta AIC 10.6) are in, to fit one session: constant
+# g0 (third, delta AIC 60) and overlap_history (last, 140) are left out. 72 law runs, about 2.7
+# core-hours (their 0.063 G runs took 190 to 250 s each with a build beside them).
 #   mkdir -p out/laws-k4-check && cp -r docs/data/laws-k4/runs out/laws-k4-check/
 #   build/release/sandglass study examples/study/laws-k4-check.yaml --out out/laws-k4-check --workers 2
 name: Adhesion laws across the gravity levels, reduced hourglass (k = 4, stress rule), three levels
@@ -33,11 +34,6 @@ laws:
     parameter: b
     values: [0.2e-6, 0.35e-6, 0.5e-6]
     seeds: 4
-  - name: constant, g0 (G-independent)
-    adhesion: {model: constant, gravity: earth, distance: 10 nm, coarse_grain_rule: stress}
-    parameter: fraction
-    values: [1.8, 2.56, 3.6]
-    seeds: 4
 static:
   - name: minimum bulk density
     case: ../min_bulk_density/min_bulk_density.yaml
@@ -48,5 +44,5 @@ static:
     key: residual_friction_angle_deg
 reductions:
   - "Coarse grain k = 4 (3256 beads), the stress rule for every adhesion (the real beads' force times k^2); the default study's vessel (8 mm throat, 6.5 mm slab). docs/convergence.md: at k = 4 the cohesive response is still not converged (it grows from k = 6 to 4 to 3)."
-  - "Three levels of six (0.063, 0.38, 1 G) and 3 values of three of laws-k4.yaml's grids (overlap_history, last at k = 6, left out), 4 seeds a point: 1 degree of freedom per law, a check of the k = 6 order."
+  - "Three levels of six (0.063, 0.38, 1 G) and 3 values of the grids of the two laws ranked first at k = 6 (constant g0 and overlap_history, third and last there, left out), 4 seeds a point: 1 degree of freedom per law, a check of the k = 6 order."
   - "The static tests are the examples' own cases (the direct shear at k = 6, as the reference calibrated it), not run at k = 4."
