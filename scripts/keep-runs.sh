@@ -5,12 +5,23 @@
 # not run again (study/executor.hpp), so
 #   mkdir -p OUT && cp -r DEST/runs OUT/ && sandglass study STUDY.yaml --out OUT
 # runs only what is missing, and scripts/convergence.py DEST reads them as they are.
-# Usage: scripts/keep-runs.sh OUT DEST
+# With a third argument, a study's results.csv, only the runs it names (its `key` column) are kept:
+# for an OUT whose runs/ was seeded with another study's runs.
+# Usage: scripts/keep-runs.sh OUT DEST [RESULTS_CSV]
 set -euo pipefail
-out="$1"; dest="$2"
+out="$1"; dest="$2"; only="${3:-}"
+keys=""
+if [ -n "$only" ]; then
+  col="$(head -1 "$only" | tr ',' '\n' | grep -n '^key$' | cut -d: -f1 || true)"
+  [ -n "$col" ] || { echo "keep-runs: $only has no key column" >&2; exit 2; }
+  keys="$(tail -n +2 "$only" | cut -d, -f"$col" | sort -u)"
+fi
 n=0
 for s in "$out"/runs/*/summary.json; do
   [ -f "$s" ] || continue
+  if [ -n "$only" ]; then
+    grep -qx "$(basename "$(dirname "$s")")" <<<"$keys" || continue
+  fi
   grep -q '"status": "\(completed\|failed\)"' "$s" || continue
   key="$(basename "$(dirname "$s")")"
   mkdir -p "$dest/runs/$key"
