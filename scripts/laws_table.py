@@ -3,10 +3,13 @@
 study wrote: DIR/study.json (the fit of each law, its static results, its boundary speeds) and
 DIR/laws.csv (every value and level of each law's grid).
 
-Usage: scripts/laws_table.py DIR [--out FILE] [--title TEXT] [--note TEXT]
-  DIR     a study's output folder, or a copy of its study.json and laws.csv (docs/data/laws)
-  --out   the markdown file to write (default: standard output)
-  --note  a paragraph put after the source line (how to rerun, say)
+Usage: scripts/laws_table.py DIR [--out FILE] [--title TEXT] [--note TEXT] [--compare DIR2 ...]
+  DIR       a study's output folder, or a copy of its study.json and laws.csv (docs/data/laws)
+  --out     the markdown file to write (default: standard output)
+  --note    a paragraph put after the source line (how to rerun, say)
+  --compare another study's folder (repeatable): a table of each law's rank, fitted value,
+            chi^2/dof and delta AIC in this study and in those, and whether the order of the laws
+            they share is the same
 
 Every number comes from those two files; nothing is typed in. Exit 2 when DIR has no laws."""
 
@@ -206,12 +209,64 @@ def boundary_table(laws):
     return out
 
 
+def study_label(study):
+    levels = study.get("levels") or []
+    k = levels[0].get("coarse_grain") if levels else None
+    return f"k = {num(k)}, {len(levels)} levels"
+
+
+def law_cell(L):
+    if not L.get("ok"):
+        return "no fit"
+    fitted = pm(L["value"], L["value_stderr"])
+    return (f"{L['rank']}: {fitted}, χ²/dof {num(L['chi2_per_dof'])}, "
+            f"ΔAIC {num(L['delta_aic'])}")
+
+
+def ranked_names(laws):
+    return [L["name"] for L in sorted((L for L in laws if L.get("ok") and L["rank"] > 0),
+                                      key=lambda L: L["rank"])]
+
+
+def compare_table(study, others):
+    """This study's laws beside the same laws (by name) of other studies, and whether the laws
+    they share come in the same order."""
+    studies = [study] + others
+    names = []
+    for st in studies:
+        for L in sorted(st.get("laws") or [], key=lambda L: (L["rank"] if L["rank"] > 0 else 1e9)):
+            if L["name"] not in names:
+                names.append(L["name"])
+    out = ["| law | " + " | ".join(study_label(st) for st in studies) + " |",
+           "|---|" + "---|" * len(studies)]
+    for n in names:
+        cells = []
+        for st in studies:
+            L = next((L for L in st.get("laws") or [] if L["name"] == n), None)
+            cells.append("–" if L is None else law_cell(L))
+        out.append(f"| {n} | " + " | ".join(cells) + " |")
+    out.append("")
+    mine = ranked_names(study.get("laws") or [])
+    for st in others:
+        theirs = ranked_names(st.get("laws") or [])
+        shared = [n for n in mine if n in theirs]
+        same = shared == [n for n in theirs if n in shared]
+        order = " > ".join(shared) if same else (
+            " > ".join(shared) + " here, " + " > ".join(n for n in theirs if n in shared) +
+            " there")
+        out.append(f"- against {study_label(st)} (\"{st.get('name', '')}\"): "
+                   f"{'the same order' if same else 'a different order'} of the "
+                   f"{len(shared)} laws both fitted: {order}")
+    return out
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--out")
     ap.add_argument("--title", default="Adhesion laws fitted across the gravity levels")
     ap.add_argument("--note", default="")
+    ap.add_argument("--compare", action="append", default=[])
     a = ap.parse_args(argv)
     with open(os.path.join(a.dir, "study.json")) as f:
         study = json.load(f)
@@ -240,6 +295,16 @@ def main(argv):
     notes = [f"- {L['name']}: {L['message']}" for L in laws if L.get("message")]
     if notes:
         lines += [""] + notes
+    if a.compare:
+        others = []
+        for d in a.compare:
+            with open(os.path.join(d, "study.json")) as f:
+                others.append(json.load(f))
+        lines += ["", "## Against other studies", "",
+                  "Rank: fitted value, χ²/dof and ΔAIC of each law here and in "
+                  + ", ".join(f"`{os.path.join(d, 'study.json')}`" for d in a.compare)
+                  + " (matched by name; a dash where a study has no such law).", ""]
+        lines += compare_table(study, others)
     lines += ["", "## Every level at the fitted value", ""]
     lines += level_table(laws, quantity)
     sc = scatter_table(laws)

@@ -103,3 +103,29 @@ def test_a_study_without_laws_is_refused(tmp_path):
     r = run(tmp_path)
     assert r.returncode == 2
     assert "has no laws" in r.stderr
+
+
+def test_compare_sets_the_laws_beside_another_studys_and_says_if_the_order_holds(tmp_path):
+    def two(d, rank_memory, chi2_memory):
+        a = law("memory", "coefficient", 0.004, 0.001, rank_memory, chi2_memory, 24,
+                [(0.063, 0.70, 0.80), (0.17, 0.81, 0.86)], [], {}, [])
+        b = law("constant", "fraction", 34.0, None, 3 - rank_memory, 12.0, 24,
+                [(0.063, 0.95, 0.80), (0.17, 0.97, 0.86)], [], {}, [])
+        d.mkdir()
+        write_study(d, [a, b])
+        write_csv(d, [])
+    two(tmp_path / "here", 1, 3.5)
+    two(tmp_path / "same", 1, 7.0)
+    two(tmp_path / "flipped", 2, 30.0)
+    r = run(tmp_path / "here", "--compare", tmp_path / "same", "--compare", tmp_path / "flipped")
+    assert r.returncode == 0, r.stderr
+    part = r.stdout.split("## Against other studies")[1].split("\n## ")[0]
+    assert "| law | k = 6, 2 levels | k = 6, 2 levels | k = 6, 2 levels |" in part
+    assert ("| memory | 1: 0.004 ± 0.001, χ²/dof 3.5, ΔAIC 0 | 1: 0.004 ± 0.001, χ²/dof 7, "
+            "ΔAIC 0 | 2: 0.004 ± 0.001, χ²/dof 30, ΔAIC 0 |") in part
+    assert "| constant | 2: 34, χ²/dof 12" in part
+    lines = [s for s in part.splitlines() if s.startswith("- against")]
+    assert len(lines) == 2
+    assert "the same order of the 2 laws both fitted: memory > constant" in lines[0]
+    assert ("a different order of the 2 laws both fitted: memory > constant here, "
+            "constant > memory there") in lines[1]
