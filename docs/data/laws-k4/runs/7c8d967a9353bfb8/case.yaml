@@ -1,0 +1,1 @@
+    adhesion: {model: constant, gravity: earth, distance: 10 nm, coarse_grain_rule: stress, fraction: 1.8, coarse_grain: 4}
