@@ -3,9 +3,9 @@
 # converged at k = 6, the cohesive one grows as k shrinks; at 0.55 uN the rate at 0.063 G falls
 # by 9 % at k = 6, 14 % at k = 4, 17 % at k = 3). The same laws and targets, grids moved down
 # where k = 6 jammed or fitted at the grid's end. 17 values x 6 levels x 4 seeds = 408 runs at
-# 77 s (1 G) to 140-235 s (0.063 G) each (docs/data/laws-k4; the cohesionless runs of
-# docs/data/convergence took 55 to 85 s): about 15 core-hours (4 seeds as laws.yaml: at 2 the
-# ranking at k = 6 turned on how the errors were estimated, docs/laws.md). laws-k4-check.yaml is
+# 53 s (1 G) and 76 s (0.38 G) on an idle core to 135-276 s (0.063 G, with builds beside them)
+# each (docs/data/laws-k4; 3.3 times the same runs at k = 6): about 13 to 15 core-hours (4 seeds
+# as laws.yaml: at 2 the ranking at k = 6 turned on how the errors were estimated, docs/laws.md). laws-k4-check.yaml is
 # the part of it that fits one session. It resumes where it stopped: run it in the background
 # over several sessions and keep the finished runs (scripts/keep-runs.sh out/laws-k4
 # docs/data/laws-k4).
